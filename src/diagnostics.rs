@@ -1,0 +1,69 @@
+//! Diagnostics: what a stage found that the user should know, named by panel and seed ids.
+//!
+//! Stages never print; they return diagnostics with their results. `report.json` lists them
+//! all (not just the first), and the CLI exits 1 when any has [`Level::Error`].
+
+use serde::{Deserialize, Serialize};
+
+/// How serious a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Level {
+    /// Worth knowing; nothing is wrong.
+    Info,
+    /// The output is usable but something deserves a look.
+    Warning,
+    /// The output is not buildable as it stands; `run` exits 1.
+    Error,
+}
+
+/// One finding, with the panels and seeds it concerns (ids, sorted).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostic {
+    /// Severity.
+    pub level: Level,
+    /// Stable machine-readable code, e.g. `far-vertex`.
+    pub code: String,
+    /// One human-readable sentence naming ids and values.
+    pub message: String,
+    /// Panel ids concerned (sorted).
+    #[serde(default)]
+    pub panels: Vec<usize>,
+    /// Seed ids concerned (sorted).
+    #[serde(default)]
+    pub seeds: Vec<usize>,
+}
+
+impl Diagnostic {
+    /// A diagnostic with no ids attached yet.
+    pub fn new(level: Level, code: &str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            level,
+            code: code.to_string(),
+            message: message.into(),
+            panels: Vec::new(),
+            seeds: Vec::new(),
+        }
+    }
+
+    /// Attaches panel ids (sorted, deduplicated).
+    pub fn with_panels(mut self, mut panels: Vec<usize>) -> Self {
+        panels.sort_unstable();
+        panels.dedup();
+        self.panels = panels;
+        self
+    }
+
+    /// Attaches seed ids (sorted, deduplicated).
+    pub fn with_seeds(mut self, mut seeds: Vec<usize>) -> Self {
+        seeds.sort_unstable();
+        seeds.dedup();
+        self.seeds = seeds;
+        self
+    }
+}
+
+/// Whether any diagnostic is an error.
+pub fn has_errors(diagnostics: &[Diagnostic]) -> bool {
+    diagnostics.iter().any(|d| d.level == Level::Error)
+}

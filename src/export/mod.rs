@@ -1,0 +1,2 @@
+//! Writers: every output format, each taking `impl Write` and plain stage data. The pipeline
+//! decides paths; writers never touch the file system.

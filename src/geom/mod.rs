@@ -1,0 +1,17 @@
+//! Shared geometric vocabulary: planes, three-plane intersections, polygon measures and the
+//! named tolerances every stage uses.
+//!
+//! Tolerances are relative: to the seed spacing `h`, to a panel's size, or to an angle. A bare
+//! absolute epsilon would change meaning between a 1:20 card model and a 10 m CLT shell.
+
+mod plane;
+mod polygon;
+
+pub use plane::{intersect_three_planes, Plane, ThreePlanes};
+pub use polygon::{is_simple, signed_area};
+
+/// Relative tolerance for "the same length", as a fraction of the length scale in play (seed
+/// spacing, panel size). f64 carries ~16 digits; geometry passes through a few dozen flops, so
+/// 1e-9 leaves six orders of margin while still catching real modelling errors (a micron on a
+/// kilometre).
+pub const REL_LENGTH_TOL: f64 = 1e-9;

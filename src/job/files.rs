@@ -1,0 +1,1 @@
+//! Side files a job names: read here, parsed into plain data for the stages.

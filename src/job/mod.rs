@@ -1,0 +1,161 @@
+//! The job file: schema (serde, `deny_unknown_fields` everywhere), defaults, validation and
+//! conversion to internal units, and the starter templates of `plateshell init`.
+//!
+//! Reading happens here and only here: the TOML itself and the files it names (a NURBS JSON, a
+//! seeds CSV). [`load`] returns a [`Job`] whose lengths are all mm and whose uv values are
+//! internal uv (see [`crate::surface`]), so no later stage ever converts a unit.
+
+mod error;
+mod files;
+mod ornament;
+mod planarize;
+mod surface;
+pub mod templates;
+
+pub use error::{Invalid, JobError};
+pub use ornament::*;
+pub use planarize::*;
+pub use surface::*;
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Length unit of `[surface]` and `[ornament]` lengths.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    /// Millimetres.
+    Mm,
+    /// Centimetres.
+    Cm,
+    /// Metres (the default: architects model shells in metres).
+    #[default]
+    M,
+}
+
+impl Units {
+    /// Millimetres per unit.
+    pub fn to_mm(self) -> f64 {
+        match self {
+            Units::Mm => 1.0,
+            Units::Cm => 10.0,
+            Units::M => 1000.0,
+        }
+    }
+}
+
+/// `[job]`: project metadata.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobMeta {
+    /// Project name, used in titles and file metadata.
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Length unit of `[surface]` and `[ornament]`.
+    #[serde(default)]
+    pub units: Units,
+}
+
+fn default_name() -> String {
+    "plateshell job".to_string()
+}
+
+impl Default for JobMeta {
+    fn default() -> Self {
+        JobMeta {
+            name: default_name(),
+            units: Units::default(),
+        }
+    }
+}
+
+/// `[fabricate]`: plate thickness, joints and machine limits. Its keys arrive with the plates
+/// stage; until then the section must be empty (an unknown key is an error, not ignored).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FabricateSpec {}
+
+/// `[nest]`: stock sheets and nesting. Its keys arrive with the nesting stage; until then the
+/// section must be empty.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NestSpec {}
+
+/// `[output]`: which files to write and how. Its keys arrive with the writers; until then the
+/// section must be empty.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {}
+
+/// A whole job as written in the TOML file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobFile {
+    /// `[job]`.
+    #[serde(default)]
+    pub job: JobMeta,
+    /// `[surface]` (required).
+    pub surface: SurfaceSpec,
+    /// `[ornament]`.
+    #[serde(default)]
+    pub ornament: OrnamentSpec,
+    /// `[planarize]`.
+    #[serde(default)]
+    pub planarize: PlanarizeSpec,
+    /// `[fabricate]`.
+    #[serde(default)]
+    pub fabricate: FabricateSpec,
+    /// `[nest]`.
+    #[serde(default)]
+    pub nest: NestSpec,
+    /// `[output]`.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// A validated job in internal units (lengths mm, internal uv), with its side files read.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// The job file it came from.
+    pub path: PathBuf,
+    /// `[job]`.
+    pub meta: JobMeta,
+    /// The surface, ready to build.
+    pub surface: ResolvedSurface,
+    /// The ornament, ready to generate seeds.
+    pub ornament: ResolvedOrnament,
+    /// `[planarize]`, validated.
+    pub planarize: PlanarizeSpec,
+}
+
+/// Reads, parses, validates and resolves the job at `path`.
+pub fn load(path: &Path) -> Result<Job, JobError> {
+    let text = std::fs::read_to_string(path).map_err(|source| JobError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&text, path)
+}
+
+/// Parses and resolves job text; `path` names the file in errors and anchors relative paths.
+pub fn parse(text: &str, path: &Path) -> Result<Job, JobError> {
+    let file: JobFile = toml::from_str(text).map_err(|e| JobError::syntax(path, text, &e))?;
+    resolve(file, path)
+}
+
+/// Validates a parsed job file and converts it to internal units.
+pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
+    let base = path.parent().unwrap_or(Path::new("."));
+    let invalid = |e: Invalid| JobError::invalid(path, e);
+    let len = file.job.units.to_mm();
+    let surface = file.surface.resolve(len, base, path)?;
+    let ornament = file.ornament.resolve(len, &surface, base, path)?;
+    let planarize = file.planarize.resolve(len).map_err(invalid)?;
+    Ok(Job {
+        path: path.to_path_buf(),
+        meta: file.job,
+        surface,
+        ornament,
+        planarize,
+    })
+}

@@ -1,0 +1,25 @@
+//! plateshell turns a freeform double-curved surface and a 2D ornament into a buildable shell of
+//! planar plates, and then into what a workshop needs.
+//!
+//! The module tree is the pipeline (see `DESIGN.md` §1):
+//!
+//! ```text
+//! Job (TOML) ─► Surface ─► Seeds ─► Triangulation ─► PanelMesh ─► outputs
+//!   job/        surface/   ornament/   planarize/      planarize/   export/
+//! ```
+//!
+//! Every stage is a pure function from one plain, serde-serializable data type to the next; I/O
+//! lives only in [`job`] (reading) and [`export`] (writing). [`pipeline`] runs the stages.
+#![warn(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr)]
+
+pub mod diagnostics;
+pub mod export;
+pub mod geom;
+pub mod job;
+pub mod ornament;
+pub mod pipeline;
+pub mod planarize;
+pub mod surface;
+
+pub use diagnostics::{Diagnostic, Level};

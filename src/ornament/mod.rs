@@ -1,0 +1,1 @@
+//! Ornament → seeds (DESIGN §3). Being written.
