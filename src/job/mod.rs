@@ -6,7 +6,8 @@
 //! internal uv (see [`crate::surface`]), so no later stage ever converts a unit.
 
 mod error;
-mod files;
+mod nurbs_file;
+mod seeds_file;
 mod ornament;
 mod planarize;
 mod surface;

@@ -5,8 +5,12 @@
 //! panels as the dual of the neighbour triangulation ([`tpi`]), the boundary cut planes
 //! ([`boundary`]) and the quality figures ([`quality`]).
 
+pub mod boundary;
+pub mod error;
 pub mod mesh;
 pub mod neighbours;
+pub mod quality;
+pub mod tpi;
 
 pub use mesh::{
     CutPlane, Edge, Panel, PanelMesh, PlaneRef, SeedPoint, Vertex, VertexFlag, VertexKind,

@@ -1,0 +1,1 @@
+//! The flat ornament: seeds and their uv Voronoi cells as SVG.

@@ -1,0 +1,1 @@
+//! The seeds CSV file (`[ornament] points`): one "u,v" per line.

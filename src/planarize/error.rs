@@ -1,0 +1,1 @@
+//! Planarization errors.

@@ -1,0 +1,1 @@
+//! Quality figures of a panel mesh (DESIGN §4 "Quality").

@@ -1,0 +1,1 @@
+//! TPI vertices and panels as the dual of the neighbour triangulation.
