@@ -17,6 +17,17 @@ pub enum Level {
     Error,
 }
 
+impl Level {
+    /// The lowercase name, as in report.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Info => "info",
+            Level::Warning => "warning",
+            Level::Error => "error",
+        }
+    }
+}
+
 /// One finding, with the panels and seeds it concerns (ids, sorted).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Diagnostic {

@@ -1,4 +1,8 @@
 //! Writers: every output format, each taking `impl Write` and plain stage data. The pipeline
 //! decides paths; writers never touch the file system.
 
+pub mod folder;
+pub mod labels;
+pub mod model;
+pub mod obj;
 pub mod ornament_svg;
