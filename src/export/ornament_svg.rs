@@ -1,1 +1,124 @@
-//! The flat ornament: seeds and their uv Voronoi cells as SVG.
+//! The flat ornament as SVG (`ornament.svg`, the paper's Fig. 10, left): the uv domain, each
+//! seed's Voronoi cell filled by the symmetry copy it came from, the seeds as dots labelled with
+//! their ids (what `[[ornament.adjust]]` refers to) and the region's border.
+//!
+//! The drawing is 200 mm wide; u runs right and v up, both at the same scale. Numbers have
+//! fixed decimals and elements come in seed order, so the same job gives the same bytes.
+
+use crate::ornament::FlatOrnament;
+use glam::DVec2;
+use std::io::{self, Write};
+
+/// Drawing width, mm.
+pub const ORNAMENT_SVG_WIDTH_MM: f64 = 200.0;
+
+/// Fill colours by symmetry copy (cycled); added seeds are grey.
+const PALETTE: [&str; 12] = [
+    "#8dd3c7", "#ffffb3", "#bebada", "#fb8072", "#80b1d3", "#fdb462", "#b3de69", "#fccde5",
+    "#bc80bd", "#ccebc5", "#ffed6f", "#a6cee3",
+];
+const ADDED: &str = "#d9d9d9";
+
+/// A number with three decimals, never "-0.000".
+fn num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    if s == "-0.000" {
+        "0.000".to_string()
+    } else {
+        s
+    }
+}
+
+/// Writes `flat` as a standalone SVG document.
+pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result<()> {
+    let d = flat.domain;
+    let (du, dv) = (d.width(), d.height());
+    let s = if du > 0.0 { ORNAMENT_SVG_WIDTH_MM / du } else { 1.0 };
+    let (wmm, hmm) = (du * s, dv * s);
+    let at = |p: DVec2| format!("{},{}", num((p.x - d.u[0]) * s), num((d.v[1] - p.y) * s));
+    // Dot and label size from the mean seed spacing in the drawing.
+    let n = flat.seeds.len().max(1) as f64;
+    let h = (wmm * hmm / n).sqrt();
+    let (r, font, stroke) = (0.06 * h, 0.22 * h, (0.02 * h).min(0.3));
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#)?;
+    writeln!(
+        w,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}mm" height="{}mm" viewBox="0 0 {} {}">"#,
+        num(wmm),
+        num(hmm),
+        num(wmm),
+        num(hmm)
+    )?;
+    writeln!(
+        w,
+        "<title>plateshell flat ornament: {} seeds, uv u = [{}, {}], v = [{}, {}]</title>",
+        flat.seeds.len(),
+        num(d.u[0]),
+        num(d.u[1]),
+        num(d.v[0]),
+        num(d.v[1])
+    )?;
+    writeln!(
+        w,
+        r##"<g id="cells" stroke="#333333" stroke-width="{}" stroke-linejoin="round">"##,
+        num(stroke)
+    )?;
+    for c in &flat.cells {
+        if c.polygon.len() < 3 {
+            continue;
+        }
+        let fill = if c.copy >= flat.copies {
+            ADDED
+        } else {
+            PALETTE[c.copy % PALETTE.len()]
+        };
+        let pts: Vec<String> = c.polygon.iter().map(|&p| at(p)).collect();
+        writeln!(
+            w,
+            r#"<polygon id="cell-{}" data-copy="{}" fill="{}" points="{}"/>"#,
+            c.seed,
+            c.copy,
+            fill,
+            pts.join(" ")
+        )?;
+    }
+    writeln!(w, "</g>")?;
+    if let Some(border) = &flat.region {
+        let pts: Vec<String> = border.iter().map(|&p| at(p)).collect();
+        writeln!(
+            w,
+            r##"<polygon id="region" fill="none" stroke="#d62728" stroke-width="{}" stroke-dasharray="{} {}" points="{}"/>"##,
+            num(2.0 * stroke),
+            num(4.0 * stroke),
+            num(2.0 * stroke),
+            pts.join(" ")
+        )?;
+    }
+    writeln!(
+        w,
+        r##"<rect id="domain" x="0.000" y="0.000" width="{}" height="{}" fill="none" stroke="#000000" stroke-width="{}"/>"##,
+        num(wmm),
+        num(hmm),
+        num(2.0 * stroke)
+    )?;
+    writeln!(
+        w,
+        r##"<g id="seeds" fill="#000000" font-family="sans-serif" font-size="{}">"##,
+        num(font)
+    )?;
+    for sd in &flat.seeds {
+        let (x, y) = ((sd.uv.x - d.u[0]) * s, (d.v[1] - sd.uv.y) * s);
+        writeln!(
+            w,
+            r#"<circle cx="{}" cy="{}" r="{}"/><text x="{}" y="{}">{}</text>"#,
+            num(x),
+            num(y),
+            num(r),
+            num(x + 1.5 * r),
+            num(y - 1.5 * r),
+            sd.id
+        )?;
+    }
+    writeln!(w, "</g>")?;
+    writeln!(w, "</svg>")
+}
