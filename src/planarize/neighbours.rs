@@ -1,5 +1,31 @@
 //! Neighbour choice: which tangent planes are intersected (DESIGN §4 "Neighbours").
+//!
+//! [`build`] turns the seeds into a [`Neighbourhood`]: one global triangulation for `uv`,
+//! `tangent`, `curvature` and `exact`, one local fan per seed for `paper`. The global strategies
+//! all start from the Delaunay triangulation of the uv parameters (spade), copied into compact
+//! half-edge arrays ([`halfedge`]) and improved by Lawson flips with a strategy-specific
+//! predicate ([`flips`]): the in-circle test in each quad's tangent plane (`tangent`), in the
+//! |II| metric ([`metric`], `curvature`), and then the folded-dual-edge test between elliptic
+//! seeds ([`folded`], `exact`). [`paper`] is the literal per-seed method of the paper.
+//!
+//! Every topological decision is an exact predicate (`robust::orient2d`, `robust::incircle`) on
+//! coordinates computed in f64; flips keep every triangle counter-clockwise in uv (a flip is
+//! only made on a quad that is strictly convex in uv), so the result is always a valid
+//! triangulation of the uv point set.
 
+mod adjacency;
+mod flips;
+mod folded;
+mod halfedge;
+mod metric;
+mod paper;
+#[cfg(test)]
+mod tests;
+
+pub use adjacency::Adjacency;
+
+use crate::job::NeighbourStrategy;
+use crate::planarize::SeedPoint;
 use serde::{Deserialize, Serialize};
 
 /// One global triangulation of the seeds: triangles as indices into the seed slice,
@@ -27,4 +53,217 @@ pub enum Neighbourhood {
     Global(Triangulation),
     /// `paper`: one local fan per seed (pairs may be one-sided).
     PerSeed(Vec<SeedFan>),
+}
+
+/// What one flip phase did.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PhaseStats {
+    /// `tangent`, `curvature` or `folded`.
+    pub phase: String,
+    /// Edges flipped.
+    pub flips: usize,
+    /// Rounds used; round r re-tests the outer edges of the quads flipped in round r − 1.
+    pub rounds: usize,
+    /// Whether the last allowed round still flipped edges (the result may not have settled;
+    /// raise `max_flip_rounds`).
+    pub round_cap_hit: bool,
+    /// Edges whose test was skipped because it is ill-conditioned (three nearly dependent
+    /// tangent planes, a degenerate metric).
+    pub skipped_degenerate: usize,
+}
+
+/// What [`build`] did: per-phase flip counts and, for `paper`, the one-sided neighbour pairs.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct NeighbourStats {
+    /// The strategy used.
+    pub strategy: NeighbourStrategy,
+    /// Flip phases in the order they ran (empty for `uv` and `paper`).
+    pub phases: Vec<PhaseStats>,
+    /// Total flips over all phases.
+    pub flips: usize,
+    /// Whether any phase hit the round cap.
+    pub round_cap_hit: bool,
+    /// `paper`: number of one-sided pairs (j in ring(i) but i not in ring(j)); 0 otherwise.
+    pub one_sided_pairs: usize,
+    /// `paper`: the one-sided pairs [i, j] as seed indices, sorted.
+    pub one_sided: Vec<[usize; 2]>,
+}
+
+/// Why the seeds cannot be triangulated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NeighbourError {
+    /// Fewer than three seeds: no triangle exists. Enlarge the ornament (more cells, a larger
+    /// region) or check `[[ornament.adjust]]` removals.
+    #[error(
+        "only {count} seed(s): a shell needs at least three; add cells or seeds to the ornament"
+    )]
+    TooFewSeeds {
+        /// Number of seeds given.
+        count: usize,
+    },
+    /// Every seed lies on one line in uv, so no triangle exists. Use a two-dimensional lattice
+    /// (`cells` with both counts ≥ 2) or add a seed off the line.
+    #[error(
+        "all {count} seeds are collinear in uv (from seed {first_id} at ({}, {}) to seed {last_id} \
+         at ({}, {})); the ornament needs seeds off this line",
+        first_uv[0], first_uv[1], last_uv[0], last_uv[1]
+    )]
+    Collinear {
+        /// Number of seeds.
+        count: usize,
+        /// Id of the seed with the smallest (u, v).
+        first_id: usize,
+        /// Its uv.
+        first_uv: [f64; 2],
+        /// Id of the seed with the largest (u, v).
+        last_id: usize,
+        /// Its uv.
+        last_uv: [f64; 2],
+    },
+    /// Two seeds have the same uv (they would be one vertex). Remove one with
+    /// `[[ornament.adjust]] remove = true`, or move it.
+    #[error("seeds {first_id} and {second_id} have the same uv ({}, {}); remove or move one", uv[0], uv[1])]
+    DuplicateUv {
+        /// Id of the first seed (by index).
+        first_id: usize,
+        /// Id of the second seed.
+        second_id: usize,
+        /// The shared uv.
+        uv: [f64; 2],
+    },
+    /// A seed's uv or 3D geometry is not finite (or its uv is too large to triangulate).
+    #[error("seed {id} has unusable coordinates: uv ({}, {}); check the surface evaluation there", uv[0], uv[1])]
+    InvalidSeed {
+        /// Seed id.
+        id: usize,
+        /// Its uv.
+        uv: [f64; 2],
+    },
+}
+
+/// Chooses the neighbours of `seeds` with `strategy` (DESIGN §4).
+///
+/// `anisotropy_clamp` in (0, 1] bounds the |II| metric (and the `paper` scaling): the smaller
+/// |κ| counts as at least this fraction of the larger. `max_flip_rounds` (≥ 1) caps each flip
+/// phase. Triangles and rings are indices into `seeds`.
+pub fn build(
+    seeds: &[SeedPoint],
+    strategy: NeighbourStrategy,
+    anisotropy_clamp: f64,
+    max_flip_rounds: usize,
+) -> Result<(Neighbourhood, NeighbourStats), NeighbourError> {
+    let mut mesh = halfedge::Mesh::delaunay_uv(seeds)?;
+    let mut stats = NeighbourStats {
+        strategy,
+        phases: Vec::new(),
+        flips: 0,
+        round_cap_hit: false,
+        one_sided_pairs: 0,
+        one_sided: Vec::new(),
+    };
+    let clamp = anisotropy_clamp.clamp(f64::MIN_POSITIVE, 1.0);
+    let rounds = max_flip_rounds.max(1);
+    match strategy {
+        NeighbourStrategy::Uv => {}
+        NeighbourStrategy::Tangent => {
+            let orient = flips::orientation(seeds, &mesh);
+            let phase = flips::run(&mut mesh, seeds, rounds, "tangent", |m, q| {
+                flips::tangent_incircle(seeds, orient, m, q)
+            });
+            stats.phases.push(phase);
+        }
+        NeighbourStrategy::Curvature | NeighbourStrategy::Exact => {
+            let metrics = metric::seed_metrics(seeds, clamp);
+            let phase = flips::run(&mut mesh, seeds, rounds, "curvature", |_, q| {
+                metric::metric_incircle(seeds, &metrics, q)
+            });
+            stats.phases.push(phase);
+            if strategy == NeighbourStrategy::Exact {
+                let orient = flips::orientation(seeds, &mesh);
+                stats
+                    .phases
+                    .push(folded::run(&mut mesh, seeds, orient, rounds));
+            }
+        }
+        NeighbourStrategy::Paper => {
+            let tri = mesh.to_triangulation();
+            let fans = paper::fans(seeds, &tri, clamp);
+            stats.one_sided = paper::one_sided(&fans);
+            stats.one_sided_pairs = stats.one_sided.len();
+            return Ok((Neighbourhood::PerSeed(fans), stats));
+        }
+    }
+    stats.flips = stats.phases.iter().map(|p| p.flips).sum();
+    stats.round_cap_hit = stats.phases.iter().any(|p| p.round_cap_hit);
+    Ok((Neighbourhood::Global(mesh.to_triangulation()), stats))
+}
+
+impl Triangulation {
+    /// Fans, rings, hull flags and hull edges for `seed_count` seeds, in O(n) flat arrays.
+    ///
+    /// Fails (naming the edge) if the triangles are not an oriented manifold disk: an edge used
+    /// twice in the same direction, or a seed whose triangles do not form one fan.
+    pub fn adjacency(&self, seed_count: usize) -> Result<Adjacency, String> {
+        Adjacency::new(self, seed_count)
+    }
+
+    /// Every edge once as [min, max] seed index, sorted.
+    pub fn edges(&self) -> Vec<[usize; 2]> {
+        let mut e: Vec<[usize; 2]> = self
+            .triangles
+            .iter()
+            .flat_map(|t| {
+                (0..3).map(move |i| {
+                    let (a, b) = (t[i], t[(i + 1) % 3]);
+                    [a.min(b), a.max(b)]
+                })
+            })
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    }
+
+    /// Checks every invariant against the seeds' uv: indices in range, every triangle strictly
+    /// counter-clockwise in uv (exact orient2d), every edge in one or two triangles in opposite
+    /// directions, every seed in one fan, and Euler's V − E + F = 1 for a disk. Returns all
+    /// problems found.
+    pub fn sanity_check(&self, uv: &[glam::DVec2]) -> Result<(), Vec<String>> {
+        let mut problems = Vec::new();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if tri.iter().any(|&i| i >= uv.len()) {
+                problems.push(format!(
+                    "triangle {t} {tri:?} indexes past {} seeds",
+                    uv.len()
+                ));
+                continue;
+            }
+            let o = flips::orient(uv[tri[0]], uv[tri[1]], uv[tri[2]]);
+            if o <= 0.0 {
+                problems.push(format!(
+                    "triangle {t} {tri:?} is not ccw in uv (orient {o:e})"
+                ));
+            }
+        }
+        if !problems.is_empty() {
+            return Err(problems);
+        }
+        match self.adjacency(uv.len()) {
+            Err(e) => problems.push(e),
+            Ok(adj) => {
+                let used = (0..uv.len()).filter(|&s| !adj.fan(s).is_empty()).count();
+                let v = used as i64;
+                let e = self.edges().len() as i64;
+                let f = self.triangles.len() as i64;
+                if v - e + f != 1 {
+                    problems.push(format!("Euler V − E + F = {v} − {e} + {f} ≠ 1"));
+                }
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems)
+        }
+    }
 }

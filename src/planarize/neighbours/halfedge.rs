@@ -1,0 +1,284 @@
+//! Compact half-edge arrays for edge flips, and the uv Delaunay triangulation they start from.
+//!
+//! Half-edge `h` is edge `h % 3` of triangle `h / 3`: from `tri[h / 3][h % 3]` to
+//! `tri[h / 3][(h % 3 + 1) % 3]`. `twin[h]` is the reverse half-edge or [`NONE`] on the hull.
+
+use super::{NeighbourError, Triangulation};
+use crate::planarize::SeedPoint;
+use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
+
+/// No half-edge (the outside of the hull).
+pub(super) const NONE: usize = usize::MAX;
+
+/// A triangulation as half-edge arrays.
+#[derive(Debug, Clone)]
+pub(super) struct Mesh {
+    /// Triangles, counter-clockwise in uv.
+    pub tri: Vec<[usize; 3]>,
+    /// Twin of each half-edge, [`NONE`] on the hull.
+    pub twin: Vec<usize>,
+    /// One outgoing half-edge per seed.
+    pub out: Vec<usize>,
+}
+
+/// An interior edge a → b with its two opposite seeds: c in the triangle on the left of a → b,
+/// d on the right. The quad a, d, b, c is counter-clockwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Quad {
+    pub a: usize,
+    pub b: usize,
+    pub c: usize,
+    pub d: usize,
+    /// The half-edge a → b.
+    pub h: usize,
+}
+
+#[derive(Clone, Copy)]
+struct Site {
+    pos: Point2<f64>,
+    index: usize,
+}
+
+impl HasPosition for Site {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.pos
+    }
+}
+
+impl Mesh {
+    /// The Delaunay triangulation of the seeds' uv, with the input checks of [`super::build`].
+    pub fn delaunay_uv(seeds: &[SeedPoint]) -> Result<Mesh, NeighbourError> {
+        if seeds.len() < 3 {
+            return Err(NeighbourError::TooFewSeeds { count: seeds.len() });
+        }
+        for s in seeds {
+            let g = &s.geo;
+            if !(s.uv.is_finite() && g.point.is_finite() && g.normal.is_finite()) {
+                return Err(NeighbourError::InvalidSeed {
+                    id: s.id,
+                    uv: s.uv.to_array(),
+                });
+            }
+        }
+        let mut order: Vec<usize> = (0..seeds.len()).collect();
+        order.sort_unstable_by(|&i, &j| {
+            let (p, q) = (seeds[i].uv, seeds[j].uv);
+            p.x.total_cmp(&q.x)
+                .then(p.y.total_cmp(&q.y))
+                .then(i.cmp(&j))
+        });
+        for w in order.windows(2) {
+            let (p, q) = (&seeds[w[0]], &seeds[w[1]]);
+            if p.uv == q.uv {
+                return Err(NeighbourError::DuplicateUv {
+                    first_id: p.id,
+                    second_id: q.id,
+                    uv: p.uv.to_array(),
+                });
+            }
+        }
+        let sites: Vec<Site> = seeds
+            .iter()
+            .enumerate()
+            .map(|(index, s)| Site {
+                pos: Point2::new(s.uv.x, s.uv.y),
+                index,
+            })
+            .collect();
+        let invalid = |index: usize| NeighbourError::InvalidSeed {
+            id: seeds[index].id,
+            uv: seeds[index].uv.to_array(),
+        };
+        let dt = DelaunayTriangulation::<Site>::bulk_load_stable(sites).map_err(|_| {
+            // spade rejects coordinates beyond its range; name the largest one.
+            let worst = (0..seeds.len())
+                .max_by(|&i, &j| {
+                    let m = |k: usize| seeds[k].uv.abs().max_element();
+                    m(i).total_cmp(&m(j))
+                })
+                .unwrap_or(0);
+            invalid(worst)
+        })?;
+        let tri: Vec<[usize; 3]> = dt
+            .inner_faces()
+            .map(|f| f.vertices().map(|v| v.data().index))
+            .collect();
+        if tri.is_empty() {
+            let (first, last) = (order[0], order[order.len() - 1]);
+            return Err(NeighbourError::Collinear {
+                count: seeds.len(),
+                first_id: seeds[first].id,
+                first_uv: seeds[first].uv.to_array(),
+                last_id: seeds[last].id,
+                last_uv: seeds[last].uv.to_array(),
+            });
+        }
+        Ok(Mesh::from_triangles(tri, seeds.len()))
+    }
+
+    /// Half-edge arrays of a valid, counter-clockwise triangulation of `n` seeds.
+    pub fn from_triangles(tri: Vec<[usize; 3]>, n: usize) -> Mesh {
+        let he = tri.len() * 3;
+        let mut out_start = vec![0usize; n + 1];
+        for t in &tri {
+            for &s in t {
+                out_start[s + 1] += 1;
+            }
+        }
+        for s in 0..n {
+            out_start[s + 1] += out_start[s];
+        }
+        let mut fill = out_start.clone();
+        let mut outs = vec![0usize; he];
+        for h in 0..he {
+            let s = tri[h / 3][h % 3];
+            outs[fill[s]] = h;
+            fill[s] += 1;
+        }
+        let mut twin = vec![NONE; he];
+        for h in 0..he {
+            let (a, b) = (tri[h / 3][h % 3], tri[h / 3][(h % 3 + 1) % 3]);
+            twin[h] = outs[out_start[b]..out_start[b + 1]]
+                .iter()
+                .copied()
+                .find(|&g| tri[g / 3][(g % 3 + 1) % 3] == a)
+                .unwrap_or(NONE);
+        }
+        let out = (0..n)
+            .map(|s| {
+                if out_start[s] < out_start[s + 1] {
+                    outs[out_start[s]]
+                } else {
+                    NONE
+                }
+            })
+            .collect();
+        Mesh { tri, twin, out }
+    }
+
+    /// The plain triangle list.
+    pub fn to_triangulation(&self) -> Triangulation {
+        Triangulation {
+            triangles: self.tri.clone(),
+        }
+    }
+
+    #[inline]
+    pub fn from(&self, h: usize) -> usize {
+        self.tri[h / 3][h % 3]
+    }
+
+    #[inline]
+    pub fn to(&self, h: usize) -> usize {
+        self.tri[h / 3][(h % 3 + 1) % 3]
+    }
+
+    #[inline]
+    fn prev(h: usize) -> usize {
+        3 * (h / 3) + (h % 3 + 2) % 3
+    }
+
+    #[inline]
+    fn next(h: usize) -> usize {
+        3 * (h / 3) + (h % 3 + 1) % 3
+    }
+
+    /// Every interior edge once as [min, max], sorted.
+    pub fn interior_edges(&self) -> Vec<[usize; 2]> {
+        let mut e: Vec<[usize; 2]> = (0..self.twin.len())
+            .filter(|&h| self.twin[h] != NONE && self.twin[h] > h)
+            .map(|h| {
+                let (a, b) = (self.from(h), self.to(h));
+                [a.min(b), a.max(b)]
+            })
+            .collect();
+        e.sort_unstable();
+        e
+    }
+
+    /// The half-edge a → b, if the edge exists. O(valence of a).
+    pub fn find(&self, a: usize, b: usize) -> Option<usize> {
+        let start = *self.out.get(a)?;
+        if start == NONE {
+            return None;
+        }
+        // Rotate counter-clockwise, then clockwise from the start if the hull stops us.
+        let mut h = start;
+        loop {
+            if self.to(h) == b {
+                return Some(h);
+            }
+            let g = self.twin[Mesh::prev(h)];
+            if g == NONE {
+                break;
+            }
+            if g == start {
+                return None;
+            }
+            h = g;
+        }
+        let mut h = start;
+        loop {
+            let t = self.twin[h];
+            if t == NONE {
+                return None;
+            }
+            h = Mesh::next(t);
+            if h == start {
+                return None;
+            }
+            if self.to(h) == b {
+                return Some(h);
+            }
+        }
+    }
+
+    /// The quad of the interior edge {a, b}, oriented a → b with a < b; `None` on the hull or
+    /// if the edge no longer exists.
+    pub fn quad(&self, a: usize, b: usize) -> Option<Quad> {
+        let h = self.find(a, b)?;
+        let g = self.twin[h];
+        if g == NONE {
+            return None;
+        }
+        Some(Quad {
+            a,
+            b,
+            c: self.tri[h / 3][(h % 3 + 2) % 3],
+            d: self.tri[g / 3][(g % 3 + 2) % 3],
+            h,
+        })
+    }
+
+    /// Replaces the diagonal a–b of the quad by c–d. The caller checks convexity.
+    /// Triangle of h becomes (c, a, d), that of its twin (d, b, c).
+    pub fn flip(&mut self, q: Quad) {
+        let h = q.h;
+        let g = self.twin[h];
+        let (t, u) = (h / 3, g / 3);
+        // Outer twins: b→c and c→a in t; a→d and d→b in u.
+        let bc = self.twin[Mesh::next(h)];
+        let ca = self.twin[Mesh::prev(h)];
+        let ad = self.twin[Mesh::next(g)];
+        let db = self.twin[Mesh::prev(g)];
+        self.tri[t] = [q.c, q.a, q.d];
+        self.tri[u] = [q.d, q.b, q.c];
+        // t: 0 c→a, 1 a→d, 2 d→c; u: 0 d→b, 1 b→c, 2 c→d.
+        let set = |twin: &mut Vec<usize>, x: usize, y: usize| {
+            twin[x] = y;
+            if y != NONE {
+                twin[y] = x;
+            }
+        };
+        set(&mut self.twin, 3 * t, ca);
+        set(&mut self.twin, 3 * t + 1, ad);
+        set(&mut self.twin, 3 * t + 2, 3 * u + 2);
+        set(&mut self.twin, 3 * u, db);
+        set(&mut self.twin, 3 * u + 1, bc);
+        self.out[q.c] = 3 * t;
+        self.out[q.a] = 3 * t + 1;
+        self.out[q.d] = 3 * u;
+        self.out[q.b] = 3 * u + 1;
+    }
+}
