@@ -1,1 +1,83 @@
 //! The NURBS surface JSON file (DESIGN §9): reading and validating it.
+//!
+//! ```json
+//! {"degree_u": 3, "degree_v": 3, "knots_u": [...], "knots_v": [...],
+//!  "control_points": [[[x, y, z], ...], ...], "weights": [[...], ...]}
+//! ```
+//! `control_points[i][j]` has i along u; knot vectors are full (count + degree + 1 values);
+//! `weights` is optional (all 1). Coordinates are in job units.
+
+use super::JobError;
+use crate::surface::Nurbs;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The file's contents as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NurbsFile {
+    /// Degree along u (≥ 1).
+    pub degree_u: usize,
+    /// Degree along v (≥ 1).
+    pub degree_v: usize,
+    /// Full knot vector along u.
+    pub knots_u: Vec<f64>,
+    /// Full knot vector along v.
+    pub knots_v: Vec<f64>,
+    /// Control points, `[i][j]` with i along u, job units.
+    pub control_points: Vec<Vec<[f64; 3]>>,
+    /// Positive weights of the same shape; all 1 when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<Vec<f64>>>,
+}
+
+impl NurbsFile {
+    /// Parses the JSON text; `path` names the file in errors (with line and column).
+    pub fn parse(text: &str, path: &Path) -> Result<NurbsFile, JobError> {
+        serde_json::from_str(text).map_err(|e| JobError::SideFile {
+            path: path.to_path_buf(),
+            line: Some(e.line()),
+            detail: format!("column {}: {}", e.column(), one_line(&e)),
+        })
+    }
+
+    /// Validates and builds the surface with control points scaled by `len_mm` (mm per job
+    /// unit).
+    pub fn to_surface(&self, len_mm: f64, path: &Path) -> Result<Nurbs, JobError> {
+        let control = self
+            .control_points
+            .iter()
+            .map(|row| row.iter().map(|p| DVec3::from_array(*p) * len_mm).collect())
+            .collect();
+        Nurbs::new(
+            self.degree_u,
+            self.degree_v,
+            self.knots_u.clone(),
+            self.knots_v.clone(),
+            control,
+            self.weights.clone(),
+        )
+        .map_err(|e| JobError::SideFile {
+            path: path.to_path_buf(),
+            line: None,
+            detail: e.to_string(),
+        })
+    }
+}
+
+/// Reads, parses and validates the NURBS file at `path`.
+pub fn read(path: &Path, len_mm: f64) -> Result<Nurbs, JobError> {
+    let text = std::fs::read_to_string(path).map_err(|source| JobError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    NurbsFile::parse(&text, path)?.to_surface(len_mm, path)
+}
+
+fn one_line(e: &impl std::fmt::Display) -> String {
+    let s = e.to_string();
+    // serde_json appends " at line L column C"; the location is already in the error.
+    let s = s.split(" at line ").next().unwrap_or(&s).to_string();
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}

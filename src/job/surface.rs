@@ -1,18 +1,149 @@
-//! `[surface]`: the surface type, its keys, the uv domain and the normal's orientation.
-//! (Being written: the full schema of DESIGN §9 comes with the surfaces work.)
+//! `[surface]`: the surface type, its keys, the uv domain and the normal's orientation
+//! (DESIGN §9). Resolving converts job units to mm and internal uv, builds the surface and
+//! checks every value, so [`crate::surface::build`] cannot fail.
 
-use super::JobError;
-use crate::surface::UvDomain;
+use super::{nurbs_file, Invalid, JobError};
+use crate::surface::{
+    Ellipsoid, HeightField, Hypar, MonkeySaddle, Paraboloid, Sphere, Surface, SurfaceKind, Torus,
+    UvDomain,
+};
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// `[surface]` as written.
+/// Default (x, y) half-width of the graph types' domain, job units: a square of 4 × 4 units.
+pub const DEFAULT_XY_HALF_WIDTH: f64 = 2.0;
+/// Default longitude range of sphere and ellipsoid, degrees: a third of the way round, no seam.
+pub const DEFAULT_LON: [f64; 2] = [-60.0, 60.0];
+/// Default latitude range of sphere and ellipsoid, degrees: a cap that stops short of the pole
+/// (where the normal is undefined) and of the equator.
+pub const DEFAULT_LAT: [f64; 2] = [5.0, 80.0];
+/// Default torus range about the axis, degrees.
+pub const DEFAULT_TORUS_U: [f64; 2] = [-45.0, 45.0];
+/// Default torus range about the tube, degrees: the outer (elliptic) part up to the top circle
+/// and on into the inner (hyperbolic) part.
+pub const DEFAULT_TORUS_V: [f64; 2] = [0.0, 120.0];
+/// Grid per side on which a height field expression is checked to be finite at resolve time.
+const EXPR_CHECK_SAMPLES: usize = 9;
+
+/// `type` of `[surface]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceType {
+    /// `radius`; (u, v) = (longitude, latitude), degrees.
+    Sphere,
+    /// `radii = [a, b, c]`; (u, v) = (longitude, latitude), degrees.
+    Ellipsoid,
+    /// `kx`, `ky`: z = ½(kx x² + ky y²); (u, v) = (x, y).
+    Paraboloid,
+    /// `c`: z = c·x·y; (u, v) = (x, y).
+    Hypar,
+    /// `major_radius`, `minor_radius`; u about z, v about the tube, degrees.
+    Torus,
+    /// `c`: z = c·(x³ − 3xy²); (u, v) = (x, y).
+    MonkeySaddle,
+    /// `expr` in x and y; (u, v) = (x, y).
+    HeightField,
+    /// `file`: NURBS JSON; (u, v) = knot values.
+    Nurbs,
+}
+
+impl SurfaceType {
+    /// The job-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            SurfaceType::Sphere => "sphere",
+            SurfaceType::Ellipsoid => "ellipsoid",
+            SurfaceType::Paraboloid => "paraboloid",
+            SurfaceType::Hypar => "hypar",
+            SurfaceType::Torus => "torus",
+            SurfaceType::MonkeySaddle => "monkey_saddle",
+            SurfaceType::HeightField => "height_field",
+            SurfaceType::Nurbs => "nurbs",
+        }
+    }
+
+    /// The type-specific keys it requires (and the only ones it accepts).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            SurfaceType::Sphere => &["radius"],
+            SurfaceType::Ellipsoid => &["radii"],
+            SurfaceType::Paraboloid => &["kx", "ky"],
+            SurfaceType::Hypar | SurfaceType::MonkeySaddle => &["c"],
+            SurfaceType::Torus => &["major_radius", "minor_radius"],
+            SurfaceType::HeightField => &["expr"],
+            SurfaceType::Nurbs => &["file"],
+        }
+    }
+
+    /// Whether (u, v) are (x, y) lengths (else angles or knot values).
+    pub fn is_xy(self) -> bool {
+        matches!(
+            self,
+            SurfaceType::Paraboloid
+                | SurfaceType::Hypar
+                | SurfaceType::MonkeySaddle
+                | SurfaceType::HeightField
+        )
+    }
+}
+
+/// `[surface.domain]`: the uv rectangle in job uv (degrees, job lengths or knot values).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// `[u0, u1]`, u0 < u1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u: Option<[f64; 2]>,
+    /// `[v0, v1]`, v0 < v1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v: Option<[f64; 2]>,
+}
+
+/// `[surface]` as written. Only the keys of the chosen `type` (see [`SurfaceType::keys`]) plus
+/// `center`, `flip_normal` and `domain` may be given.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceSpec {
     /// Surface type.
     #[serde(rename = "type")]
-    pub kind: String,
+    pub kind: SurfaceType,
+    /// Sphere radius, job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Ellipsoid semi-axes along x, y, z, job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radii: Option<[f64; 3]>,
+    /// Paraboloid curvature along x, 1/job unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kx: Option<f64>,
+    /// Paraboloid curvature along y, 1/job unit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ky: Option<f64>,
+    /// Hypar twist (1/job unit) or monkey saddle coefficient (1/job unit²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c: Option<f64>,
+    /// Torus major radius, job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub major_radius: Option<f64>,
+    /// Torus tube radius, job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub minor_radius: Option<f64>,
+    /// Height field z = f(x, y), all in job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expr: Option<String>,
+    /// NURBS JSON file, relative to the job file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Translation of the whole surface, job units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 3]>,
+    /// Reverse the normal.
+    #[serde(default)]
+    pub flip_normal: bool,
+    /// The uv rectangle; each side defaults per type.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<DomainSpec>,
 }
 
 /// `[surface]` in internal units, ready for [`crate::surface::build`].
@@ -24,6 +155,18 @@ pub struct ResolvedSurface {
     pub uv_scale: f64,
     /// Reverse the normal.
     pub flip_normal: bool,
+    /// The job-file type.
+    pub surface_type: SurfaceType,
+    /// The surface itself, in mm, validated.
+    pub kind: SurfaceKind,
+}
+
+fn key(k: &str) -> String {
+    format!("surface.{k}")
+}
+
+fn pair(r: [f64; 2]) -> String {
+    format!("[{}, {}]", r[0], r[1])
 }
 
 impl SurfaceSpec {
@@ -35,14 +178,278 @@ impl SurfaceSpec {
         base: &Path,
         job: &Path,
     ) -> Result<ResolvedSurface, JobError> {
-        let _ = (len_mm, base, job);
+        let invalid = |e: Invalid| JobError::invalid(job, e);
+        self.check_keys().map_err(invalid)?;
+        let center = match self.center {
+            Some(c) if c.iter().any(|x| !x.is_finite()) => {
+                return Err(invalid(Invalid::new(
+                    key("center"),
+                    format!("{c:?}"),
+                    "must be finite",
+                )))
+            }
+            Some(c) => DVec3::from_array(c) * len_mm,
+            None => DVec3::ZERO,
+        };
+        let kind = match self.kind {
+            SurfaceType::Nurbs => {
+                let file = self.file.as_deref().unwrap_or_default();
+                SurfaceKind::Nurbs(nurbs_file::read(&base.join(file), len_mm)?)
+            }
+            _ => self.analytic(len_mm, center).map_err(invalid)?,
+        };
+        let uv_scale = if self.kind.is_xy() { len_mm } else { 1.0 };
+        let domain = self.domain(&kind, uv_scale).map_err(invalid)?;
+        if let SurfaceKind::HeightField(h) = &kind {
+            check_finite(h, &domain).map_err(invalid)?;
+        }
         Ok(ResolvedSurface {
-            domain: UvDomain {
-                u: [0.0, 1.0],
-                v: [0.0, 1.0],
-            },
-            uv_scale: 1.0,
-            flip_normal: false,
+            domain,
+            uv_scale,
+            flip_normal: self.flip_normal,
+            surface_type: self.kind,
+            kind,
         })
     }
+
+    /// Every type-specific key present, with its value as written.
+    fn given(&self) -> Vec<(&'static str, String)> {
+        let f = |k: &'static str, v: Option<f64>| v.map(|x| (k, x.to_string()));
+        let a = |k: &'static str, v: Option<[f64; 3]>| v.map(|x| (k, format!("{x:?}")));
+        let s = |k: &'static str, v: &Option<String>| v.as_ref().map(|x| (k, format!("{x:?}")));
+        [
+            f("radius", self.radius),
+            a("radii", self.radii),
+            f("kx", self.kx),
+            f("ky", self.ky),
+            f("c", self.c),
+            f("major_radius", self.major_radius),
+            f("minor_radius", self.minor_radius),
+            s("expr", &self.expr),
+            s("file", &self.file),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// Stray keys of another type, then missing keys of this one.
+    fn check_keys(&self) -> Result<(), Invalid> {
+        let wanted = self.kind.keys();
+        let given = self.given();
+        let name = self.kind.name();
+        if let Some((k, v)) = given.iter().find(|(k, _)| !wanted.contains(k)) {
+            return Err(Invalid::new(
+                key(k),
+                v,
+                format!(
+                    "does not apply to type = \"{name}\" (it takes {})",
+                    wanted.join(", ")
+                ),
+            ));
+        }
+        if let Some(k) = wanted.iter().find(|k| !given.iter().any(|(g, _)| g == *k)) {
+            return Err(Invalid::new(
+                key(k),
+                "(missing)",
+                format!("type = \"{name}\" needs {}", wanted.join(" and ")),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The analytic surface in mm (keys already known present).
+    fn analytic(&self, len: f64, center: DVec3) -> Result<SurfaceKind, Invalid> {
+        let num = |k: &str, v: Option<f64>| -> Result<f64, Invalid> {
+            match v {
+                Some(x) if x.is_finite() => Ok(x),
+                Some(x) => Err(Invalid::new(key(k), x, "must be a finite number")),
+                None => Err(Invalid::new(key(k), "(missing)", "is required")),
+            }
+        };
+        let length = |k: &str, v: Option<f64>| -> Result<f64, Invalid> {
+            let x = num(k, v)?;
+            if x > 0.0 {
+                Ok(x * len)
+            } else {
+                Err(Invalid::new(key(k), x, "must be a positive length"))
+            }
+        };
+        let nonzero = |k: &str, v: Option<f64>| -> Result<f64, Invalid> {
+            let x = num(k, v)?;
+            if x != 0.0 {
+                Ok(x)
+            } else {
+                Err(Invalid::new(
+                    key(k),
+                    x,
+                    "0 makes a flat plane: nothing to planarize",
+                ))
+            }
+        };
+        Ok(match self.kind {
+            SurfaceType::Sphere => {
+                SurfaceKind::Sphere(Sphere::new(length("radius", self.radius)?, center))
+            }
+            SurfaceType::Ellipsoid => {
+                let r = self.radii.unwrap_or([0.0; 3]);
+                if r.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+                    return Err(Invalid::new(
+                        key("radii"),
+                        format!("{r:?}"),
+                        "every radius must be a positive, finite length",
+                    ));
+                }
+                SurfaceKind::Ellipsoid(Ellipsoid::new(r.map(|x| x * len), center))
+            }
+            SurfaceType::Paraboloid => {
+                let (kx, ky) = (num("kx", self.kx)?, num("ky", self.ky)?);
+                if kx == 0.0 && ky == 0.0 {
+                    return Err(Invalid::new(
+                        key("kx"),
+                        0,
+                        "kx = ky = 0 makes a flat plane: nothing to planarize",
+                    ));
+                }
+                SurfaceKind::Paraboloid(Paraboloid::new(kx / len, ky / len, center))
+            }
+            SurfaceType::Hypar => {
+                SurfaceKind::Hypar(Hypar::new(nonzero("c", self.c)? / len, center))
+            }
+            SurfaceType::MonkeySaddle => SurfaceKind::MonkeySaddle(MonkeySaddle::new(
+                nonzero("c", self.c)? / (len * len),
+                center,
+            )),
+            SurfaceType::Torus => {
+                let big = length("major_radius", self.major_radius)?;
+                let r = length("minor_radius", self.minor_radius)?;
+                if r >= big {
+                    return Err(Invalid::new(
+                        key("minor_radius"),
+                        r / len,
+                        format!("must be smaller than major_radius = {}: a torus with minor ≥ major radius intersects itself", big / len),
+                    ));
+                }
+                SurfaceKind::Torus(Torus::new(big, r, center))
+            }
+            SurfaceType::HeightField => {
+                let text = self.expr.as_deref().unwrap_or_default();
+                let h = HeightField::new(text, len, center)
+                    .map_err(|e| Invalid::new(key("expr"), format!("{text:?}"), e.to_string()))?;
+                SurfaceKind::HeightField(h)
+            }
+            SurfaceType::Nurbs => return Err(Invalid::new(
+                key("type"),
+                "nurbs",
+                "internal: a NURBS surface is read from its file (this is a bug, please report)",
+            )),
+        })
+    }
+
+    /// The domain in internal uv: defaults per type, each given side checked.
+    fn domain(&self, kind: &SurfaceKind, uv_scale: f64) -> Result<UvDomain, Invalid> {
+        let natural = kind.natural_domain();
+        let (du, dv) = match self.kind {
+            SurfaceType::Sphere | SurfaceType::Ellipsoid => (DEFAULT_LON, DEFAULT_LAT),
+            SurfaceType::Torus => (DEFAULT_TORUS_U, DEFAULT_TORUS_V),
+            SurfaceType::Nurbs => (natural.u, natural.v),
+            _ => {
+                let h = DEFAULT_XY_HALF_WIDTH;
+                ([-h, h], [-h, h])
+            }
+        };
+        let given = self.domain.unwrap_or_default();
+        let u = match given.u {
+            Some(u) => self.side("u", u, natural.u)?.map(|x| x * uv_scale),
+            None => {
+                if self.kind.is_xy() {
+                    du.map(|x| x * uv_scale)
+                } else {
+                    du
+                }
+            }
+        };
+        let v = match given.v {
+            Some(v) => self.side("v", v, natural.v)?.map(|x| x * uv_scale),
+            None => {
+                if self.kind.is_xy() {
+                    dv.map(|x| x * uv_scale)
+                } else {
+                    dv
+                }
+            }
+        };
+        Ok(UvDomain { u, v })
+    }
+
+    /// One side `[a, b]` of `[surface.domain]` (job uv) against the natural range (internal uv;
+    /// the natural range of the angle and knot types is in job uv too, the xy types' is
+    /// unbounded).
+    fn side(&self, axis: &str, r: [f64; 2], natural: [f64; 2]) -> Result<[f64; 2], Invalid> {
+        let k = key(&format!("domain.{axis}"));
+        if r.iter().any(|x| !x.is_finite()) {
+            return Err(Invalid::new(k, pair(r), "must be finite"));
+        }
+        if r[0] >= r[1] {
+            return Err(Invalid::new(
+                k,
+                pair(r),
+                "must be [start, end] with start < end",
+            ));
+        }
+        let angles = matches!(
+            self.kind,
+            SurfaceType::Sphere | SurfaceType::Ellipsoid | SurfaceType::Torus
+        );
+        if r[0] < natural[0] || r[1] > natural[1] {
+            let why = match (self.kind, axis) {
+                (SurfaceType::Sphere | SurfaceType::Ellipsoid, "v") => {
+                    "latitude must lie within [-90, 90] degrees".to_string()
+                }
+                (SurfaceType::Nurbs, _) => {
+                    format!("must lie within the knot range {}", pair(natural))
+                }
+                _ => format!("must lie within {} degrees", pair(natural)),
+            };
+            return Err(Invalid::new(k, pair(r), why));
+        }
+        let periodic = angles && !(axis == "v" && self.kind != SurfaceType::Torus);
+        if periodic && r[1] - r[0] > 360.0 {
+            return Err(Invalid::new(
+                k,
+                pair(r),
+                "spans more than one turn (360 degrees): the surface would overlap itself",
+            ));
+        }
+        Ok(r)
+    }
+}
+
+/// A height field must be finite on its domain (an expression like sqrt(1 - x*x) is not
+/// everywhere); checked on a grid, naming the first bad point in job units.
+fn check_finite(h: &HeightField, d: &UvDomain) -> Result<(), Invalid> {
+    let n = EXPR_CHECK_SAMPLES;
+    for i in 0..n {
+        for j in 0..n {
+            let u = d.u[0] + d.width() * i as f64 / (n - 1) as f64;
+            let v = d.v[0] + d.height() * j as f64 / (n - 1) as f64;
+            let e = h.eval(u, v);
+            let ok = [e.s, e.su, e.sv, e.suu, e.suv, e.svv]
+                .iter()
+                .all(|x| x.is_finite());
+            if !ok {
+                let unit = h.unit_mm();
+                return Err(Invalid::new(
+                    key("expr"),
+                    format!("{:?}", h.expr()),
+                    format!(
+                        "is not finite (or not differentiable) at (x, y) = ({}, {})",
+                        u / unit,
+                        v / unit
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }

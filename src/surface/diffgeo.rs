@@ -5,9 +5,12 @@ use super::Derivatives;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// Relative tolerance of |S_u × S_v| against |S_u|·|S_v| below which the normal is undefined
-/// (a pole, a cusp, a collapsed edge). 1e-12 is far above f64 noise yet far below any
-/// parametrisation an architect would draw (an angle of 1e-12 rad between the tangents).
+/// Relative tolerance of |S_u × S_v| against max(|S_u|, |S_v|)² below which the normal is
+/// undefined (a pole, a cusp, a collapsed edge). Measuring against the larger tangent squared,
+/// not |S_u|·|S_v|, also catches a tangent that collapses only to rounding (at a pole
+/// cos 90° ≈ 6e-17, so S_u is tiny but still perpendicular to S_v). 1e-12 is far above f64
+/// noise yet far below any parametrisation an architect would draw (tangents at an angle of
+/// 1e-12 rad, or one a trillion times shorter than the other).
 pub const DEGENERATE_NORMAL_REL_TOL: f64 = 1e-12;
 
 /// Relative tolerance for parabolic points: |K| ≤ this · (scale of K) counts as K = 0. The scale
@@ -54,24 +57,30 @@ pub struct LocalGeometry {
     pub class: CurvatureClass,
 }
 
-/// The normal is undefined: S_u × S_v vanishes (relative to |S_u|·|S_v|).
+/// The normal is undefined: S_u × S_v vanishes (relative to max(|S_u|, |S_v|)²).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("the surface normal vanishes at this point (|Su×Sv| / (|Su|·|Sv|) = {ratio:e})")]
+#[error("the surface normal vanishes at this point (|Su×Sv| / max(|Su|, |Sv|)² = {ratio:e})")]
 pub struct DegenerateNormal {
-    /// |S_u × S_v| / (|S_u|·|S_v|), 0 when a tangent itself vanishes.
+    /// |S_u × S_v| / max(|S_u|, |S_v|)², 0 when both tangents vanish or are not finite.
     pub ratio: f64,
 }
 
-/// Local geometry from derivatives. See DESIGN §2 for the formulas.
+/// Local geometry from derivatives. See DESIGN §2 for the formulas. Fails where the normal
+/// is undefined, and also where any derivative is not finite (a height field outside its
+/// expression's domain), so that no NaN ever reaches a curvature or a class.
 pub fn local_geometry(d: &Derivatives, flip: bool) -> Result<LocalGeometry, DegenerateNormal> {
+    let all = [d.s, d.su, d.sv, d.suu, d.suv, d.svv];
+    if !all.iter().all(|x| x.is_finite()) {
+        return Err(DegenerateNormal { ratio: 0.0 });
+    }
     let cross = d.su.cross(d.sv);
-    let scale = d.su.length() * d.sv.length();
+    let scale = d.su.length().max(d.sv.length()).powi(2);
     let ratio = if scale > 0.0 && scale.is_finite() {
         cross.length() / scale
     } else {
         0.0
     };
-    if !(ratio > DEGENERATE_NORMAL_REL_TOL) || !cross.is_finite() {
+    if ratio.is_nan() || ratio <= DEGENERATE_NORMAL_REL_TOL || !cross.is_finite() {
         return Err(DegenerateNormal { ratio });
     }
     let mut normal = cross / cross.length();
@@ -134,4 +143,60 @@ fn symmetric_eigen_2x2(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
     let mid = 0.5 * (a + c);
     let angle = 0.5 * b.atan2(half_diff) + 0.0;
     (mid + radius, mid - radius, angle)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat(suu: DVec3) -> Derivatives {
+        Derivatives {
+            s: DVec3::ZERO,
+            su: DVec3::X,
+            sv: DVec3::Y,
+            suu,
+            suv: DVec3::ZERO,
+            svv: DVec3::ZERO,
+        }
+    }
+
+    #[test]
+    fn non_finite_derivatives_are_rejected_not_classified() {
+        assert!(local_geometry(&flat(DVec3::new(0.0, 0.0, f64::NAN)), false).is_err());
+    }
+
+    #[test]
+    fn parallel_or_vanishing_tangents_have_no_normal() {
+        let mut d = flat(DVec3::ZERO);
+        d.sv = DVec3::X * 3.0;
+        assert!(local_geometry(&d, false).is_err());
+        d.sv = DVec3::Y * 1e-17;
+        assert!(local_geometry(&d, false).is_err());
+    }
+
+    #[test]
+    fn skewed_parametrisation_gives_the_same_curvatures() {
+        // z = ½(x² + 3y²) at the origin in the skewed parameters x = u + v, y = v:
+        // S_u = (1, 0, 0), S_v = (1, 1, 0), S_uu = (0,0,1), S_uv = (0,0,1), S_vv = (0,0,4).
+        let d = Derivatives {
+            s: DVec3::ZERO,
+            su: DVec3::X,
+            sv: DVec3::new(1.0, 1.0, 0.0),
+            suu: DVec3::Z,
+            suv: DVec3::Z,
+            svv: DVec3::Z * 4.0,
+        };
+        let g = local_geometry(&d, false).unwrap();
+        assert!((g.k1 - 3.0).abs() < 1e-12 && (g.k2 - 1.0).abs() < 1e-12);
+        assert!((g.t1.abs() - DVec3::Y).length() < 1e-12);
+        assert!((g.gauss - 3.0).abs() < 1e-12 && (g.mean - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn classify_against_a_scale() {
+        assert_eq!(classify(1e-9, 1.0), CurvatureClass::Parabolic);
+        assert_eq!(classify(1e-3, 1.0), CurvatureClass::Elliptic);
+        assert_eq!(classify(-1e-3, 1.0), CurvatureClass::Hyperbolic);
+        assert_eq!(classify(0.0, 0.0), CurvatureClass::Parabolic);
+    }
 }
