@@ -453,3 +453,284 @@ fn check_finite(h: &HeightField, d: &UvDomain) -> Result<(), Invalid> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    /// Resolves a `[surface]` body (without the header) with `len_mm` per unit; errors as text.
+    fn resolve_in(text: &str, len_mm: f64, base: &Path) -> Result<ResolvedSurface, String> {
+        let spec: SurfaceSpec = toml::from_str(text).map_err(|e| e.to_string())?;
+        spec.resolve(len_mm, base, &base.join("job.toml"))
+            .map_err(|e| e.to_string())
+    }
+
+    fn resolve(text: &str) -> Result<ResolvedSurface, String> {
+        resolve_in(text, 1000.0, Path::new("."))
+    }
+
+    /// Asserts an error that names `key` and `value` on one line.
+    #[track_caller]
+    fn fails(text: &str, key: &str, value: &str) {
+        let e = resolve(text).expect_err("should fail");
+        assert!(e.contains(key) && e.contains(value), "{e}");
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
+
+    #[test]
+    fn sphere_in_metres_and_its_default_domain() {
+        let r = resolve("type = \"sphere\"\nradius = 5.0\ncenter = [1.0, 0.0, 0.0]").unwrap();
+        assert_eq!(
+            r.domain,
+            UvDomain {
+                u: DEFAULT_LON,
+                v: DEFAULT_LAT
+            }
+        );
+        assert_eq!(r.uv_scale, 1.0);
+        assert_eq!(
+            r.kind,
+            SurfaceKind::Sphere(Sphere::new(5000.0, DVec3::new(1000.0, 0.0, 0.0)))
+        );
+    }
+
+    #[test]
+    fn xy_types_scale_lengths_curvatures_and_domain() {
+        let r = resolve("type = \"paraboloid\"\nkx = 0.5\nky = -0.25\n[domain]\nu = [-1.0, 3.0]")
+            .unwrap();
+        assert_eq!(
+            r.kind,
+            SurfaceKind::Paraboloid(Paraboloid::new(0.5e-3, -0.25e-3, DVec3::ZERO))
+        );
+        assert_eq!(
+            r.domain,
+            UvDomain {
+                u: [-1000.0, 3000.0],
+                v: [-2000.0, 2000.0]
+            }
+        );
+        assert_eq!(r.uv_scale, 1000.0);
+        let h = resolve("type = \"hypar\"\nc = 0.2").unwrap();
+        assert_eq!(h.kind, SurfaceKind::Hypar(Hypar::new(0.2e-3, DVec3::ZERO)));
+        let m = resolve("type = \"monkey_saddle\"\nc = 0.2").unwrap();
+        assert_eq!(
+            m.kind,
+            SurfaceKind::MonkeySaddle(MonkeySaddle::new(0.2 / 1e6, DVec3::ZERO))
+        );
+        let t = resolve("type = \"torus\"\nmajor_radius = 5\nminor_radius = 2\nflip_normal = true")
+            .unwrap();
+        assert_eq!(
+            t.kind,
+            SurfaceKind::Torus(Torus::new(5000.0, 2000.0, DVec3::ZERO))
+        );
+        assert!(t.flip_normal);
+        let e = resolve("type = \"ellipsoid\"\nradii = [6, 4, 3]").unwrap();
+        assert_eq!(
+            e.kind,
+            SurfaceKind::Ellipsoid(Ellipsoid::new([6e3, 4e3, 3e3], DVec3::ZERO))
+        );
+        assert!(resolve("type = \"height_field\"\nexpr = \"0.1*x*x - 0.05*y*y\"").is_ok());
+    }
+
+    #[test]
+    fn whole_job_in_metres_resolves_the_surface() {
+        let job = "[job]\nunits = \"cm\"\n[surface]\ntype = \"sphere\"\nradius = 100\n[surface.domain]\nv = [10, 90]\n";
+        let j = crate::job::parse(job, Path::new("job.toml")).unwrap();
+        assert_eq!(
+            j.surface.kind,
+            SurfaceKind::Sphere(Sphere::new(1000.0, DVec3::ZERO))
+        );
+        assert_eq!(j.surface.domain.v, [10.0, 90.0]);
+    }
+
+    #[test]
+    fn stray_and_missing_keys() {
+        fails(
+            "type = \"hypar\"\nc = 1\nradius = 2",
+            "surface.radius",
+            "does not apply to type = \"hypar\"",
+        );
+        fails("type = \"sphere\"", "surface.radius", "(missing)");
+        fails("type = \"paraboloid\"\nkx = 1", "surface.ky", "(missing)");
+        fails(
+            "type = \"torus\"\nmajor_radius = 1",
+            "surface.minor_radius",
+            "(missing)",
+        );
+        fails("type = \"nurbs\"", "surface.file", "(missing)");
+        assert!(resolve("type = \"cone\"").unwrap_err().contains("cone"));
+        assert!(resolve("type = \"sphere\"\nradius = 1\nradiuss = 2")
+            .unwrap_err()
+            .contains("radiuss"));
+        assert!(resolve("type = \"sphere\"\nradius = 1\n[domain]\nw = [0, 1]").is_err());
+    }
+
+    #[test]
+    fn bad_numbers() {
+        fails("type = \"sphere\"\nradius = -2", "surface.radius", "-2");
+        fails(
+            "type = \"sphere\"\nradius = 0",
+            "surface.radius",
+            "positive",
+        );
+        fails("type = \"sphere\"\nradius = nan", "surface.radius", "NaN");
+        fails("type = \"sphere\"\nradius = inf", "surface.radius", "inf");
+        fails(
+            "type = \"ellipsoid\"\nradii = [1, 0, 1]",
+            "surface.radii",
+            "[1.0, 0.0, 1.0]",
+        );
+        fails("type = \"hypar\"\nc = 0", "surface.c", "flat");
+        fails(
+            "type = \"paraboloid\"\nkx = 0\nky = 0",
+            "surface.kx",
+            "flat",
+        );
+        fails(
+            "type = \"paraboloid\"\nkx = inf\nky = 0",
+            "surface.kx",
+            "inf",
+        );
+        fails(
+            "type = \"sphere\"\nradius = 1\ncenter = [0, nan, 0]",
+            "surface.center",
+            "NaN",
+        );
+        fails(
+            "type = \"torus\"\nmajor_radius = 2\nminor_radius = 2",
+            "surface.minor_radius",
+            "intersects itself",
+        );
+        fails(
+            "type = \"torus\"\nmajor_radius = 2\nminor_radius = 3",
+            "surface.minor_radius",
+            "3",
+        );
+    }
+
+    #[test]
+    fn bad_domains() {
+        let s = "type = \"sphere\"\nradius = 1\n[domain]\n";
+        fails(&format!("{s}u = [10, 10]"), "surface.domain.u", "[10, 10]");
+        fails(
+            &format!("{s}u = [20, -20]"),
+            "surface.domain.u",
+            "start < end",
+        );
+        fails(&format!("{s}v = [0, 95]"), "surface.domain.v", "latitude");
+        fails(&format!("{s}v = [-91, 0]"), "surface.domain.v", "[-91, 0]");
+        fails(
+            &format!("{s}u = [-400, 0]"),
+            "surface.domain.u",
+            "[-400, 0]",
+        );
+        fails(&format!("{s}u = [-200, 200]"), "surface.domain.u", "360");
+        fails(&format!("{s}u = [0, inf]"), "surface.domain.u", "finite");
+        fails(
+            "type = \"hypar\"\nc = 1\n[domain]\nv = [1, nan]",
+            "surface.domain.v",
+            "NaN",
+        );
+    }
+
+    #[test]
+    fn bad_expressions() {
+        fails(
+            "type = \"height_field\"\nexpr = \"x*z\"",
+            "surface.expr",
+            "`z`",
+        );
+        fails(
+            "type = \"height_field\"\nexpr = \"x*(y\"",
+            "surface.expr",
+            "x*(y",
+        );
+        fails(
+            "type = \"height_field\"\nexpr = \"sqrt(1 - x*x)\"",
+            "surface.expr",
+            "not finite",
+        );
+    }
+
+    const GOOD: &str = r#"{"degree_u": 1, "degree_v": 1, "knots_u": [0, 0, 2, 2], "knots_v": [0, 0, 1, 1],
+        "control_points": [[[0, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 1]]]}"#;
+
+    fn nurbs(json: &str, domain: &str) -> Result<ResolvedSurface, String> {
+        let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+        std::fs::write(dir.path().join("s.json"), json).map_err(|e| e.to_string())?;
+        resolve_in(
+            &format!("type = \"nurbs\"\nfile = \"s.json\"\n{domain}"),
+            1000.0,
+            dir.path(),
+        )
+    }
+
+    #[track_caller]
+    fn nurbs_fails(json: &str, domain: &str, needle: &[&str]) {
+        let e = nurbs(json, domain).expect_err("should fail");
+        assert!(needle.iter().all(|n| e.contains(n)), "{e}");
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
+
+    #[test]
+    fn nurbs_file_resolves_with_knot_domain_and_mm_points() {
+        let r = nurbs(GOOD, "").unwrap();
+        assert_eq!(
+            r.domain,
+            UvDomain {
+                u: [0.0, 2.0],
+                v: [0.0, 1.0]
+            }
+        );
+        assert_eq!(r.uv_scale, 1.0);
+        assert_eq!(r.kind.eval(2.0, 1.0).s, DVec3::new(1000.0, 1000.0, 1000.0));
+        assert!(nurbs(GOOD, "[domain]\nu = [0.5, 1.5]").is_ok());
+    }
+
+    #[test]
+    fn bad_nurbs_files() {
+        nurbs_fails(
+            GOOD,
+            "[domain]\nu = [0, 3]",
+            &["surface.domain.u", "knot range [0, 2]"],
+        );
+        nurbs_fails(
+            "{\"degree_u\": 1,\n  \"knots_u\": [0, 0, 1, ]}",
+            "",
+            &["s.json:2:", "column"],
+        );
+        nurbs_fails("{\"degree_u\": 1}", "", &["s.json:1:", "missing field"]);
+        nurbs_fails(
+            &GOOD.replace("[0, 0, 2, 2]", "[0, 2, 1, 2]"),
+            "",
+            &["knots_u[2]", "decrease"],
+        );
+        nurbs_fails(
+            &GOOD.replace("[0, 0, 2, 2]", "[0, 2, 2]"),
+            "",
+            &["knots_u", "Rhino"],
+        );
+        nurbs_fails(
+            &GOOD.replace("]]]}", "]]], \"weights\": [[1, 1], [1, -1]]}"),
+            "",
+            &["weights[1][1]", "-1"],
+        );
+        nurbs_fails(
+            &GOOD.replace("]]]}", "]]], \"weights\": [[1, 1]]}"),
+            "",
+            &["weights", "1 rows"],
+        );
+        nurbs_fails(&GOOD.replace("]]]}", "]]], \"extra\": 1}"), "", &["extra"]);
+        let e = resolve_in(
+            "type = \"nurbs\"\nfile = \"missing.json\"",
+            1.0,
+            Path::new("/nonexistent"),
+        );
+        assert!(e.unwrap_err().contains(
+            &PathBuf::from("/nonexistent/missing.json")
+                .display()
+                .to_string()
+        ));
+    }
+}
