@@ -15,6 +15,7 @@
 
 pub mod diagnostics;
 pub mod export;
+pub mod fabricate;
 pub mod geom;
 pub mod job;
 pub mod ornament;

@@ -3,6 +3,7 @@
 
 use super::labels::{edge_label, panel_label};
 use crate::diagnostics::Diagnostic;
+use crate::fabricate::{Frame, Plates};
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
 use crate::surface::CurvatureClass;
 use serde::Serialize;
@@ -20,6 +21,16 @@ struct ModelOut<'a> {
     name: &'a str,
     units: &'static str,
     neighbours: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thickness: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reference: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    joint: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    material: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    scale: Option<f64>,
     seeds: Vec<SeedOut>,
     vertices: Vec<VertexOut<'a>>,
     panels: Vec<PanelOut<'a>>,
@@ -42,6 +53,8 @@ struct SeedOut {
 struct VertexOut<'a> {
     id: usize,
     point: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inner: Option<[f64; 3]>,
     kind: VertexKind,
     flags: &'a [VertexFlag],
 }
@@ -55,7 +68,32 @@ struct PanelOut<'a> {
     offset: f64,
     vertices: &'a [usize],
     neighbours: &'a [Option<usize>],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bevel: Option<&'a [f64]>,
     boundary: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frame: Option<FrameOut>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outline: Option<Vec<[f64; 2]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inner_outline: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Serialize)]
+struct FrameOut {
+    origin: [f64; 3],
+    x: [f64; 3],
+    y: [f64; 3],
+}
+
+impl From<&Frame> for FrameOut {
+    fn from(f: &Frame) -> Self {
+        FrameOut {
+            origin: f.origin.to_array(),
+            x: f.x.to_array(),
+            y: f.y.to_array(),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -66,6 +104,8 @@ struct EdgeOut<'a> {
     panels: &'a [usize],
     length: f64,
     fold: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bevel: Option<f64>,
 }
 
 /// What model.json says about the job besides the mesh.
@@ -77,14 +117,30 @@ pub struct ModelMeta<'a> {
     pub neighbours: &'a str,
 }
 
-/// Writes model.json for a planarized shell (no plate fields yet).
-pub fn write_model(w: &mut dyn Write, meta: ModelMeta, mesh: &PanelMesh) -> io::Result<()> {
+fn flat(points: &[glam::DVec2]) -> Vec<[f64; 2]> {
+    points.iter().map(|p| p.to_array()).collect()
+}
+
+/// Writes model.json: the planarized shell, with the plate fields when `plates` is given (its
+/// scaled mesh, whose points are on the outer face, replaces `mesh`).
+pub fn write_model(
+    w: &mut dyn Write,
+    meta: ModelMeta,
+    mesh: &PanelMesh,
+    plates: Option<&Plates>,
+) -> io::Result<()> {
+    let mesh = plates.map_or(mesh, |p| &p.mesh);
     let out = ModelOut {
         format: MODEL_FORMAT,
         version: MODEL_VERSION,
         name: meta.name,
         units: "mm",
         neighbours: meta.neighbours,
+        thickness: plates.map(|p| p.thickness),
+        reference: plates.map(|p| p.spec.reference.name()),
+        joint: plates.map(|p| p.spec.joint.name()),
+        material: plates.map(|p| p.spec.material_name.as_str()),
+        scale: plates.map(|p| p.spec.scale),
         seeds: mesh
             .seeds
             .iter()
@@ -104,6 +160,7 @@ pub fn write_model(w: &mut dyn Write, meta: ModelMeta, mesh: &PanelMesh) -> io::
             .map(|v| VertexOut {
                 id: v.id,
                 point: v.point.to_array(),
+                inner: plates.map(|p| p.inner[v.id].to_array()),
                 kind: v.kind,
                 flags: &v.flags,
             })
@@ -111,15 +168,22 @@ pub fn write_model(w: &mut dyn Write, meta: ModelMeta, mesh: &PanelMesh) -> io::
         panels: mesh
             .panels
             .iter()
-            .map(|p| PanelOut {
-                id: p.id,
-                label: panel_label(p.id),
-                seed: p.seed,
-                normal: p.plane.normal.to_array(),
-                offset: p.plane.offset,
-                vertices: &p.vertices,
-                neighbours: &p.neighbours,
-                boundary: p.boundary,
+            .map(|p| {
+                let plate = plates.map(|pl| &pl.plates[p.id]);
+                PanelOut {
+                    id: p.id,
+                    label: panel_label(p.id),
+                    seed: p.seed,
+                    normal: p.plane.normal.to_array(),
+                    offset: p.plane.offset,
+                    vertices: &p.vertices,
+                    neighbours: &p.neighbours,
+                    bevel: plate.map(|pl| pl.bevels.as_slice()),
+                    boundary: p.boundary,
+                    frame: plate.map(|pl| FrameOut::from(&pl.frame)),
+                    outline: plate.map(|pl| flat(&pl.outline)),
+                    inner_outline: plate.map(|pl| flat(&pl.inner_outline)),
+                }
             })
             .collect(),
         edges: mesh
@@ -132,6 +196,7 @@ pub fn write_model(w: &mut dyn Write, meta: ModelMeta, mesh: &PanelMesh) -> io::
                 panels: &e.panels,
                 length: e.length,
                 fold: e.fold_deg,
+                bevel: plates.map(|p| p.edges[e.id].bevel_deg),
             })
             .collect(),
         diagnostics: &mesh.diagnostics,

@@ -6,6 +6,7 @@
 //! internal uv (see [`crate::surface`]), so no later stage ever converts a unit.
 
 mod error;
+mod fabricate;
 mod nurbs_file;
 mod seeds_file;
 mod ornament;
@@ -14,6 +15,7 @@ mod surface;
 pub mod templates;
 
 pub use error::{Invalid, JobError};
+pub use fabricate::*;
 pub use ornament::*;
 pub use planarize::*;
 pub use surface::*;
@@ -70,12 +72,6 @@ impl Default for JobMeta {
     }
 }
 
-/// `[fabricate]`: plate thickness, joints and machine limits. Its keys arrive with the plates
-/// stage; until then the section must be empty (an unknown key is an error, not ignored).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FabricateSpec {}
-
 /// `[nest]`: stock sheets and nesting. Its keys arrive with the nesting stage; until then the
 /// section must be empty.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -103,9 +99,9 @@ pub struct JobFile {
     /// `[planarize]`.
     #[serde(default)]
     pub planarize: PlanarizeSpec,
-    /// `[fabricate]`.
+    /// `[fabricate]`; without it the run stops after the panels.
     #[serde(default)]
-    pub fabricate: FabricateSpec,
+    pub fabricate: Option<FabricateSpec>,
     /// `[nest]`.
     #[serde(default)]
     pub nest: NestSpec,
@@ -127,6 +123,8 @@ pub struct Job {
     pub ornament: ResolvedOrnament,
     /// `[planarize]`, validated.
     pub planarize: PlanarizeSpec,
+    /// `[fabricate]`, validated; `None` when the job has no such section.
+    pub fabricate: Option<Fabrication>,
 }
 
 /// Reads, parses, validates and resolves the job at `path`.
@@ -152,11 +150,16 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
     let surface = file.surface.resolve(len, base, path)?;
     let ornament = file.ornament.resolve(len, &surface, base, path)?;
     let planarize = file.planarize.resolve(len).map_err(invalid)?;
+    let fabricate = match &file.fabricate {
+        Some(f) => Some(f.resolve().map_err(invalid)?),
+        None => None,
+    };
     Ok(Job {
         path: path.to_path_buf(),
         meta: file.job,
         surface,
         ornament,
         planarize,
+        fabricate,
     })
 }
