@@ -74,7 +74,7 @@ impl Adjacency {
         }
         // Twins: scan the outgoing half-edges of the head for the reverse.
         let mut twin = vec![NONE; he];
-        for h in 0..he {
+        for (h, slot) in twin.iter_mut().enumerate() {
             let (a, b) = (from(h), to(h));
             let mut found = NONE;
             for &g in &out[out_start[b]..out_start[b + 1]] {
@@ -90,7 +90,7 @@ impl Adjacency {
                     return Err(format!("edge {a}→{b} is used twice in the same direction"));
                 }
             }
-            twin[h] = found;
+            *slot = found;
         }
         let across = (0..t.len())
             .map(|k| {

@@ -45,7 +45,7 @@ pub(super) fn tpi_vertex(seeds: &[SeedPoint], a: usize, b: usize, c: usize) -> O
         seeds[c].geo.normal,
     );
     let scale = na.cross(nb).length() * na.cross(nc).length();
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return None;
     }
     let min_det = TPI_DET_REL_FLOOR * scale;

@@ -37,6 +37,11 @@ pub(super) const FLAT_CURVATURE_REL: f64 = 1e-3;
 /// divided difference α would be noise there.
 const UMBILIC_REL: f64 = 1e-12;
 
+/// The quad-averaged form counts as singular when its determinant over a is below this
+/// fraction of its trace: opposite saddles cancelling leave no shape information, and the
+/// in-circle test in a collapsed metric would be noise.
+const SINGULAR_FORM_REL: f64 = 1e-12;
+
 /// A symmetric 2×2 form [m00, m01, m11] on uv displacements.
 pub(super) type Form = [f64; 3];
 
@@ -92,15 +97,13 @@ fn seed_metric(s: &SeedPoint, clamp: f64, floor: f64) -> Form {
 #[inline]
 pub(super) fn sqrt_map(m: Form) -> Option<impl Fn(DVec2) -> DVec2> {
     let [a, b, c] = m;
-    if !(a > 0.0) {
+    if a.is_nan() || a <= 0.0 {
         return None;
     }
     let ra = a.sqrt();
     let rb = b / ra;
     let rc2 = c - rb * rb;
-    // Positive definite with a margin relative to the form's size: a nearly singular average
-    // (opposite saddles cancelling) carries no shape information.
-    if !(rc2 > 1e-12 * (a + c)) {
+    if rc2.is_nan() || rc2 <= SINGULAR_FORM_REL * (a + c) {
         return None;
     }
     let rc = rc2.sqrt();

@@ -1,4 +1,7 @@
 //! Tests of the neighbour strategies against closed-form answers (DESIGN §4).
+//!
+//! Some tests print the figures they measure (run with `--nocapture`).
+#![allow(clippy::print_stderr)]
 
 use super::flips::orientation;
 use super::folded::{above, signed_dual_length, tpi_vertex};
@@ -219,6 +222,12 @@ fn exact_on_an_ellipsoid_cuts_off_no_vertex_and_uv_does() {
     assert_eq!(cut_off_vertices(&seeds, &ex, h), 0, "{stats:?}");
     let (uvt, _) = triangulation(&seeds, NeighbourStrategy::Uv);
     let cut = cut_off_vertices(&seeds, &uvt, h);
+    eprintln!(
+        "ellipsoid, {} seeds: uv has {cut} (vertex, plane) cut-offs of {} triangles; exact {:?}",
+        seeds.len(),
+        uvt.triangles.len(),
+        stats.phases
+    );
     assert!(cut > 0, "uv should be cut off somewhere");
     // No folded dual edge is left between elliptic seeds.
     let mesh = Mesh::from_triangles(ex.triangles.clone(), seeds.len());
