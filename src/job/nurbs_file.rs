@@ -81,3 +81,27 @@ fn one_line(e: &impl std::fmt::Display) -> String {
     let s = s.split(" at line ").next().unwrap_or(&s).to_string();
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::surface::{summary, Surface};
+
+    #[test]
+    fn pavilion_sample_is_an_elliptic_dome_of_ten_by_eight_metres() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/pavilion-surface.json");
+        let s = read(&path, 1000.0).unwrap();
+        let d = s.natural_domain();
+        let sum = summary(&s, &d, false, 61);
+        assert_eq!(sum.elliptic, 1.0, "{sum:?}");
+        assert_eq!(sum.degenerate, 0);
+        let (lo, hi) = (sum.bbox_min, sum.bbox_max);
+        // Control points are written to 1e-6 m: the span is exact to well under a millimetre.
+        assert!((hi[0] - lo[0] - 10_000.0).abs() < 0.01 && (hi[1] - lo[1] - 8_000.0).abs() < 0.01);
+        let rise = hi[2] - lo[2];
+        assert!((2_500.0..3_500.0).contains(&rise), "rise {rise} mm");
+        // Outward (upward) normal at the crown: a dome has κ1, κ2 < 0 in this convention.
+        let crown = s.geometry(1.5, 1.5, false).unwrap();
+        assert!(crown.normal.z > 0.9 && crown.k1 < 0.0);
+    }
+}
