@@ -33,7 +33,11 @@ fn num(x: f64) -> String {
 pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result<()> {
     let d = flat.domain;
     let (du, dv) = (d.width(), d.height());
-    let s = if du > 0.0 { ORNAMENT_SVG_WIDTH_MM / du } else { 1.0 };
+    let s = if du > 0.0 {
+        ORNAMENT_SVG_WIDTH_MM / du
+    } else {
+        1.0
+    };
     let (wmm, hmm) = (du * s, dv * s);
     let at = |p: DVec2| format!("{},{}", num((p.x - d.u[0]) * s), num((d.v[1] - p.y) * s));
     // Dot and label size from the mean seed spacing in the drawing.

@@ -4,8 +4,7 @@
 
 use super::{seeds_file, Invalid, JobError, ResolvedSurface};
 use crate::ornament::{
-    Adjust, CellSize, Lattice, Pattern, Region, SeedSource, WallpaperGroup, MAX_JITTER,
-    MAX_SEEDS,
+    Adjust, CellSize, Lattice, Pattern, Region, SeedSource, WallpaperGroup, MAX_JITTER, MAX_SEEDS,
 };
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -353,7 +352,11 @@ impl OrnamentSpec {
 }
 
 fn names(groups: &[WallpaperGroup]) -> String {
-    groups.iter().map(|g| g.name()).collect::<Vec<_>>().join(", ")
+    groups
+        .iter()
+        .map(|g| g.name())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn resolve_region(r: &RegionSpec, scale: f64) -> Result<Region, Invalid> {

@@ -32,7 +32,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<(usize, DVec2)>, JobError> {
             line: Some(i + 1),
             detail,
         };
-        if !seen_data && fields.len() == 2 && fields[0].eq_ignore_ascii_case("u")
+        if !seen_data
+            && fields.len() == 2
+            && fields[0].eq_ignore_ascii_case("u")
             && fields[1].eq_ignore_ascii_case("v")
         {
             seen_data = true;
@@ -51,7 +53,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<(usize, DVec2)>, JobError> {
                 _ => Err(bad(format!("{name} = {s:?} is not a finite number"))),
             }
         };
-        out.push((i + 1, DVec2::new(num(fields[0], "u")?, num(fields[1], "v")?)));
+        out.push((
+            i + 1,
+            DVec2::new(num(fields[0], "u")?, num(fields[1], "v")?),
+        ));
     }
     if out.is_empty() {
         return Err(JobError::SideFile {
@@ -71,16 +76,25 @@ mod tests {
     fn parses_header_comments_and_rows() {
         let p = Path::new("s.csv");
         let pts = parse("# seeds\nu, v\n0.5,1\n\n 2 , 3.25 \n", p).unwrap();
-        assert_eq!(pts, vec![(3, DVec2::new(0.5, 1.0)), (5, DVec2::new(2.0, 3.25))]);
+        assert_eq!(
+            pts,
+            vec![(3, DVec2::new(0.5, 1.0)), (5, DVec2::new(2.0, 3.25))]
+        );
     }
 
     #[test]
     fn bad_row_names_its_line() {
-        let e = parse("0,0\n1;2\n", Path::new("s.csv")).unwrap_err().to_string();
+        let e = parse("0,0\n1;2\n", Path::new("s.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("s.csv:2: expected two numbers"), "{e}");
-        let e = parse("0,0\n1,x\n", Path::new("s.csv")).unwrap_err().to_string();
+        let e = parse("0,0\n1,x\n", Path::new("s.csv"))
+            .unwrap_err()
+            .to_string();
         assert_eq!(e, "s.csv:2: v = \"x\" is not a finite number");
-        let e = parse("1,NaN\n", Path::new("s.csv")).unwrap_err().to_string();
+        let e = parse("1,NaN\n", Path::new("s.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("s.csv:1: v"), "{e}");
         assert!(parse("# only\n", Path::new("s.csv")).is_err());
     }

@@ -25,7 +25,7 @@ mod wallpaper;
 pub use error::OrnamentError;
 pub use lattice::{Lattice, RHOMBIC_ANGLE_DEG};
 pub use region::Region;
-pub use voronoi::{flat_ornament, voronoi_cells, FlatCell, FlatOrnament};
+pub use voronoi::{flat_ornament, voronoi_cells, FlatCell, FlatOrnament, VORONOI_CORNER_TOL};
 pub use wallpaper::{reduce_into_cell, CellOp, WallpaperGroup};
 
 use crate::diagnostics::{Diagnostic, Level};
@@ -184,14 +184,14 @@ struct Frame {
 }
 
 impl Frame {
-    fn to_uv(&self, p: DVec2) -> DVec2 {
+    fn to_uv(self, p: DVec2) -> DVec2 {
         DVec2::new(
             self.domain.u[0] + p.x / self.w * self.domain.width(),
             self.domain.v[0] + p.y / self.h * self.domain.height(),
         )
     }
 
-    fn vec_to_uv(&self, d: DVec2) -> DVec2 {
+    fn vec_to_uv(self, d: DVec2) -> DVec2 {
         DVec2::new(
             d.x / self.w * self.domain.width(),
             d.y / self.h * self.domain.height(),
@@ -261,7 +261,11 @@ fn cells_for_spacing(
     if !est.is_finite() || est > MAX_SEEDS as f64 {
         return Err(OrnamentError::TooManySeeds {
             key: format!("ornament.spacing = {written}"),
-            count: if est.is_finite() { est as usize } else { usize::MAX },
+            count: if est.is_finite() {
+                est as usize
+            } else {
+                usize::MAX
+            },
             max: MAX_SEEDS,
         });
     }
@@ -389,12 +393,14 @@ pub fn generate(
         added: 0,
         diagnostics: Vec::new(),
     };
-    let (survivors, merged_pairs): (Vec<Raw>, Vec<(usize, usize)>) = match &o.source {
+    let (survivors, merged_pairs) = match &o.source {
         SeedSource::Lattice(p) => {
-            let ops = p
-                .symmetry
-                .cell_ops(p.lattice)
-                .unwrap_or_else(|| vec![CellOp { m: [[1, 0], [0, 1]], t: [0.0, 0.0] }]);
+            let ops = p.symmetry.cell_ops(p.lattice).unwrap_or_else(|| {
+                vec![CellOp {
+                    m: [[1, 0], [0, 1]],
+                    t: [0.0, 0.0],
+                }]
+            });
             let cells = match p.size {
                 CellSize::Cells(c) => c,
                 CellSize::Spacing { mm, written } => {
@@ -488,7 +494,10 @@ pub fn generate(
             Diagnostic::new(
                 Level::Info,
                 "ornament-region",
-                format!("{} seeds lie outside ornament.region and were removed", outside.len()),
+                format!(
+                    "{} seeds lie outside ornament.region and were removed",
+                    outside.len()
+                ),
             )
             .with_seeds(outside.clone()),
         );

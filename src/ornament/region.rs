@@ -88,7 +88,10 @@ mod tests {
         assert!(e.contains(DVec2::new(2.9, 1.0)));
         assert!(!e.contains(DVec2::new(1.0, 2.1)));
         assert_eq!(e.border(16).len(), 16);
-        assert!(e.border(16).iter().all(|&p| e.contains(p + (DVec2::ONE - p) * 1e-9)));
+        assert!(e
+            .border(16)
+            .iter()
+            .all(|&p| e.contains(p + (DVec2::ONE - p) * 1e-9)));
         let l = Region::Polygon(vec![
             DVec2::new(0.0, 0.0),
             DVec2::new(2.0, 0.0),

@@ -35,6 +35,22 @@ pub struct FlatOrnament {
     pub region: Option<Vec<DVec2>>,
 }
 
+/// Voronoi corners closer than this fraction of the mean seed spacing are merged.
+pub const VORONOI_CORNER_TOL: f64 = 1e-9;
+
+fn dedup_ring(poly: Vec<DVec2>, tol: f64) -> Vec<DVec2> {
+    let mut out: Vec<DVec2> = Vec::with_capacity(poly.len());
+    for p in poly {
+        if out.last().is_none_or(|q: &DVec2| q.distance(p) > tol) {
+            out.push(p);
+        }
+    }
+    while out.len() > 1 && out[0].distance(out[out.len() - 1]) <= tol {
+        out.pop();
+    }
+    out
+}
+
 /// Clips a convex polygon to the half-plane {x : (x − m)·n ≤ 0}.
 fn clip(poly: &[DVec2], m: DVec2, n: DVec2) -> Vec<DVec2> {
     let mut out = Vec::with_capacity(poly.len() + 1);
@@ -76,6 +92,11 @@ pub fn voronoi_cells(seeds: &[Seed], domain: &UvDomain) -> Vec<FlatCell> {
             }
         }
     }
+    // Co-circular seeds (a honeycomb, a square grid) make bisectors pass exactly through cell
+    // corners; rounding then leaves slivers of zero length. Corners closer than this fraction
+    // of the mean seed spacing are one corner.
+    let spacing = (domain.width() * domain.height() / seeds.len().max(1) as f64).sqrt();
+    let tol = VORONOI_CORNER_TOL * spacing;
     let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); seeds.len()];
     for e in tri.undirected_edges() {
         let [a, b] = e.vertices();
@@ -101,7 +122,7 @@ pub fn voronoi_cells(seeds: &[Seed], domain: &UvDomain) -> Vec<FlatCell> {
                         break;
                     }
                 }
-                poly
+                dedup_ring(poly, tol)
             } else {
                 Vec::new()
             };

@@ -350,7 +350,13 @@ mod tests {
                     let c = bm * m * inv;
                     let ctc = c.transpose() * c;
                     let err = (ctc - glam::DMat2::IDENTITY).abs_diff_eq(glam::DMat2::ZERO, 1e-12);
-                    assert!(err, "{} on {}: {:?} is not orthogonal", g.name(), lattice.name(), c);
+                    assert!(
+                        err,
+                        "{} on {}: {:?} is not orthogonal",
+                        g.name(),
+                        lattice.name(),
+                        c
+                    );
                 }
             }
         }
