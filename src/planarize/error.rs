@@ -1,1 +1,103 @@
-//! Planarization errors.
+//! Planarization errors: bad seeds, a neighbour structure that gives no panels, a panel that no
+//! cut closes. Every variant names the seed or panel and the value, and says how to fix it.
+
+use thiserror::Error;
+
+/// Why the planarization stage could not produce a panel mesh.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PlanarizeError {
+    /// A seed's uv lies outside the uv domain (or is not finite). Move or remove the seed
+    /// (`[[ornament.adjust]]`), or widen `[surface.domain]`.
+    #[error(
+        "seed {id} at uv ({u}, {v}) lies outside the uv domain u ∈ [{u0}, {u1}], v ∈ [{v0}, {v1}]"
+    )]
+    SeedOutsideDomain {
+        /// Seed id.
+        id: usize,
+        /// Its u.
+        u: f64,
+        /// Its v.
+        v: f64,
+        /// Domain u0.
+        u0: f64,
+        /// Domain u1.
+        u1: f64,
+        /// Domain v0.
+        v0: f64,
+        /// Domain v1.
+        v1: f64,
+    },
+    /// Two seeds carry the same id (the ornament stage numbers seeds uniquely).
+    #[error("seed id {id} occurs twice")]
+    DuplicateSeedId {
+        /// The repeated id.
+        id: usize,
+    },
+    /// Two seeds sit at the same uv: their tangent planes coincide. Merge or move one.
+    #[error("seeds {a} and {b} share the uv ({u}, {v})")]
+    DuplicateSeedUv {
+        /// The first seed id.
+        a: usize,
+        /// The second seed id.
+        b: usize,
+        /// The common u.
+        u: f64,
+        /// The common v.
+        v: f64,
+    },
+    /// Fewer than three usable seeds (after dropping seeds where the normal vanishes).
+    #[error("{kept} usable seeds (need at least 3){}", dropped_note(.dropped))]
+    TooFewSeeds {
+        /// Seeds left.
+        kept: usize,
+        /// Seeds dropped because the surface normal vanishes there (pole, cusp).
+        dropped: Vec<usize>,
+    },
+    /// All seeds lie on one line in uv: they span no triangle, so no tangent planes meet in a
+    /// point. Use a 2D pattern.
+    #[error("all {count} seeds lie on one line in uv; no triangle of neighbours exists")]
+    CollinearSeeds {
+        /// Number of seeds.
+        count: usize,
+    },
+    /// The neighbour strategy could not triangulate the seeds (collinear, duplicate uv, …).
+    #[error(transparent)]
+    Neighbours(#[from] super::neighbours::NeighbourError),
+    /// A seed's neighbour fan is not a single path or cycle (the triangulation is not a
+    /// manifold there): an internal bug of the neighbour strategy.
+    #[error("seed {seed}: its triangles do not form one fan (neighbour triangulation is not a manifold there; this is a bug, please report)")]
+    BrokenFan {
+        /// Seed id.
+        seed: usize,
+    },
+    /// The panel of this seed is open after all cuts: no cut plane closes its outer rays.
+    /// Add a `[[planarize.cut]]` for the side the seed is near, or move the seed inwards.
+    #[error("panel of seed {seed} is not closed by any cut plane (its outer rays run to infinity); add a cut for the side near uv ({u}, {v})")]
+    UnclosedPanel {
+        /// Seed id.
+        seed: usize,
+        /// Seed u.
+        u: f64,
+        /// Seed v.
+        v: f64,
+    },
+    /// A cut plane could not be built for a side.
+    #[error("cut for side {side}: {reason}")]
+    BadCut {
+        /// The side (`u0`, `u1`, `v0`, `v1`, `region`).
+        side: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Every panel was clipped away.
+    #[error("every panel lies outside the cut planes; check the cut planes' sides and heights")]
+    NoPanels,
+}
+
+fn dropped_note(dropped: &[usize]) -> String {
+    if dropped.is_empty() {
+        String::new()
+    } else {
+        format!("; seeds {dropped:?} were dropped because the surface normal vanishes there")
+    }
+}

@@ -132,3 +132,156 @@ pub struct CutPlane {
     /// The plane, normal pointing out of the shell.
     pub plane: Plane,
 }
+
+/// Planarity tolerance of [`PanelMesh::sanity_check`], relative to the panel's size (its
+/// largest vertex distance from the seed). Vertices come from 3×3 solves about the seeds, so
+/// their residual is a few ulps of the panel size; 1e-9 leaves ample margin.
+pub const PLANARITY_REL_TOL: f64 = 1e-9;
+
+impl PanelMesh {
+    /// Checks every invariant of a watertight panel mesh and lists every violation:
+    /// finite points, planarity (≤ [`PLANARITY_REL_TOL`] of the panel size, flagged
+    /// least-squares vertices exempt), vertex valence by kind (interior 3 panels, boundary 2,
+    /// corner 1), each panel side exactly one edge, two-panel edges running in opposite
+    /// directions, neighbour entries agreeing with the edges, and simple panels
+    /// counter-clockwise seen from their normal.
+    pub fn sanity_check(&self) -> Result<(), Vec<String>> {
+        let mut bad = Vec::new();
+        let nv = self.vertices.len();
+        for v in &self.vertices {
+            if !v.point.is_finite() {
+                bad.push(format!("vertex {} is not finite: {:?}", v.id, v.point));
+            }
+        }
+        let mut around = vec![0usize; nv];
+        for p in &self.panels {
+            if p.vertices.len() < 3 || p.neighbours.len() != p.vertices.len() {
+                bad.push(format!(
+                    "panel {} has {} vertices and {} neighbours",
+                    p.id,
+                    p.vertices.len(),
+                    p.neighbours.len()
+                ));
+                continue;
+            }
+            let seed_pt = self
+                .seeds
+                .iter()
+                .find(|s| s.id == p.seed)
+                .map(|s| s.geo.point);
+            let size = p
+                .vertices
+                .iter()
+                .filter_map(|&v| self.vertices.get(v))
+                .map(|v| (v.point - seed_pt.unwrap_or(v.point)).length())
+                .fold(0.0_f64, f64::max)
+                .max(self.spacing);
+            for &vid in &p.vertices {
+                let Some(v) = self.vertices.get(vid) else {
+                    bad.push(format!("panel {} refers to missing vertex {vid}", p.id));
+                    continue;
+                };
+                around[vid] += 1;
+                let r = p.plane.signed_distance(v.point).abs();
+                if !v.flags.contains(&VertexFlag::LeastSquares) && !(r <= PLANARITY_REL_TOL * size)
+                {
+                    bad.push(format!(
+                        "panel {} vertex {vid} is {r:e} mm off the panel plane (size {size:e} mm)",
+                        p.id
+                    ));
+                }
+            }
+            let (e1, e2) = frame(p.plane.normal);
+            let pts: Vec<glam::DVec2> = p
+                .vertices
+                .iter()
+                .filter_map(|&v| self.vertices.get(v))
+                .map(|v| glam::DVec2::new(v.point.dot(e1), v.point.dot(e2)))
+                .collect();
+            if crate::geom::is_simple(&pts) && crate::geom::signed_area(&pts) <= 0.0 {
+                bad.push(format!("simple panel {} is not counter-clockwise", p.id));
+            }
+        }
+        for v in &self.vertices {
+            let want = match v.kind {
+                VertexKind::Interior => 3,
+                VertexKind::Boundary => 2,
+                VertexKind::Corner => 1,
+            };
+            if around[v.id] != want {
+                bad.push(format!(
+                    "{:?} vertex {} is in {} panels (want {want})",
+                    v.kind, v.id, around[v.id]
+                ));
+            }
+        }
+        // Each side exactly one edge, in the right direction.
+        let mut sides: Vec<((usize, usize), usize, usize)> = Vec::new();
+        for e in &self.edges {
+            sides.push(((e.vertices[0], e.vertices[1]), e.panels[0], e.id));
+            if e.panels.len() == 2 {
+                sides.push(((e.vertices[1], e.vertices[0]), e.panels[1], e.id));
+            }
+        }
+        sides.sort_unstable();
+        for w in sides.windows(2) {
+            if w[0].0 == w[1].0 && w[0].1 == w[1].1 {
+                bad.push(format!(
+                    "panel {} side {:?} is on two edges",
+                    w[0].1, w[0].0
+                ));
+            }
+        }
+        for p in &self.panels {
+            let m = p.vertices.len();
+            for s in 0..m {
+                let key = (p.vertices[s], p.vertices[(s + 1) % m]);
+                let found = sides
+                    .binary_search_by(|x| (x.0, x.1).cmp(&(key, p.id)))
+                    .ok()
+                    .map(|k| sides[k].2);
+                match found {
+                    None => bad.push(format!("panel {} side {s} {key:?} is on no edge", p.id)),
+                    Some(eid) => {
+                        let e = &self.edges[eid];
+                        let other = e.panels.iter().copied().find(|&q| q != p.id);
+                        if p.neighbours.get(s).copied().flatten() != other {
+                            bad.push(format!(
+                                "panel {} side {s}: neighbour {:?}, edge {} says {other:?}",
+                                p.id, p.neighbours[s], e.id
+                            ));
+                        }
+                        if e.panels.len() == 1
+                            && !matches!(
+                                (self.vertices[key.0].kind, self.vertices[key.1].kind),
+                                (
+                                    VertexKind::Boundary | VertexKind::Corner,
+                                    VertexKind::Boundary | VertexKind::Corner
+                                )
+                            )
+                        {
+                            bad.push(format!(
+                                "panel {} side {s} is open but not on a cut (edge {})",
+                                p.id, e.id
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(bad)
+        }
+    }
+}
+
+/// An orthonormal pair (e1, e2) with e1 × e2 = n, so 2D coordinates (x·e1, x·e2) are seen from
+/// the normal's tip.
+pub fn frame(n: DVec3) -> (DVec3, DVec3) {
+    let helper = if n.x.abs() < 0.6 { DVec3::X } else { DVec3::Y };
+    let e1 = helper.cross(n).normalize();
+    let e2 = n.cross(e1);
+    (e1, e2)
+}

@@ -3,8 +3,18 @@
 //! Every seed contributes its tangent plane; neighbouring tangent planes meet in the panel
 //! vertices. The stage owns the choice of neighbours ([`neighbours`]), the TPI vertices and
 //! panels as the dual of the neighbour triangulation ([`tpi`]), the boundary cut planes
-//! ([`boundary`]) and the quality figures ([`quality`]).
+//! ([`boundary`]) and the quality figures ([`quality`]). [`planarize`] runs them in order.
+//!
+//! Conventions:
+//! - Panel cycles are counter-clockwise seen from the normal's tip. A global triangulation is
+//!   counter-clockwise in uv; whether that is counter-clockwise on the surface is computed per
+//!   seed from the sign of (S_u × S_v)·n (negative with `flip_normal` or a left-handed
+//!   parametrisation), never assumed.
+//! - Cut planes have their normal pointing out of the shell: the inside is
+//!   `signed_distance ≤ 0`, the side holding the surface point over the domain (or region)
+//!   centre.
 
+mod assemble;
 pub mod boundary;
 pub mod error;
 pub mod mesh;
@@ -12,7 +22,448 @@ pub mod neighbours;
 pub mod quality;
 pub mod tpi;
 
+pub use error::PlanarizeError;
 pub use mesh::{
     CutPlane, Edge, Panel, PanelMesh, PlaneRef, SeedPoint, Vertex, VertexFlag, VertexKind,
 };
 pub use neighbours::{Neighbourhood, SeedFan, Triangulation};
+pub use quality::Quality;
+
+use crate::diagnostics::{Diagnostic, Level};
+use crate::job::PlanarizeSpec;
+use crate::surface::{Surface, UvDomain};
+use glam::{DVec2, DVec3};
+
+use rayon::prelude::*;
+use tpi::{Corner, Ctx, VKey};
+
+/// What the planarization stage needs besides the surface and the `[planarize]` spec.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarizeInput {
+    /// Seeds as (seed id, internal uv), any order; ids unique.
+    pub seeds: Vec<(usize, DVec2)>,
+    /// The uv domain (its sides get the cut planes).
+    pub domain: UvDomain,
+    /// Reverse the surface normal (DESIGN §2).
+    pub flip_normal: bool,
+    /// The closed uv polyline of `[ornament] region`, if any: one more cut side, `region`.
+    pub region_border: Option<Vec<DVec2>>,
+}
+
+/// The stage's result: the panel mesh and its quality figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planarized {
+    /// The watertight (except for `paper`) mesh of planar panels.
+    pub mesh: PanelMesh,
+    /// Quality figures (report.json `quality`).
+    pub quality: Quality,
+    /// What the neighbour strategy did (flips, one-sided pairs).
+    pub neighbour_stats: neighbours::NeighbourStats,
+    /// What the TPI construction saw (triangles, one-sided pairs, unmatched sides).
+    pub tpi_stats: TpiStats,
+}
+
+/// Figures about the neighbour structure as the TPI stage saw it.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct TpiStats {
+    /// Triangles of the global triangulation (0 for `paper`).
+    pub triangles: usize,
+    /// `paper`: neighbour pairs (i, j) where j is in i's ring but not i in j's.
+    pub one_sided_pairs: usize,
+    /// Panel sides whose neighbour's panel has no matching side (gaps; 0 when watertight).
+    pub unmatched_sides: usize,
+}
+
+/// Seeds → panel mesh by tangent-plane intersection (DESIGN §4): seed geometry, seed spacing,
+/// neighbours, TPI vertices and panels, boundary cuts, edges and quality.
+///
+/// Seeds where the normal vanishes are dropped with a diagnostic; a seed outside the domain,
+/// duplicate seeds, fewer than three usable seeds or collinear seeds are errors naming them.
+pub fn planarize(
+    surface: &dyn Surface,
+    input: &PlanarizeInput,
+    spec: &PlanarizeSpec,
+) -> Result<Planarized, PlanarizeError> {
+    let mut diags: Vec<Diagnostic> = Vec::new();
+    let seeds = seed_points(surface, input, &mut diags)?;
+    let n = seeds.len();
+    let (hood, neighbour_stats) = neighbours::build(
+        &seeds,
+        spec.neighbours,
+        spec.anisotropy_clamp,
+        spec.max_flip_rounds,
+    )?;
+
+    // Orientation: uv-ccw is ccw seen from the normal where (S_u × S_v)·n > 0.
+    let handed: Vec<f64> = seeds
+        .par_iter()
+        .map(|s| {
+            let d = surface.eval(s.uv.x, s.uv.y);
+            d.su.cross(d.sv).dot(s.geo.normal)
+        })
+        .collect();
+    let negative = handed.iter().filter(|&&x| x < 0.0).count();
+    let reverse = negative * 2 > n;
+    if negative != 0 && negative != n {
+        diags.push(Diagnostic::new(
+            Level::Warning,
+            "mixed-orientation",
+            format!("the parametrisation's handedness changes over the seeds ({negative} of {n} left-handed); panels follow the majority"),
+        ));
+    }
+
+    let h = spacing(&seeds, &hood);
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for s in &seeds {
+        lo = lo.min(s.geo.point);
+        hi = hi.max(s.geo.point);
+    }
+    let extent = (hi - lo).length();
+    let centroid = seeds.iter().map(|s| s.geo.point).sum::<DVec3>() / n as f64;
+    let (cuts, cut_diags) = boundary::build_cuts(
+        surface,
+        &input.domain,
+        input.flip_normal,
+        input.region_border.as_deref(),
+        &spec.cut,
+        centroid,
+    )?;
+    diags.extend(cut_diags);
+    let far_dist = spec.far_factor * h;
+    let ctx = Ctx {
+        seeds: &seeds,
+        tangents: seeds.iter().map(|s| s.tangent_plane()).collect(),
+        cuts: cuts.iter().map(|c| c.plane).collect(),
+        far_dist,
+        ray_len: tpi::RAY_LENGTH_FACTOR * (extent + far_dist),
+    };
+
+    let mut stats = TpiStats::default();
+    let (polys, reverse) = match &hood {
+        Neighbourhood::Global(t) => {
+            stats.triangles = t.triangles.len();
+            let fans = tpi::global_fans(n, &t.triangles)
+                .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
+            let tri_v: Vec<(DVec3, u8)> = t
+                .triangles
+                .par_iter()
+                .map(|&[a, b, c]| {
+                    ctx.solve(tpi::sorted([
+                        PlaneRef::Panel(a),
+                        PlaneRef::Panel(b),
+                        PlaneRef::Panel(c),
+                    ]))
+                })
+                .collect();
+            let tri_key = |t_idx: usize| {
+                let [a, b, c] = t.triangles[t_idx];
+                VKey::Planes(tpi::sorted([
+                    PlaneRef::Panel(a),
+                    PlaneRef::Panel(b),
+                    PlaneRef::Panel(c),
+                ]))
+            };
+            let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let f = &fans[i];
+                    if f.tris.is_empty() {
+                        return Ok(Vec::new());
+                    }
+                    let verts: Vec<(VKey, DVec3, u8)> = f
+                        .tris
+                        .iter()
+                        .map(|&t_idx| (tri_key(t_idx), tri_v[t_idx].0, tri_v[t_idx].1))
+                        .collect();
+                    let poly = tpi::fan_polygon(&ctx, i, &f.ring, &verts, f.closed, |a, b| {
+                        VKey::Far(a.min(b), a.max(b))
+                    });
+                    tpi::clip_all(&ctx, i, poly).map_err(|_| tpi::unclosed(&seeds[i]))
+                })
+                .collect();
+            (polys?, reverse)
+        }
+        Neighbourhood::PerSeed(fans) => {
+            // Which triples occur in all three fans: only those vertices are shared.
+            let mut triples: Vec<([usize; 3], usize)> = Vec::new();
+            for (i, f) in fans.iter().enumerate() {
+                let m = f.ring.len();
+                let pairs = if f.closed { m } else { m.saturating_sub(1) };
+                for k in 0..pairs {
+                    let mut t = [i, f.ring[k], f.ring[(k + 1) % m]];
+                    t.sort_unstable();
+                    triples.push((t, i));
+                }
+            }
+            triples.par_sort_unstable();
+            let mut full: Vec<[usize; 3]> = Vec::new();
+            let mut k = 0;
+            while k < triples.len() {
+                let mut e = k + 1;
+                while e < triples.len() && triples[e].0 == triples[k].0 {
+                    e += 1;
+                }
+                let owners: Vec<usize> = triples[k..e].iter().map(|x| x.1).collect();
+                if owners.len() == 3 && owners[0] != owners[1] && owners[1] != owners[2] {
+                    full.push(triples[k].0);
+                }
+                k = e;
+            }
+            let mut one_sided = 0;
+            for (i, f) in fans.iter().enumerate() {
+                for &j in &f.ring {
+                    if !fans.get(j).is_some_and(|g| g.ring.contains(&i)) {
+                        one_sided += 1;
+                    }
+                }
+            }
+            stats.one_sided_pairs = one_sided;
+            let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let f = &fans[i];
+                    let m = f.ring.len();
+                    let pairs = if f.closed { m } else { m.saturating_sub(1) };
+                    if pairs == 0 || (f.closed && m < 3) {
+                        return Ok(Vec::new());
+                    }
+                    let verts: Vec<(VKey, DVec3, u8)> = (0..pairs)
+                        .map(|k| {
+                            let mut t = [i, f.ring[k], f.ring[(k + 1) % m]];
+                            t.sort_unstable();
+                            let refs = t.map(PlaneRef::Panel);
+                            let (p, fl) = ctx.solve(refs);
+                            let key = if full.binary_search(&t).is_ok() {
+                                VKey::Planes(refs)
+                            } else {
+                                VKey::Own(i, refs)
+                            };
+                            (key, p, fl)
+                        })
+                        .collect();
+                    let poly = tpi::fan_polygon(&ctx, i, &f.ring, &verts, f.closed, VKey::FarOwn);
+                    tpi::clip_all(&ctx, i, poly).map_err(|_| tpi::unclosed(&seeds[i]))
+                })
+                .collect();
+            (polys?, false)
+        }
+    };
+    let tangents = ctx.tangents;
+    let (mut mesh, astats, adiags) = assemble::assemble(seeds, &tangents, polys, reverse);
+    if mesh.panels.is_empty() {
+        return Err(PlanarizeError::NoPanels);
+    }
+    stats.unmatched_sides = astats.unmatched_sides;
+    diags.extend(adiags);
+    if stats.one_sided_pairs > 0 {
+        diags.push(Diagnostic::new(
+            Level::Info,
+            "one-sided-neighbours",
+            format!(
+                "{} neighbour pairs are one-sided (paper strategy): the panels may leave gaps or overlap",
+                stats.one_sided_pairs
+            ),
+        ));
+    }
+    if stats.unmatched_sides > 0 {
+        diags.push(Diagnostic::new(
+            Level::Warning,
+            "open-sides",
+            format!(
+                "{} panel sides have no matching side in their neighbour: the mesh is not watertight",
+                stats.unmatched_sides
+            ),
+        ));
+    }
+    flag_diagnostics(&mesh, &mut diags);
+    mesh.cuts = cuts;
+    mesh.spacing = h;
+    mesh.diagnostics = diags;
+    let quality = quality::measure(surface, &input.domain, &mesh, &stats);
+    Ok(Planarized {
+        mesh,
+        quality,
+        neighbour_stats,
+        tpi_stats: stats,
+    })
+}
+
+/// Diagnostics for flagged vertices, naming the panels around them.
+fn flag_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
+    for (flag, code, what) in [
+        (
+            VertexFlag::Degenerate,
+            "degenerate-vertex",
+            "meet in nearly parallel tangent planes (three seeds share one tangent plane); placed by least squares",
+        ),
+        (
+            VertexFlag::Far,
+            "far-vertex",
+            "lie farther than far_factor seed spacings from their seeds",
+        ),
+    ] {
+        let ids: Vec<usize> = mesh
+            .vertices
+            .iter()
+            .filter(|v| v.flags.contains(&flag))
+            .map(|v| v.id)
+            .collect();
+        if ids.is_empty() {
+            continue;
+        }
+        let mut panels: Vec<usize> = Vec::new();
+        for p in &mesh.panels {
+            if p.vertices.iter().any(|v| ids.binary_search(v).is_ok()) {
+                panels.push(p.id);
+            }
+        }
+        let shown: Vec<usize> = ids.iter().copied().take(20).collect();
+        diags.push(
+            Diagnostic::new(
+                Level::Warning,
+                code,
+                format!(
+                    "{} vertices {what} (vertices {:?}{})",
+                    ids.len(),
+                    shown,
+                    if ids.len() > 20 { ", …" } else { "" }
+                ),
+            )
+            .with_panels(panels),
+        );
+    }
+}
+
+/// Validates the seeds and evaluates their geometry (in seed-id order).
+fn seed_points(
+    surface: &dyn Surface,
+    input: &PlanarizeInput,
+    diags: &mut Vec<Diagnostic>,
+) -> Result<Vec<SeedPoint>, PlanarizeError> {
+    let d = &input.domain;
+    let mut raw = input.seeds.clone();
+    raw.sort_by_key(|s| s.0);
+    for w in raw.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(PlanarizeError::DuplicateSeedId { id: w[0].0 });
+        }
+    }
+    for &(id, uv) in &raw {
+        if !uv.is_finite() || !d.contains(uv.x, uv.y) {
+            return Err(PlanarizeError::SeedOutsideDomain {
+                id,
+                u: uv.x,
+                v: uv.y,
+                u0: d.u[0],
+                u1: d.u[1],
+                v0: d.v[0],
+                v1: d.v[1],
+            });
+        }
+    }
+    let mut by_uv: Vec<(DVec2, usize)> = raw.iter().map(|&(id, uv)| (uv, id)).collect();
+    by_uv.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+    for w in by_uv.windows(2) {
+        if w[0].0 == w[1].0 {
+            let (a, b) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
+            return Err(PlanarizeError::DuplicateSeedUv {
+                a,
+                b,
+                u: w[0].0.x,
+                v: w[0].0.y,
+            });
+        }
+    }
+    let geo: Vec<_> = raw
+        .par_iter()
+        .map(|&(id, uv)| (id, uv, surface.geometry(uv.x, uv.y, input.flip_normal)))
+        .collect();
+    let mut kept = Vec::with_capacity(geo.len());
+    let mut dropped = Vec::new();
+    for (id, uv, g) in geo {
+        match g {
+            Ok(geo) if geo.point.is_finite() && geo.normal.is_finite() => {
+                kept.push(SeedPoint { id, uv, geo })
+            }
+            Ok(_) => {
+                dropped.push(id);
+                diags.push(
+                    Diagnostic::new(
+                        Level::Warning,
+                        "seed-not-finite",
+                        format!(
+                            "seed {id} at uv ({}, {}): the surface is not finite there; the seed is dropped",
+                            uv.x, uv.y
+                        ),
+                    )
+                    .with_seeds(vec![id]),
+                );
+            }
+            Err(e) => {
+                dropped.push(id);
+                diags.push(
+                    Diagnostic::new(
+                        Level::Warning,
+                        "seed-degenerate-normal",
+                        format!(
+                            "seed {id} at uv ({}, {}): {e}; the seed is dropped",
+                            uv.x, uv.y
+                        ),
+                    )
+                    .with_seeds(vec![id]),
+                );
+            }
+        }
+    }
+    if kept.len() < 3 {
+        return Err(PlanarizeError::TooFewSeeds {
+            kept: kept.len(),
+            dropped,
+        });
+    }
+    Ok(kept)
+}
+
+/// Seed spacing h: the median over seeds of the 3D distance to the nearest neighbour in the
+/// neighbour structure (a Delaunay graph contains every nearest-neighbour pair in uv, which on a
+/// smooth surface at seed scale are the nearest in 3D too).
+fn spacing(seeds: &[SeedPoint], hood: &Neighbourhood) -> f64 {
+    let n = seeds.len();
+    let mut nearest = vec![f64::INFINITY; n];
+    let mut see = |a: usize, b: usize| {
+        let d = (seeds[a].geo.point - seeds[b].geo.point).length();
+        if d > 0.0 {
+            nearest[a] = nearest[a].min(d);
+            nearest[b] = nearest[b].min(d);
+        }
+    };
+    match hood {
+        Neighbourhood::Global(t) => {
+            for &[a, b, c] in &t.triangles {
+                see(a, b);
+                see(b, c);
+                see(c, a);
+            }
+        }
+        Neighbourhood::PerSeed(fans) => {
+            for (i, f) in fans.iter().enumerate() {
+                for &j in &f.ring {
+                    if j < n {
+                        see(i, j);
+                    }
+                }
+            }
+        }
+    }
+    let mut finite: Vec<f64> = nearest.into_iter().filter(|d| d.is_finite()).collect();
+    if finite.is_empty() {
+        return 1.0;
+    }
+    let mid = finite.len() / 2;
+    let (_, m, _) = finite.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,1 +1,397 @@
-//! Quality figures of a panel mesh (DESIGN §4 "Quality").
+//! Quality figures of a panel mesh (DESIGN §4 "Quality"), over all panels and split by the
+//! class of each panel's seed.
+//!
+//! Distance to the surface: for every vertex, the closest surface point is found by Newton's
+//! method on ½|S(u, v) − x|² in uv, started at the uv of the seed of the first panel holding the
+//! vertex, [`CLOSEST_POINT_STEPS`] steps at most, falling back to a Gauss–Newton step where the
+//! Hessian is not positive definite, clamped to the domain. The figure is |S(u, v) − x| there.
+
+use super::mesh::{frame, PanelMesh, VertexFlag};
+use super::TpiStats;
+use crate::surface::{CurvatureClass, Surface, UvDomain};
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Newton steps for the closest surface point (quadratic convergence from a start within a
+/// panel's size: 8 steps reach f64 precision with room to spare).
+pub const CLOSEST_POINT_STEPS: usize = 8;
+
+/// A dual edge counts as folded when σ < −this·h: co-circular seeds give σ = 0 up to rounding,
+/// which must not count.
+pub const FOLD_TOL_REL: f64 = 1e-9;
+
+/// A panel counts as non-convex when a turn's cross product is below −this·size² (so collinear
+/// consecutive sides from co-circular seeds do not count).
+pub const CONVEX_TOL_REL: f64 = 1e-9;
+
+/// Minimum, median and maximum of a figure.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Spread {
+    /// Smallest value.
+    pub min: f64,
+    /// Median (the lower middle value).
+    pub median: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Spread {
+    fn of(mut xs: Vec<f64>) -> Spread {
+        if xs.is_empty() {
+            return Spread::default();
+        }
+        xs.sort_by(f64::total_cmp);
+        Spread {
+            min: xs[0],
+            median: xs[(xs.len() - 1) / 2],
+            max: xs[xs.len() - 1],
+        }
+    }
+}
+
+/// Figures over one group of panels.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct GroupQuality {
+    /// Panels in the group.
+    pub panels: usize,
+    /// Panel sides whose dual edge is folded: σ_j = (v_j − v_{j−1})·unit(n_P × (Q_j − P)) < 0.
+    pub folded_sides: usize,
+    /// Self-intersecting panels (in the panel plane).
+    pub non_simple: usize,
+    /// Panels whose seed lies outside the panel polygon.
+    pub seed_outside: usize,
+    /// Non-convex panels whose seed and neighbour seeds are all elliptic (should be 0 with
+    /// `exact`).
+    pub nonconvex_elliptic: usize,
+    /// Panels with a vertex flagged far.
+    pub with_far_vertex: usize,
+    /// Panels with a vertex flagged degenerate.
+    pub with_degenerate_vertex: usize,
+    /// Largest distance from a panel vertex to the surface, mm.
+    pub max_surface_distance: f64,
+    /// Mean distance from panel vertices to the surface, mm (over vertex–panel incidences).
+    pub mean_surface_distance: f64,
+    /// Largest |n·v − d| over the panels' vertices, mm.
+    pub max_planarity: f64,
+    /// Largest planarity residual relative to its panel's size (largest seed–vertex distance).
+    pub max_planarity_rel: f64,
+    /// Coefficient of variation (standard deviation / mean) of the panel areas.
+    pub area_cv: f64,
+    /// Histogram of side counts: (sides, panels), by sides.
+    pub sides: Vec<(usize, usize)>,
+}
+
+/// Quality of a panel mesh (report.json `quality`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Quality {
+    /// Every panel.
+    pub all: GroupQuality,
+    /// Panels whose seed is elliptic (K > 0).
+    pub elliptic: GroupQuality,
+    /// Panels whose seed is hyperbolic (K < 0).
+    pub hyperbolic: GroupQuality,
+    /// Panels whose seed is parabolic (K ≈ 0).
+    pub parabolic: GroupQuality,
+    /// Edges whose dual edge is folded seen from either panel.
+    pub folded_edges: usize,
+    /// Vertices flagged far.
+    pub far_vertices: usize,
+    /// Vertices flagged degenerate (placed by least squares).
+    pub degenerate_vertices: usize,
+    /// `paper`: one-sided neighbour pairs.
+    pub one_sided_pairs: usize,
+    /// Panel sides without a matching side in the neighbour (0 when watertight).
+    pub unmatched_sides: usize,
+    /// Fold angle ∠(n_p, n_q) over two-panel edges, degrees.
+    pub fold_deg: Spread,
+    /// Seed spacing h, mm.
+    pub spacing: f64,
+}
+
+struct PanelFig {
+    class: CurvatureClass,
+    sides: usize,
+    folded: usize,
+    simple: bool,
+    seed_outside: bool,
+    nonconvex_elliptic: bool,
+    far: bool,
+    degenerate: bool,
+    dist_sum: f64,
+    dist_max: f64,
+    planarity: f64,
+    planarity_rel: f64,
+    area: f64,
+}
+
+/// Measures a mesh. `surface` and `domain` give the closest points.
+pub fn measure(
+    surface: &dyn Surface,
+    domain: &UvDomain,
+    mesh: &PanelMesh,
+    stats: &TpiStats,
+) -> Quality {
+    let seed_index = |id: usize| mesh.seeds.binary_search_by_key(&id, |s| s.id).ok();
+    // First panel of each vertex (for the Newton start).
+    let mut first = vec![usize::MAX; mesh.vertices.len()];
+    for p in &mesh.panels {
+        for &v in &p.vertices {
+            if first[v] == usize::MAX {
+                first[v] = p.id;
+            }
+        }
+    }
+    let dist: Vec<f64> = mesh
+        .vertices
+        .par_iter()
+        .map(|v| {
+            let start = mesh
+                .panels
+                .get(first[v.id])
+                .and_then(|p| seed_index(p.seed))
+                .map(|s| mesh.seeds[s].uv)
+                .unwrap_or(DVec2::new(
+                    0.5 * (domain.u[0] + domain.u[1]),
+                    0.5 * (domain.v[0] + domain.v[1]),
+                ));
+            closest_distance(surface, domain, v.point, start)
+        })
+        .collect();
+    let h = mesh.spacing;
+    let figs: Vec<PanelFig> = mesh
+        .panels
+        .par_iter()
+        .map(|p| {
+            let si = seed_index(p.seed);
+            let seed = si.map(|s| &mesh.seeds[s]);
+            let class = seed
+                .map(|s| s.geo.class)
+                .unwrap_or(CurvatureClass::Parabolic);
+            let seed_pt = seed.map(|s| s.geo.point).unwrap_or(DVec3::ZERO);
+            let n = p.plane.normal;
+            let pts: Vec<DVec3> = p.vertices.iter().map(|&v| mesh.vertices[v].point).collect();
+            let m = pts.len();
+            let (e1, e2) = frame(n);
+            let flat: Vec<DVec2> = pts
+                .iter()
+                .map(|x| DVec2::new((*x - seed_pt).dot(e1), (*x - seed_pt).dot(e2)))
+                .collect();
+            let size = pts
+                .iter()
+                .map(|x| (*x - seed_pt).length())
+                .fold(0.0_f64, f64::max)
+                .max(f64::MIN_POSITIVE);
+            let mut folded = 0;
+            let mut neighbour_elliptic = true;
+            for s in 0..m {
+                if let Some(q) = p.neighbours[s] {
+                    let qs = seed_index(mesh.panels[q].seed).map(|k| &mesh.seeds[k]);
+                    if let Some(qs) = qs {
+                        neighbour_elliptic &= qs.geo.class == CurvatureClass::Elliptic;
+                        let dir = n.cross(qs.geo.point - seed_pt).normalize_or_zero();
+                        let sigma = (pts[(s + 1) % m] - pts[s]).dot(dir);
+                        if sigma < -FOLD_TOL_REL * h {
+                            folded += 1;
+                        }
+                    }
+                }
+            }
+            let simple = crate::geom::is_simple(&flat);
+            let convex = (0..m).all(|k| {
+                let a = flat[(k + m - 1) % m];
+                let b = flat[k];
+                let c = flat[(k + 1) % m];
+                (b - a).perp_dot(c - b) >= -CONVEX_TOL_REL * size * size
+            });
+            let flags = |f: VertexFlag| {
+                p.vertices
+                    .iter()
+                    .any(|&v| mesh.vertices[v].flags.contains(&f))
+            };
+            let planarity = pts
+                .iter()
+                .map(|x| p.plane.signed_distance(*x).abs())
+                .fold(0.0_f64, f64::max);
+            let ds: Vec<f64> = p.vertices.iter().map(|&v| dist[v]).collect();
+            PanelFig {
+                class,
+                sides: m,
+                folded,
+                simple,
+                seed_outside: !winding_contains(&flat, DVec2::ZERO),
+                nonconvex_elliptic: !convex
+                    && class == CurvatureClass::Elliptic
+                    && neighbour_elliptic,
+                far: flags(VertexFlag::Far),
+                degenerate: flags(VertexFlag::Degenerate),
+                dist_sum: ds.iter().sum(),
+                dist_max: ds.iter().copied().fold(0.0, f64::max),
+                planarity,
+                planarity_rel: planarity / size,
+                area: crate::geom::signed_area(&flat).abs(),
+            }
+        })
+        .collect();
+    let group = |pick: &dyn Fn(&PanelFig) -> bool| -> GroupQuality {
+        let sel: Vec<&PanelFig> = figs.iter().filter(|f| pick(f)).collect();
+        let mut g = GroupQuality {
+            panels: sel.len(),
+            ..Default::default()
+        };
+        let mut incid = 0usize;
+        let mut dist_sum = 0.0;
+        let mut hist: Vec<(usize, usize)> = Vec::new();
+        let (mut a_sum, mut a_sq) = (0.0, 0.0);
+        for f in &sel {
+            g.folded_sides += f.folded;
+            g.non_simple += usize::from(!f.simple);
+            g.seed_outside += usize::from(f.seed_outside);
+            g.nonconvex_elliptic += usize::from(f.nonconvex_elliptic);
+            g.with_far_vertex += usize::from(f.far);
+            g.with_degenerate_vertex += usize::from(f.degenerate);
+            g.max_surface_distance = g.max_surface_distance.max(f.dist_max);
+            dist_sum += f.dist_sum;
+            incid += f.sides;
+            g.max_planarity = g.max_planarity.max(f.planarity);
+            g.max_planarity_rel = g.max_planarity_rel.max(f.planarity_rel);
+            a_sum += f.area;
+            a_sq += f.area * f.area;
+            match hist.binary_search_by_key(&f.sides, |x| x.0) {
+                Ok(k) => hist[k].1 += 1,
+                Err(k) => hist.insert(k, (f.sides, 1)),
+            }
+        }
+        if incid > 0 {
+            g.mean_surface_distance = dist_sum / incid as f64;
+        }
+        if !sel.is_empty() && a_sum > 0.0 {
+            let k = sel.len() as f64;
+            let mean = a_sum / k;
+            let var = (a_sq / k - mean * mean).max(0.0);
+            g.area_cv = var.sqrt() / mean;
+        }
+        g.sides = hist;
+        g
+    };
+    // Folded edges: seen from either side.
+    let folded_edges = mesh
+        .edges
+        .par_iter()
+        .filter(|e| {
+            e.panels.len() == 2 && {
+                let side_folded = |p: usize, a: usize, b: usize, q: usize| {
+                    let (Some(sp), Some(sq)) = (
+                        seed_index(mesh.panels[p].seed),
+                        seed_index(mesh.panels[q].seed),
+                    ) else {
+                        return false;
+                    };
+                    let (pp, qq) = (mesh.seeds[sp].geo.point, mesh.seeds[sq].geo.point);
+                    let dir = mesh.panels[p]
+                        .plane
+                        .normal
+                        .cross(qq - pp)
+                        .normalize_or_zero();
+                    (mesh.vertices[b].point - mesh.vertices[a].point).dot(dir) < -FOLD_TOL_REL * h
+                };
+                let [a, b] = e.vertices;
+                side_folded(e.panels[0], a, b, e.panels[1])
+                    || side_folded(e.panels[1], b, a, e.panels[0])
+            }
+        })
+        .count();
+    Quality {
+        all: group(&|_| true),
+        elliptic: group(&|f| f.class == CurvatureClass::Elliptic),
+        hyperbolic: group(&|f| f.class == CurvatureClass::Hyperbolic),
+        parabolic: group(&|f| f.class == CurvatureClass::Parabolic),
+        folded_edges,
+        far_vertices: mesh
+            .vertices
+            .iter()
+            .filter(|v| v.flags.contains(&VertexFlag::Far))
+            .count(),
+        degenerate_vertices: mesh
+            .vertices
+            .iter()
+            .filter(|v| v.flags.contains(&VertexFlag::Degenerate))
+            .count(),
+        one_sided_pairs: stats.one_sided_pairs,
+        unmatched_sides: stats.unmatched_sides,
+        fold_deg: Spread::of(
+            mesh.edges
+                .iter()
+                .filter(|e| e.panels.len() == 2)
+                .map(|e| e.fold_deg)
+                .collect(),
+        ),
+        spacing: h,
+    }
+}
+
+/// Whether `p` lies inside a closed polygon by its winding number (non-zero rule; works for
+/// self-intersecting polygons too).
+fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
+    let n = poly.len();
+    let mut w = 0i32;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let side = (b - a).perp_dot(p - a);
+        if a.y <= p.y {
+            if b.y > p.y && side > 0.0 {
+                w += 1;
+            }
+        } else if b.y <= p.y && side < 0.0 {
+            w -= 1;
+        }
+    }
+    w != 0
+}
+
+/// Distance from `x` to the surface by Newton steps in uv from `start`.
+pub fn closest_distance(surface: &dyn Surface, domain: &UvDomain, x: DVec3, start: DVec2) -> f64 {
+    let clamp = |uv: DVec2| {
+        DVec2::new(
+            uv.x.clamp(domain.u[0], domain.u[1]),
+            uv.y.clamp(domain.v[0], domain.v[1]),
+        )
+    };
+    let mut uv = clamp(start);
+    let mut best = f64::INFINITY;
+    for _ in 0..CLOSEST_POINT_STEPS {
+        let d = surface.eval(uv.x, uv.y);
+        let r = d.s - x;
+        let dist = r.length();
+        if dist.is_finite() {
+            best = best.min(dist);
+        }
+        let g = DVec2::new(d.su.dot(r), d.sv.dot(r));
+        let (gn00, gn01, gn11) = (d.su.dot(d.su), d.su.dot(d.sv), d.sv.dot(d.sv));
+        let (h00, h01, h11) = (
+            gn00 + d.suu.dot(r),
+            gn01 + d.suv.dot(r),
+            gn11 + d.svv.dot(r),
+        );
+        let det = h00 * h11 - h01 * h01;
+        let (a, b, c, det) = if h00 > 0.0 && det > 0.0 {
+            (h00, h01, h11, det)
+        } else {
+            (gn00, gn01, gn11, gn00 * gn11 - gn01 * gn01)
+        };
+        if !(det > 0.0) {
+            break;
+        }
+        let step = DVec2::new(c * g.x - b * g.y, a * g.y - b * g.x) / det;
+        if !step.is_finite() {
+            break;
+        }
+        let next = clamp(uv - step);
+        if next == uv {
+            break;
+        }
+        uv = next;
+    }
+    let d = surface.eval(uv.x, uv.y).s - x;
+    best.min(d.length())
+}

@@ -1,1 +1,358 @@
-//! TPI vertices and panels as the dual of the neighbour triangulation.
+//! TPI vertices and panels as the dual of the neighbour triangulation (DESIGN §4), closed and
+//! clipped by the boundary cuts.
+//!
+//! Everything here is symbolic first: a panel is a cycle of corners, each corner knows which
+//! three planes define it ([`VKey`]) and each side knows the plane it lies on besides the
+//! panel's own. Clipping by a cut (Sutherland–Hodgman on that cycle) creates the new corner
+//! τ_i ∩ s ∩ β from the plane triple, solved in a canonical (sorted) order, so a vertex shared by
+//! several panels is computed from the same inputs by the same flops and is bit-identical in all
+//! of them; since a shared corner is classified against a cut by the same numbers in every
+//! panel, the panels are cut consistently and the mesh stays watertight.
+
+use super::error::PlanarizeError;
+use super::mesh::{PlaneRef, SeedPoint};
+use crate::geom::{intersect_three_planes, Plane};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Conditioning floor for a TPI vertex: |det| of the three unit normals (the volume they span,
+/// in [0, 1]) below which the exact solve is meaningless. The solve is done about the seeds'
+/// centroid, so its error is about ε/|det| seed spacings: 1e-9 keeps it below 1e-7·h, and three
+/// planes that share a direction (coincident tangent planes on a torus's top circle, the
+/// rulings of a cylinder) fall under it (their |det| is f64 noise, ~1e-17).
+pub const TPI_MIN_DET: f64 = 1e-9;
+
+/// |n_a × n_b| below which two tangent planes count as parallel for a boundary ray: the ray
+/// then runs in τ_a perpendicular to the seeds' chord instead of along the (undefined) line.
+pub const RAY_PARALLEL_SIN: f64 = 1e-9;
+
+/// The far end of an open fan's outer rays, in multiples of the seeds' extent (bounding-box
+/// diagonal plus the far distance): far enough that every cut plane crosses the rays before.
+pub const RAY_LENGTH_FACTOR: f64 = 16.0;
+
+/// Flag bits of a symbolic corner (mapped to [`super::mesh::VertexFlag`] at the end).
+pub(crate) const FLAG_DEGENERATE: u8 = 1;
+/// Farther than `far_factor`·h from its seeds.
+pub(crate) const FLAG_FAR: u8 = 2;
+/// Placed by the least-squares fallback.
+pub(crate) const FLAG_LEAST_SQUARES: u8 = 4;
+
+/// What defines a corner, and so which corners of different panels are the same vertex.
+/// `PlaneRef::Panel` holds seed indices (into the kept seeds) here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum VKey {
+    /// The intersection of three planes (sorted): shared by every panel that has it.
+    Planes([PlaneRef; 3]),
+    /// `paper`: a triple that not all three fans contain; owned by one panel.
+    Own(usize, [PlaneRef; 3]),
+    /// The far end of the ray on τ_a ∩ τ_b (a < b), shared by the two hull panels.
+    Far(usize, usize),
+    /// `paper`: a panel's own far ray end (panel, neighbour).
+    FarOwn(usize, usize),
+    /// A point on a panel's far side made by a cut (panel, serial). Never survives.
+    Local(usize, usize),
+}
+
+impl VKey {
+    /// Whether the key is a point at the far end of an open fan (must be cut away).
+    fn is_far(&self) -> bool {
+        matches!(self, VKey::Far(..) | VKey::FarOwn(..) | VKey::Local(..))
+    }
+}
+
+/// One corner of a symbolic panel polygon and the side that leaves it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Corner {
+    /// What defines the corner.
+    pub key: VKey,
+    /// Its position.
+    pub point: DVec3,
+    /// `FLAG_*` bits.
+    pub flags: u8,
+    /// The plane (other than the panel's own) that the side from this corner to the next lies
+    /// on; `None` for the side joining an open fan's two rays far out.
+    pub side: Option<PlaneRef>,
+}
+
+/// The planes and scales the symbolic construction works with.
+pub(crate) struct Ctx<'a> {
+    /// Kept seeds.
+    pub seeds: &'a [SeedPoint],
+    /// Tangent planes, by seed index.
+    pub tangents: Vec<Plane>,
+    /// Cut planes (normal out of the shell).
+    pub cuts: Vec<Plane>,
+    /// `far_factor`·h.
+    pub far_dist: f64,
+    /// Length of the open fans' outer rays.
+    pub ray_len: f64,
+}
+
+impl Ctx<'_> {
+    fn plane(&self, r: PlaneRef) -> &Plane {
+        match r {
+            PlaneRef::Panel(i) => &self.tangents[i],
+            PlaneRef::Cut(c) => &self.cuts[c],
+        }
+    }
+
+    /// τ/β triple intersection from sorted refs, solved about the centroid of the seeds among
+    /// them (the same inputs in the same order wherever the triple occurs).
+    pub fn solve(&self, refs: [PlaneRef; 3]) -> (DVec3, u8) {
+        let mut anchor = DVec3::ZERO;
+        let mut count = 0.0;
+        for r in refs {
+            if let PlaneRef::Panel(i) = r {
+                anchor += self.seeds[i].geo.point;
+                count += 1.0;
+            }
+        }
+        if count > 0.0 {
+            anchor /= count;
+        }
+        let local = refs.map(|r| {
+            let p = self.plane(r);
+            Plane {
+                normal: p.normal,
+                offset: p.offset - p.normal.dot(anchor),
+            }
+        });
+        let r = intersect_three_planes([&local[0], &local[1], &local[2]], TPI_MIN_DET, DVec3::ZERO);
+        let mut flags = 0;
+        if r.det < TPI_MIN_DET {
+            flags |= FLAG_DEGENERATE | FLAG_LEAST_SQUARES;
+        }
+        if r.point.length() > self.far_dist {
+            flags |= FLAG_FAR;
+        }
+        (anchor + r.point, flags)
+    }
+
+    /// The far end of the ray on τ_a ∩ τ_b leaving `from` (the vertex of the triangle
+    /// (a, b, third)) away from the third seed. Canonical in (a, b).
+    fn far_point(&self, a: usize, b: usize, third: usize, from: DVec3) -> DVec3 {
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        let (pl, ph) = (self.seeds[lo].geo.point, self.seeds[hi].geo.point);
+        let (nl, nh) = (self.seeds[lo].geo.normal, self.seeds[hi].geo.normal);
+        let mut dir = nl.cross(nh);
+        if !(dir.length() > RAY_PARALLEL_SIN) {
+            dir = nl.cross(ph - pl);
+        }
+        let dir = dir.normalize_or_zero();
+        // "Away from the third seed" is measured across the chord within the surface: along
+        // b = n̄ × chord, the in-surface perpendicular of the chord (a steep surface would
+        // otherwise let the ray's normal component decide).
+        let b = (nl + nh).cross(ph - pl);
+        let mid = 0.5 * (pl + ph);
+        let away = (self.seeds[third].geo.point - mid).dot(b);
+        let dir = if dir.dot(b) * away > 0.0 { -dir } else { dir };
+        from + dir * self.ray_len
+    }
+}
+
+/// Sorted triple of refs.
+pub(crate) fn sorted(mut r: [PlaneRef; 3]) -> [PlaneRef; 3] {
+    r.sort_unstable();
+    r
+}
+
+/// Each seed's fan in a global triangulation: ring neighbours in uv-ccw order, the triangle
+/// between consecutive ones, and whether the ring closes.
+pub(crate) struct Fan {
+    /// Ring neighbours (seed indices); for an open fan one more than triangles.
+    pub ring: Vec<usize>,
+    /// Triangle indices between ring[k] and ring[k+1].
+    pub tris: Vec<usize>,
+    /// Whether the ring closes around the seed.
+    pub closed: bool,
+}
+
+/// Fans of every seed of a triangulation (ccw in uv). A seed in no triangle gets an empty fan.
+pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usize> {
+    // CSR of (b, c, t) per corner a: in a's fan, triangle t runs from neighbour b to c (ccw).
+    let mut count = vec![0usize; n + 1];
+    for t in tris {
+        for &a in t {
+            count[a + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        count[i + 1] += count[i];
+    }
+    let mut fill = count.clone();
+    let mut entries = vec![(0usize, 0usize, 0usize); tris.len() * 3];
+    for (ti, t) in tris.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            entries[fill[a]] = (b, c, ti);
+            fill[a] += 1;
+        }
+    }
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let es = &entries[count[i]..count[i + 1]];
+            if es.is_empty() {
+                return Ok(Fan {
+                    ring: Vec::new(),
+                    tris: Vec::new(),
+                    closed: false,
+                });
+            }
+            // Start at an entry whose b is no entry's c (the hull start), else anywhere.
+            let start = es
+                .iter()
+                .position(|e| !es.iter().any(|f| f.1 == e.0))
+                .unwrap_or(0);
+            let closed = es.iter().all(|e| es.iter().any(|f| f.1 == e.0));
+            let mut ring = vec![es[start].0];
+            let mut tri_list = Vec::with_capacity(es.len());
+            let mut cur = start;
+            for _ in 0..es.len() {
+                let (_, c, t) = es[cur];
+                tri_list.push(t);
+                if closed && c == ring[0] {
+                    break;
+                }
+                ring.push(c);
+                match es.iter().position(|f| f.0 == c) {
+                    Some(next) => cur = next,
+                    None => break,
+                }
+            }
+            if tri_list.len() != es.len() || (closed && ring.len() != tri_list.len()) {
+                return Err(i);
+            }
+            Ok(Fan {
+                ring,
+                tris: tri_list,
+                closed,
+            })
+        })
+        .collect()
+}
+
+/// The symbolic polygon of seed `i` from a fan: `verts[k]` is the corner between ring[k] and
+/// ring[k+1]. Open fans are closed by their two outer rays joined far out. `far_key` makes the
+/// key of a ray end (i, neighbour).
+pub(crate) fn fan_polygon(
+    ctx: &Ctx,
+    i: usize,
+    ring: &[usize],
+    verts: &[(VKey, DVec3, u8)],
+    closed: bool,
+    far_key: impl Fn(usize, usize) -> VKey,
+) -> Vec<Corner> {
+    let m = verts.len();
+    let mut poly = Vec::with_capacity(m + 2);
+    for (k, &(key, point, flags)) in verts.iter().enumerate() {
+        let next = if closed {
+            ring[(k + 1) % ring.len()]
+        } else {
+            ring[k + 1]
+        };
+        poly.push(Corner {
+            key,
+            point,
+            flags,
+            side: Some(PlaneRef::Panel(next)),
+        });
+    }
+    if !closed && m >= 1 && ring.len() == m + 1 {
+        let (first, last) = (ring[0], ring[m]);
+        let end = ctx.far_point(i, last, ring[m - 1], verts[m - 1].1);
+        let start_third = if m >= 1 { ring[1] } else { last };
+        let start = ctx.far_point(i, first, start_third, verts[0].1);
+        poly.push(Corner {
+            key: far_key(i, last),
+            point: end,
+            flags: 0,
+            side: None,
+        });
+        poly.push(Corner {
+            key: far_key(i, first),
+            point: start,
+            flags: 0,
+            side: Some(PlaneRef::Panel(first)),
+        });
+    }
+    poly
+}
+
+/// Clips panel `i`'s polygon by cut `c` (keeps `signed_distance ≤ 0`).
+pub(crate) fn clip(
+    ctx: &Ctx,
+    i: usize,
+    c: usize,
+    poly: &[Corner],
+    serial: &mut usize,
+) -> Vec<Corner> {
+    let cut = &ctx.cuts[c];
+    let n = poly.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let d: Vec<f64> = poly.iter().map(|p| cut.signed_distance(p.point)).collect();
+    if d.iter().all(|&x| x <= 0.0) {
+        return poly.to_vec();
+    }
+    let mut out = Vec::with_capacity(n + 2);
+    for k in 0..n {
+        let (a, b) = (&poly[k], &poly[(k + 1) % n]);
+        let (a_in, b_in) = (d[k] <= 0.0, d[(k + 1) % n] <= 0.0);
+        let cross = |out: &mut Vec<Corner>, side: Option<PlaneRef>, serial: &mut usize| {
+            let (key, point, flags) = match a.side {
+                Some(s) => {
+                    let refs = sorted([PlaneRef::Panel(i), s, PlaneRef::Cut(c)]);
+                    let (p, f) = ctx.solve(refs);
+                    (VKey::Planes(refs), p, f)
+                }
+                None => {
+                    let t = d[k] / (d[k] - d[(k + 1) % n]);
+                    *serial += 1;
+                    (VKey::Local(i, *serial), a.point.lerp(b.point, t), 0)
+                }
+            };
+            out.push(Corner {
+                key,
+                point,
+                flags,
+                side,
+            });
+        };
+        match (a_in, b_in) {
+            (true, true) => out.push(*a),
+            (true, false) => {
+                out.push(*a);
+                cross(&mut out, Some(PlaneRef::Cut(c)), serial);
+            }
+            (false, true) => cross(&mut out, a.side, serial),
+            (false, false) => {}
+        }
+    }
+    out
+}
+
+/// Clips by every cut in order and checks that the panel closed.
+pub(crate) fn clip_all(ctx: &Ctx, i: usize, mut poly: Vec<Corner>) -> Result<Vec<Corner>, ()> {
+    let mut serial = 0;
+    for c in 0..ctx.cuts.len() {
+        poly = clip(ctx, i, c, &poly, &mut serial);
+        if poly.is_empty() {
+            return Ok(poly);
+        }
+    }
+    if poly.iter().any(|p| p.key.is_far() || p.side.is_none()) {
+        return Err(());
+    }
+    Ok(poly)
+}
+
+/// Shorthand for errors naming a seed.
+pub(crate) fn unclosed(seed: &SeedPoint) -> PlanarizeError {
+    PlanarizeError::UnclosedPanel {
+        seed: seed.id,
+        u: seed.uv.x,
+        v: seed.uv.y,
+    }
+}

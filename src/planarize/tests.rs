@@ -1,0 +1,332 @@
+//! Tests of the planarization stage against closed-form answers (DESIGN §4).
+
+use super::*;
+use crate::surface::{Ellipsoid, Paraboloid, Sphere, Torus};
+use glam::{DVec2, DVec3};
+
+/// Portable uniform floats in [0, 1) from PCG-64.
+struct Unit(rand_pcg::Pcg64);
+impl Unit {
+    fn new(seed: u64) -> Self {
+        Unit(rand_pcg::Pcg64::new(
+            u128::from(seed) << 64 | 0x5851_f42d,
+            0xA02B_DBF7,
+        ))
+    }
+    fn next(&mut self) -> f64 {
+        use rand::Rng;
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// Hex lattice of spacing `s` over the domain shrunk by `margin`, each point jittered by up to
+/// `jitter`·s in each coordinate (uniform), ids 0..n.
+pub(crate) fn hex_seeds(d: &UvDomain, s: f64, jitter: f64, seed: u64) -> Vec<(usize, DVec2)> {
+    let mut rng = Unit::new(seed);
+    let margin = 0.3 * s;
+    let dy = s * 3f64.sqrt() / 2.0;
+    let mut out = Vec::new();
+    let mut row = 0;
+    let mut y = d.v[0] + margin;
+    while y <= d.v[1] - margin {
+        let mut x = d.u[0] + margin + if row % 2 == 1 { 0.5 * s } else { 0.0 };
+        while x <= d.u[1] - margin {
+            let j = DVec2::new(rng.next() - 0.5, rng.next() - 0.5) * 2.0 * jitter * s;
+            let p = DVec2::new(x, y) + j;
+            let p = DVec2::new(
+                p.x.clamp(d.u[0] + 1e-6 * s, d.u[1] - 1e-6 * s),
+                p.y.clamp(d.v[0] + 1e-6 * s, d.v[1] - 1e-6 * s),
+            );
+            out.push((out.len(), p));
+            x += s;
+        }
+        y += dy;
+        row += 1;
+    }
+    out
+}
+
+fn input(d: UvDomain, seeds: Vec<(usize, DVec2)>) -> PlanarizeInput {
+    PlanarizeInput {
+        seeds,
+        domain: d,
+        flip_normal: false,
+        region_border: None,
+    }
+}
+
+fn square(a: f64) -> UvDomain {
+    UvDomain {
+        u: [-a, a],
+        v: [-a, a],
+    }
+}
+
+fn spec(strategy: crate::job::NeighbourStrategy) -> PlanarizeSpec {
+    PlanarizeSpec {
+        neighbours: strategy,
+        ..PlanarizeSpec::default()
+    }
+}
+
+fn assert_sane(m: &PanelMesh) {
+    if let Err(e) = m.sanity_check() {
+        panic!("{} problems, first: {:?}", e.len(), &e[..e.len().min(8)]);
+    }
+}
+
+fn circumcentre(a: DVec2, b: DVec2, c: DVec2) -> (DVec2, f64) {
+    let (b, c) = (b - a, c - a);
+    let d = 2.0 * b.perp_dot(c);
+    let ux = (c.y * b.length_squared() - b.y * c.length_squared()) / d;
+    let uy = (b.x * c.length_squared() - c.x * b.length_squared()) / d;
+    let o = DVec2::new(ux, uy);
+    (a + o, o.length())
+}
+
+#[test]
+fn paraboloid_vertices_sit_over_circumcentres_half_r_squared_below() {
+    let d = square(1000.0);
+    let surf = Paraboloid::new(1.0 / 1000.0, 1.0 / 1000.0, DVec3::ZERO);
+    let seeds = hex_seeds(&d, 100.0, 0.3, 7);
+    let r = planarize(
+        &surf,
+        &input(d, seeds),
+        &spec(crate::job::NeighbourStrategy::Uv),
+    )
+    .expect("planarize");
+    let m = &r.mesh;
+    assert_sane(m);
+    let k = 1.0 / 1000.0;
+    let mut checked = 0;
+    for v in m.vertices.iter().filter(|v| v.kind == VertexKind::Interior) {
+        let uv: Vec<DVec2> = v
+            .planes
+            .iter()
+            .map(|p| match p {
+                PlaneRef::Panel(i) => {
+                    let sid = m.panels[*i].seed;
+                    m.seeds.iter().find(|s| s.id == sid).map(|s| s.uv).unwrap()
+                }
+                PlaneRef::Cut(_) => unreachable!(),
+            })
+            .collect();
+        let (c, rad) = circumcentre(uv[0], uv[1], uv[2]);
+        let scale = m.spacing;
+        assert!(
+            (DVec2::new(v.point.x, v.point.y) - c).length() <= 1e-9 * scale,
+            "vertex {} at {:?}, circumcentre {c:?}",
+            v.id,
+            v.point
+        );
+        let surface_z = 0.5 * k * c.length_squared();
+        let want = surface_z - 0.5 * k * rad * rad;
+        let drop = 0.5 * k * rad * rad;
+        assert!(
+            (v.point.z - want).abs() <= 1e-9 * drop.max(1e-300),
+            "vertex {}: z {} want {want}",
+            v.id,
+            v.point.z
+        );
+        checked += 1;
+    }
+    assert!(checked > 300, "{checked}");
+}
+
+#[test]
+fn boundary_cuts_tile_the_uv_square() {
+    let a = 1000.0;
+    let d = square(a);
+    let surf = Paraboloid::new(1.0 / 1000.0, 0.15 / 1000.0, DVec3::ZERO);
+    let seeds = hex_seeds(&d, 90.0, 0.25, 3);
+    let r = planarize(
+        &surf,
+        &input(d, seeds),
+        &spec(crate::job::NeighbourStrategy::Uv),
+    )
+    .expect("planarize");
+    let m = &r.mesh;
+    assert_sane(m);
+    let mut around = vec![0; m.vertices.len()];
+    for p in &m.panels {
+        for &v in &p.vertices {
+            around[v] += 1;
+        }
+    }
+    let kinds = |k: VertexKind| m.vertices.iter().filter(|v| v.kind == k).count();
+    assert_eq!(kinds(VertexKind::Corner), 4);
+    assert!(kinds(VertexKind::Boundary) > 40);
+    for v in &m.vertices {
+        let want = match v.kind {
+            VertexKind::Interior => 3,
+            VertexKind::Boundary => 2,
+            VertexKind::Corner => 1,
+        };
+        assert_eq!(around[v.id], want, "vertex {} {:?}", v.id, v.kind);
+    }
+    let area: f64 = m
+        .panels
+        .iter()
+        .map(|p| {
+            let xy: Vec<DVec2> = p
+                .vertices
+                .iter()
+                .map(|&v| m.vertices[v].point.truncate())
+                .collect();
+            crate::geom::signed_area(&xy)
+        })
+        .sum();
+    let want = (2.0 * a) * (2.0 * a);
+    assert!(
+        ((area - want) / want).abs() <= 1e-9,
+        "area {area} want {want}"
+    );
+    // Corners are the domain corners.
+    for v in m.vertices.iter().filter(|v| v.kind == VertexKind::Corner) {
+        assert!((v.point.x.abs() - a).abs() < 1e-9 * a && (v.point.y.abs() - a).abs() < 1e-9 * a);
+    }
+}
+
+#[test]
+fn flipped_normal_keeps_panels_counter_clockwise() {
+    let d = square(1000.0);
+    let surf = Paraboloid::new(1.0 / 1000.0, 0.5 / 1000.0, DVec3::ZERO);
+    let mut inp = input(d, hex_seeds(&d, 150.0, 0.2, 5));
+    inp.flip_normal = true;
+    let r = planarize(&surf, &inp, &spec(crate::job::NeighbourStrategy::Uv)).expect("planarize");
+    assert_sane(&r.mesh);
+    assert!(r.mesh.panels[0].plane.normal.z < 0.0);
+}
+
+/// Every vertex lies on the surface's side of (or on) every tangent plane.
+fn assert_inside_all_planes(m: &PanelMesh) -> usize {
+    let tol = 1e-9 * m.spacing;
+    let mut bad = 0;
+    for v in &m.vertices {
+        for p in &m.panels {
+            if p.plane.signed_distance(v.point) > tol {
+                bad += 1;
+            }
+        }
+    }
+    bad
+}
+
+fn sphere_like(strategy: crate::job::NeighbourStrategy, ellipsoid: bool) -> (usize, PanelMesh) {
+    let d = UvDomain {
+        u: [-60.0, 60.0],
+        v: [-45.0, 50.0],
+    };
+    let seeds = hex_seeds(&d, 7.0, 0.25, 11);
+    let r = if ellipsoid {
+        let s = Ellipsoid::new([6000.0, 4000.0, 3000.0], DVec3::ZERO);
+        planarize(&s, &input(d, seeds), &spec(strategy))
+    } else {
+        let s = Sphere::new(5000.0, DVec3::ZERO);
+        planarize(&s, &input(d, seeds), &spec(strategy))
+    }
+    .expect("planarize");
+    assert_sane(&r.mesh);
+    (assert_inside_all_planes(&r.mesh), r.mesh)
+}
+
+#[test]
+fn sphere_and_ellipsoid_exact_vertices_are_inside_every_tangent_plane() {
+    let (bad, _) = sphere_like(crate::job::NeighbourStrategy::Exact, false);
+    assert_eq!(bad, 0, "sphere");
+    let (bad, _) = sphere_like(crate::job::NeighbourStrategy::Exact, true);
+    assert_eq!(bad, 0, "ellipsoid");
+}
+
+#[test]
+fn torus_across_the_top_circle_stays_finite() {
+    let t = Torus::new(6000.0, 2000.0, DVec3::ZERO);
+    let d = UvDomain {
+        u: [-40.0, 40.0],
+        v: [40.0, 140.0],
+    };
+    let mut seeds = hex_seeds(&d, 8.0, 0.0, 1);
+    // Three seeds exactly on the top circle (v = 90°): one tangent plane z = r.
+    let n = seeds.len();
+    seeds.retain(|s| (s.1.y - 90.0).abs() > 3.0);
+    for (k, u) in [-16.0, -8.0, 0.0, 8.0, 16.0].into_iter().enumerate() {
+        seeds.push((n + k, DVec2::new(u, 90.0)));
+    }
+    let r = planarize(&t, &input(d, seeds), &PlanarizeSpec::default()).expect("planarize");
+    let m = &r.mesh;
+    for v in &m.vertices {
+        assert!(v.point.is_finite(), "vertex {} {:?}", v.id, v.point);
+    }
+    for p in &m.panels {
+        assert!(p.plane.normal.is_finite() && p.plane.offset.is_finite());
+    }
+    assert!(r.quality.degenerate_vertices > 0, "{:?}", r.quality);
+    assert!(m.diagnostics.iter().any(|d| d.code == "degenerate-vertex"));
+    assert!(serde_json::to_string(&r.quality).is_ok());
+}
+
+#[test]
+fn bad_seeds_are_named() {
+    let d = square(1000.0);
+    let surf = Paraboloid::new(1.0 / 1000.0, 1.0 / 1000.0, DVec3::ZERO);
+    let sp = PlanarizeSpec::default();
+    let mut seeds = hex_seeds(&d, 200.0, 0.1, 1);
+    seeds.push((999, DVec2::new(2000.0, 0.0)));
+    match planarize(&surf, &input(d, seeds), &sp) {
+        Err(PlanarizeError::SeedOutsideDomain { id: 999, u, .. }) => assert_eq!(u, 2000.0),
+        other => panic!("{other:?}"),
+    }
+    let two = vec![(0, DVec2::ZERO), (1, DVec2::new(10.0, 0.0))];
+    assert!(matches!(
+        planarize(&surf, &input(d, two), &sp),
+        Err(PlanarizeError::TooFewSeeds { kept: 2, .. })
+    ));
+    let line: Vec<(usize, DVec2)> = (0..10)
+        .map(|i| (i, DVec2::new(i as f64 * 50.0, 3.0)))
+        .collect();
+    assert!(matches!(
+        planarize(&surf, &input(d, line), &sp),
+        Err(PlanarizeError::Neighbours(
+            super::neighbours::NeighbourError::Collinear { count: 10, .. }
+        ))
+    ));
+    let nan = vec![
+        (0, DVec2::ZERO),
+        (1, DVec2::new(f64::NAN, 0.0)),
+        (2, DVec2::ONE),
+    ];
+    assert!(matches!(
+        planarize(&surf, &input(d, nan), &sp),
+        Err(PlanarizeError::SeedOutsideDomain { id: 1, .. })
+    ));
+}
+
+#[test]
+fn a_seed_at_the_pole_is_dropped_with_a_diagnostic() {
+    let s = Sphere::new(5000.0, DVec3::ZERO);
+    let d = UvDomain {
+        u: [-60.0, 60.0],
+        v: [30.0, 90.0],
+    };
+    let mut seeds = hex_seeds(&d, 8.0, 0.0, 1);
+    let pole = seeds.len();
+    seeds.push((pole, DVec2::new(0.0, 90.0)));
+    let r = planarize(&s, &input(d, seeds), &PlanarizeSpec::default()).expect("planarize");
+    assert!(r
+        .mesh
+        .diagnostics
+        .iter()
+        .any(|x| x.code == "seed-degenerate-normal" && x.seeds == vec![pole]));
+    assert!(r.mesh.panels.iter().all(|p| p.seed != pole));
+    // The v1 side collapses to the pole: no cut there.
+    assert!(r.mesh.cuts.iter().all(|c| c.side != "v1"));
+    let few = vec![
+        (0, DVec2::new(0.0, 90.0)),
+        (1, DVec2::new(10.0, 40.0)),
+        (2, DVec2::new(-10.0, 40.0)),
+    ];
+    match planarize(&s, &input(d, few), &PlanarizeSpec::default()) {
+        Err(PlanarizeError::TooFewSeeds { kept: 2, dropped }) => assert_eq!(dropped, vec![0]),
+        other => panic!("{other:?}"),
+    }
+}
