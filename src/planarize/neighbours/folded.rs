@@ -37,6 +37,12 @@ pub(super) const TPI_DET_REL_FLOOR: f64 = 1e-6;
 /// cocircular (tie) quad, σ ≈ 0 up to rounding, is not flipped back and forth.
 const FOLD_REL_TOL: f64 = REL_LENGTH_TOL;
 
+/// Rounding noise of a TPI vertex in units of ε·|position|/(sine of the normals' spread)²: the
+/// 3×3 solve has condition ~1/|n_a × n_b|·|n_a × n_c|, which grows as (κh)⁻² on fine seeds, so
+/// σ of a tie can exceed [`FOLD_REL_TOL`] there. 64 ulps covers the solve's few dozen flops; a
+/// real fold is orders of magnitude larger (a fraction of the spacing).
+const TPI_NOISE_ULPS: f64 = 64.0;
+
 /// The TPI vertex τa∩τb∩τc, or `None` when the three planes are ill-conditioned.
 pub(super) fn tpi_vertex(seeds: &[SeedPoint], a: usize, b: usize, c: usize) -> Option<DVec3> {
     let (na, nb, nc) = (
@@ -94,8 +100,15 @@ pub(super) fn run(
         let Some(sigma) = signed_dual_length(seeds, orient, q) else {
             return Decision::Degenerate;
         };
-        let len = (seeds[q.b].geo.point - seeds[q.a].geo.point).length();
-        if sigma < -FOLD_REL_TOL * len {
+        let (pa, pb) = (seeds[q.a].geo.point, seeds[q.b].geo.point);
+        let len = (pb - pa).length();
+        let (na, nb) = (seeds[q.a].geo.normal, seeds[q.b].geo.normal);
+        let spread = na.cross(nb).length()
+            * na.cross(seeds[q.c].geo.normal)
+                .length()
+                .min(na.cross(seeds[q.d].geo.normal).length());
+        let noise = TPI_NOISE_ULPS * f64::EPSILON * (pa.length() + len) / spread;
+        if sigma < -(FOLD_REL_TOL * len).max(noise) {
             Decision::Flip
         } else {
             Decision::Keep
