@@ -1,1 +1,207 @@
-fn main() {}
+//! The `plateshell` command: parse arguments, call the library, print, exit.
+//!
+//! Exit codes: 0 success; 1 the run finished but found error-level problems (every output is
+//! still written); 2 bad usage, bad input or an I/O failure (nothing is written).
+
+use clap::{Args, Parser, Subcommand};
+use plateshell::job::NeighbourStrategy;
+use plateshell::pipeline::{self, Options};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const EXAMPLES: &str = "\
+Examples:
+  plateshell run samples/pavilion.toml -o out/pavilion
+  plateshell check samples/saddle-roof.toml --compare
+  plateshell init --template dome my-shell.toml";
+
+/// Turns a freeform surface and a 2D ornament into a buildable shell of planar plates.
+#[derive(Parser)]
+#[command(name = "plateshell", version, about, after_help = EXAMPLES)]
+struct Cli {
+    /// Print nothing but errors.
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every stage of a job and write all outputs to DIR.
+    #[command(after_help = "Example:\n  plateshell run samples/pavilion.toml -o out/pavilion")]
+    Run(RunArgs),
+    /// Run up to the panels and print the quality figures (the fast design loop).
+    #[command(after_help = "Examples:\n  plateshell check samples/pavilion.toml\n  \
+                            plateshell check samples/saddle-roof.toml --compare -o out/saddle")]
+    Check(CheckArgs),
+    /// Write a starter job file from a template.
+    #[command(after_help = "Example:\n  plateshell init --template saddle roof.toml")]
+    Init(InitArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The job file (TOML).
+    job: PathBuf,
+    /// Output folder [default: out/<job name>].
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Override `[planarize] neighbours`.
+    #[arg(long, value_name = "STRATEGY", value_parser = parse_strategy)]
+    neighbours: Option<NeighbourStrategy>,
+    /// Print the wall time per stage and add `timings_ms` to report.json (which then differs
+    /// between runs).
+    #[arg(long)]
+    timings: bool,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// The job file (TOML).
+    job: PathBuf,
+    /// Also write model.json, report.json, ornament.svg and shell.obj to DIR.
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Override `[planarize] neighbours`.
+    #[arg(long, value_name = "STRATEGY", value_parser = parse_strategy, conflicts_with = "compare")]
+    neighbours: Option<NeighbourStrategy>,
+    /// Run all five neighbour strategies and print their quality side by side.
+    #[arg(long)]
+    compare: bool,
+}
+
+#[derive(Args)]
+struct InitArgs {
+    /// Template name (see --list).
+    #[arg(short, long, default_value = "dome")]
+    template: String,
+    /// List the templates and exit.
+    #[arg(long)]
+    list: bool,
+    /// Where to write the job [default: <template>.toml]. An existing file is never
+    /// overwritten.
+    path: Option<PathBuf>,
+}
+
+fn parse_strategy(s: &str) -> Result<NeighbourStrategy, String> {
+    NeighbourStrategy::ALL
+        .into_iter()
+        .find(|k| k.name() == s)
+        .ok_or_else(|| format!("unknown strategy {s:?} (uv, tangent, paper, curvature, exact)"))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let quiet = cli.quiet;
+    let result = match cli.command {
+        Command::Run(a) => run(a, quiet),
+        Command::Check(a) => check(a, quiet),
+        Command::Init(a) => init(a, quiet),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("plateshell: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn default_output(job: &Path) -> PathBuf {
+    let stem = job
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "job".to_string());
+    Path::new("out").join(stem)
+}
+
+fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
+    let job = plateshell::job::load(&a.job)?;
+    let options = Options {
+        neighbours: a.neighbours,
+        timings: a.timings,
+    };
+    let outcome = pipeline::run(&job, &options)?;
+    let dir = a.output.unwrap_or_else(|| default_output(&a.job));
+    pipeline::write_outputs(&dir, &job, &outcome, &options)?;
+    if !quiet {
+        print_lines(&pipeline::summary_lines(&outcome));
+        if a.timings {
+            print_lines(&pipeline::timing_lines(&outcome));
+        }
+        print_lines(&[format!("wrote {}", dir.display())]);
+    }
+    Ok(exit_code(&outcome))
+}
+
+fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
+    let job = plateshell::job::load(&a.job)?;
+    if a.compare {
+        let rows = pipeline::compare(&job)?;
+        print_lines(&pipeline::compare_table(&rows));
+        return Ok(ExitCode::SUCCESS);
+    }
+    let options = Options {
+        neighbours: a.neighbours,
+        timings: false,
+    };
+    let outcome = pipeline::run(&job, &options)?;
+    if let Some(dir) = &a.output {
+        pipeline::write_outputs(dir, &job, &outcome, &options)?;
+    }
+    if !quiet {
+        print_lines(&pipeline::quality_table(&outcome));
+        if let Some(dir) = &a.output {
+            print_lines(&[format!("wrote {}", dir.display())]);
+        }
+    }
+    Ok(exit_code(&outcome))
+}
+
+fn exit_code(outcome: &pipeline::Outcome) -> ExitCode {
+    if outcome.has_errors() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn init(a: InitArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
+    use plateshell::job::templates::{template, TEMPLATES};
+    if a.list {
+        let lines: Vec<String> = TEMPLATES
+            .iter()
+            .map(|(name, about, _)| format!("{name:<10} {about}"))
+            .collect();
+        print_lines(&lines);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let text = template(&a.template).ok_or_else(|| pipeline::PipelineError::UnknownTemplate {
+        name: a.template.clone(),
+    })?;
+    let path = a
+        .path
+        .unwrap_or_else(|| PathBuf::from(format!("{}.toml", a.template)));
+    pipeline::write_new_file(&path, text)?;
+    if !quiet {
+        print_lines(&[format!(
+            "wrote {} (template {}); next: plateshell check {}",
+            path.display(),
+            a.template,
+            path.display()
+        )]);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints lines to stdout; a closed pipe (`| head`) is not an error.
+fn print_lines(lines: &[String]) {
+    let mut out = std::io::stdout().lock();
+    for line in lines {
+        if writeln!(out, "{line}").is_err() {
+            return;
+        }
+    }
+}

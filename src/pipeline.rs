@@ -1,1 +1,411 @@
-//! Runs the stages in order and times them.
+//! Runs the stages in order, times them, and lays the outputs out in a folder.
+//!
+//! `check` and `run` run the same stages until nesting lands; `check` then stops after the
+//! plates. Each stage is a pure
+//! function of the previous stage's data; this module is the only place that strings them
+//! together, and (through [`crate::export::folder`]) the only place that decides file names.
+
+use crate::diagnostics::{has_errors, Diagnostic};
+use crate::export::folder::{OutputError, OutputFolder};
+use crate::export::{model, obj, ornament_svg, report};
+use crate::fabricate::{self, Plates};
+use crate::job::{Job, JobError, NeighbourStrategy};
+use crate::ornament::{self, OrnamentError, SeedSet};
+use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
+use crate::surface::{self, SurfaceSummary};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Samples per side of the uv grid the surface summary is measured on.
+pub const SUMMARY_SAMPLES: usize = 64;
+
+/// How to run a job.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options {
+    /// Overrides `[planarize] neighbours`.
+    pub neighbours: Option<NeighbourStrategy>,
+    /// Record wall times into report.json (making it differ between runs).
+    pub timings: bool,
+}
+
+/// Why a job did not run to the end.
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    /// The job file or a file it names.
+    #[error(transparent)]
+    Job(#[from] JobError),
+    /// The ornament could not produce seeds.
+    #[error("{path}: {source}")]
+    Ornament {
+        /// The job file.
+        path: PathBuf,
+        /// What went wrong.
+        source: OrnamentError,
+    },
+    /// The planarization failed.
+    #[error("{path}: {source}")]
+    Planarize {
+        /// The job file.
+        path: PathBuf,
+        /// What went wrong.
+        source: PlanarizeError,
+    },
+    /// An output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// `init --template` with a name that is no template.
+    #[error("no template {name:?}; `plateshell init --list` shows them")]
+    UnknownTemplate {
+        /// The name given.
+        name: String,
+    },
+    /// `init` would overwrite a file.
+    #[error("{path}: already exists; plateshell init never overwrites a file")]
+    Exists {
+        /// The path given.
+        path: PathBuf,
+    },
+}
+
+/// Everything the stages produced.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The job's name.
+    pub name: String,
+    /// The neighbour strategy used.
+    pub strategy: NeighbourStrategy,
+    /// Bounding box and curvature figures of the surface over its domain.
+    pub surface: SurfaceSummary,
+    /// The seeds.
+    pub seeds: SeedSet,
+    /// The panels and their quality.
+    pub planarized: Planarized,
+    /// The plates, when the job has `[fabricate]`.
+    pub plates: Option<Plates>,
+    /// Wall time per stage, ms.
+    pub timings: Vec<(&'static str, f64)>,
+}
+
+impl Outcome {
+    /// Every diagnostic of every stage, in stage order.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut all = self.seeds.diagnostics.clone();
+        all.extend(self.planarized.mesh.diagnostics.iter().cloned());
+        if let Some(p) = &self.plates {
+            all.extend(p.diagnostics.iter().cloned());
+        }
+        all
+    }
+
+    /// Whether any stage reported an error-level diagnostic.
+    pub fn has_errors(&self) -> bool {
+        has_errors(&self.diagnostics())
+    }
+}
+
+struct Clock {
+    start: Instant,
+    laps: Vec<(&'static str, f64)>,
+}
+
+impl Clock {
+    fn new() -> Self {
+        Clock {
+            start: Instant::now(),
+            laps: Vec::new(),
+        }
+    }
+
+    fn lap(&mut self, stage: &'static str) {
+        let now = Instant::now();
+        self.laps
+            .push((stage, (now - self.start).as_secs_f64() * 1000.0));
+        self.start = now;
+    }
+}
+
+/// Runs every stage of `job`.
+pub fn run(job: &Job, options: &Options) -> Result<Outcome, PipelineError> {
+    let strategy = options.neighbours.unwrap_or(job.planarize.neighbours);
+    let mut clock = Clock::new();
+    let surface = surface::build(&job.surface);
+    let domain = job.surface.domain;
+    let summary = surface::summary(
+        surface.as_ref(),
+        &domain,
+        job.surface.flip_normal,
+        SUMMARY_SAMPLES,
+    );
+    clock.lap("surface");
+    let seeds = ornament::generate(&job.ornament, surface.as_ref(), &domain).map_err(|source| {
+        PipelineError::Ornament {
+            path: job.path.clone(),
+            source,
+        }
+    })?;
+    clock.lap("ornament");
+    let input = PlanarizeInput {
+        seeds: seeds.seeds.iter().map(|s| (s.id, s.uv)).collect(),
+        domain,
+        flip_normal: job.surface.flip_normal,
+        region_border: job.ornament.region_border(REGION_BORDER_SAMPLES),
+    };
+    let mut spec = job.planarize.clone();
+    spec.neighbours = strategy;
+    let planarized = planarize::planarize(surface.as_ref(), &input, &spec).map_err(|source| {
+        PipelineError::Planarize {
+            path: job.path.clone(),
+            source,
+        }
+    })?;
+    clock.lap("planarize");
+    let plates = job
+        .fabricate
+        .as_ref()
+        .map(|spec| fabricate::make_plates(&planarized.mesh, surface.as_ref(), spec));
+    if plates.is_some() {
+        clock.lap("plates");
+    }
+    Ok(Outcome {
+        name: job.meta.name.clone(),
+        strategy,
+        surface: summary,
+        seeds,
+        planarized,
+        plates,
+        timings: clock.laps,
+    })
+}
+
+/// Points on the ornament region's border handed to the boundary cut: enough that the fitted
+/// plane of a smooth border does not depend on the sampling (the fit converges like 1/n²).
+pub const REGION_BORDER_SAMPLES: usize = 256;
+
+/// Writes the outputs of `outcome` into `dir` atomically (all or nothing).
+pub fn write_outputs(
+    dir: &Path,
+    job: &Job,
+    outcome: &Outcome,
+    options: &Options,
+) -> Result<(), PipelineError> {
+    let folder = OutputFolder::create(dir)?;
+    let mesh = &outcome.planarized.mesh;
+    let meta = model::ModelMeta {
+        name: &job.meta.name,
+        neighbours: outcome.strategy.name(),
+    };
+    let plates = outcome.plates.as_ref();
+    folder.write("model.json", |w| model::write_model(w, meta, mesh, plates))?;
+    folder.write("report.json", |w| {
+        report::write_report(w, outcome, options.timings)
+    })?;
+    let flat = ornament::flat_ornament(&job.ornament, &outcome.seeds);
+    folder.write("ornament.svg", |mut w| {
+        ornament_svg::write_ornament_svg(&mut w, &flat)
+    })?;
+    let shell = plates.map_or(mesh, |p| &p.mesh);
+    folder.write("shell.obj", |w| {
+        obj::write_shell_obj(w, &job.meta.name, shell)
+    })?;
+    if let Some(p) = plates {
+        folder.write("plates.obj", |w| {
+            obj::write_plates_obj(w, &job.meta.name, p)
+        })?;
+    }
+    folder.commit()?;
+    Ok(())
+}
+
+/// Writes a new file, refusing to overwrite one (for `init`).
+pub fn write_new_file(path: &Path, text: &str) -> Result<(), PipelineError> {
+    use std::io::Write;
+    let io = |source| {
+        PipelineError::Output(OutputError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    let mut f = match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)
+    {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            return Err(PipelineError::Exists {
+                path: path.to_path_buf(),
+            })
+        }
+        Err(e) => return Err(io(e)),
+    };
+    f.write_all(text.as_bytes()).map_err(io)
+}
+
+/// The quality figures of every strategy, for `check --compare`.
+pub fn compare(job: &Job) -> Result<Vec<(NeighbourStrategy, Outcome)>, PipelineError> {
+    NeighbourStrategy::ALL
+        .into_iter()
+        .map(|s| {
+            let options = Options {
+                neighbours: Some(s),
+                timings: false,
+            };
+            run(job, &options).map(|o| (s, o))
+        })
+        .collect()
+}
+
+/// A few lines saying what a run produced.
+pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
+    let mesh = &outcome.planarized.mesh;
+    let mut lines = vec![format!(
+        "{}: {} seeds, {} panels, {} vertices, {} edges ({} neighbours)",
+        outcome.name,
+        outcome.seeds.seeds.len(),
+        mesh.panels.len(),
+        mesh.vertices.len(),
+        mesh.edges.len(),
+        outcome.strategy.name()
+    )];
+    lines.extend(diagnostic_lines(&outcome.diagnostics()));
+    lines
+}
+
+fn diagnostic_lines(diagnostics: &[Diagnostic]) -> Vec<String> {
+    diagnostics
+        .iter()
+        .map(|d| format!("{} {}: {}", d.level.name(), d.code, d.message))
+        .collect()
+}
+
+/// The wall time per stage as table lines (`--timings`).
+pub fn timing_lines(outcome: &Outcome) -> Vec<String> {
+    let mut lines = vec![format!("{:<12} {:>10}", "stage", "ms")];
+    for (stage, ms) in &outcome.timings {
+        lines.push(format!("{stage:<12} {ms:>10.1}"));
+    }
+    let total: f64 = outcome.timings.iter().map(|(_, ms)| ms).sum();
+    lines.push(format!("{:<12} {total:>10.1}", "total"));
+    lines
+}
+
+/// The quality figures of one run as a two-column table.
+pub fn quality_table(outcome: &Outcome) -> Vec<String> {
+    let rows = flatten(&quality_value(outcome));
+    let mut lines = summary_lines(outcome);
+    let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    lines.extend(rows.iter().map(|(k, v)| format!("{k:<width$}  {v}")));
+    lines
+}
+
+/// The quality figures of several runs side by side, one column per strategy.
+pub fn compare_table(rows: &[(NeighbourStrategy, Outcome)]) -> Vec<String> {
+    let columns: Vec<Vec<(String, String)>> = rows
+        .iter()
+        .map(|(_, o)| flatten(&quality_value(o)))
+        .collect();
+    let Some(first) = columns.first() else {
+        return Vec::new();
+    };
+    let width = first.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut header = format!("{:<width$}", "figure");
+    for (s, _) in rows {
+        header.push_str(&format!("  {:>14}", s.name()));
+    }
+    let mut lines = vec![header];
+    for (i, (key, _)) in first.iter().enumerate() {
+        let mut line = format!("{key:<width$}");
+        for col in &columns {
+            let v = col.get(i).map_or("", |(_, v)| v.as_str());
+            line.push_str(&format!("  {v:>14}"));
+        }
+        lines.push(line);
+    }
+    lines
+}
+
+fn quality_value(outcome: &Outcome) -> Value {
+    serde_json::to_value(&outcome.planarized.quality).unwrap_or(Value::Null)
+}
+
+/// (dotted key, printed value) for every scalar in a JSON tree, in key order.
+fn flatten(value: &Value) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    flatten_into(value, String::new(), &mut out);
+    out
+}
+
+fn flatten_into(value: &Value, key: String, out: &mut Vec<(String, String)>) {
+    let join = |k: &str| {
+        if key.is_empty() {
+            k.to_string()
+        } else {
+            format!("{key}.{k}")
+        }
+    };
+    match value {
+        Value::Object(map) => {
+            for (k, v) in map {
+                flatten_into(v, join(k), out);
+            }
+        }
+        Value::Array(items) => {
+            let text: Vec<String> = items.iter().map(compact).collect();
+            out.push((key, text.join(" ")));
+        }
+        _ => out.push((key, compact(value))),
+    }
+}
+
+fn compact(value: &Value) -> String {
+    match value {
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() => format_figure(x),
+            _ => n.to_string(),
+        },
+        Value::String(s) => s.clone(),
+        Value::Null => "-".to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// Four significant digits, without trailing noise.
+fn format_figure(x: f64) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let magnitude = x.abs().log10().floor();
+    if !(-3.0..6.0).contains(&magnitude) {
+        return format!("{x:.3e}");
+    }
+    let decimals = (3.0 - magnitude).max(0.0) as usize;
+    format!("{x:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_print_with_four_significant_digits() {
+        assert_eq!(format_figure(0.0), "0");
+        assert_eq!(format_figure(1.23456), "1.235");
+        assert_eq!(format_figure(1234.5), "1235");
+        assert_eq!(format_figure(1.5e-7), "1.500e-7");
+    }
+
+    #[test]
+    fn flatten_walks_objects_in_order() {
+        let v: Value = serde_json::json!({"a": {"b": 1, "c": [1, 2]}, "d": "x"});
+        let rows = flatten(&v);
+        assert_eq!(
+            rows,
+            vec![
+                ("a.b".to_string(), "1".to_string()),
+                ("a.c".to_string(), "1 2".to_string()),
+                ("d".to_string(), "x".to_string()),
+            ]
+        );
+    }
+}

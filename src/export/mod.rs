@@ -6,3 +6,4 @@ pub mod labels;
 pub mod model;
 pub mod obj;
 pub mod ornament_svg;
+pub mod report;

@@ -8,9 +8,9 @@
 mod error;
 mod fabricate;
 mod nurbs_file;
-mod seeds_file;
 mod ornament;
 mod planarize;
+mod seeds_file;
 mod surface;
 pub mod templates;
 
