@@ -4,6 +4,7 @@
 //! still written); 2 bad usage, bad input or an I/O failure (nothing is written).
 
 use clap::{Args, Parser, Subcommand};
+use plateshell::export::folder::OutputFolder;
 use plateshell::job::NeighbourStrategy;
 use plateshell::pipeline::{self, Options};
 use std::io::Write;
@@ -123,9 +124,10 @@ fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
         neighbours: a.neighbours,
         timings: a.timings,
     };
-    let outcome = pipeline::run(&job, &options)?;
     let dir = a.output.unwrap_or_else(|| default_output(&a.job));
-    pipeline::write_outputs(&dir, &job, &outcome, &options)?;
+    let folder = OutputFolder::create(&dir)?;
+    let outcome = pipeline::run(&job, &options)?;
+    pipeline::write_outputs(folder, &job, &outcome, &options)?;
     if !quiet {
         print_lines(&pipeline::summary_lines(&outcome));
         if a.timings {
@@ -147,9 +149,10 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         neighbours: a.neighbours,
         timings: false,
     };
+    let folder = a.output.as_deref().map(OutputFolder::create).transpose()?;
     let outcome = pipeline::run(&job, &options)?;
-    if let Some(dir) = &a.output {
-        pipeline::write_outputs(dir, &job, &outcome, &options)?;
+    if let Some(folder) = folder {
+        pipeline::write_outputs(folder, &job, &outcome, &options)?;
     }
     if !quiet {
         print_lines(&pipeline::quality_table(&outcome));

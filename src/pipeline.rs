@@ -182,14 +182,14 @@ pub fn run(job: &Job, options: &Options) -> Result<Outcome, PipelineError> {
 /// plane of a smooth border does not depend on the sampling (the fit converges like 1/n²).
 pub const REGION_BORDER_SAMPLES: usize = 256;
 
-/// Writes the outputs of `outcome` into `dir` atomically (all or nothing).
+/// Writes the outputs of `outcome` into `folder` and moves it into place (all or nothing).
+/// Create the folder before running the stages, so a bad output path fails fast.
 pub fn write_outputs(
-    dir: &Path,
+    folder: OutputFolder,
     job: &Job,
     outcome: &Outcome,
     options: &Options,
 ) -> Result<(), PipelineError> {
-    let folder = OutputFolder::create(dir)?;
     let mesh = &outcome.planarized.mesh;
     let meta = model::ModelMeta {
         name: &job.meta.name,

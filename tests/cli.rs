@@ -1,0 +1,212 @@
+//! End-to-end tests of the `plateshell` binary: samples, determinism, init, help and bad input.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn plateshell(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_plateshell"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the plateshell binary runs")
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn sample(name: &str) -> String {
+    repo().join("samples").join(name).display().to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Every file under `dir`, relative, sorted, with its bytes.
+fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in fs::read_dir(&d).unwrap() {
+            let p = entry.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let bytes = fs::read(&p).unwrap();
+                out.push((p.strip_prefix(dir).unwrap().to_path_buf(), bytes));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+const SAMPLES: [&str; 3] = ["pavilion.toml", "saddle-roof.toml", "ellipsoid-cap.toml"];
+
+#[test]
+fn every_sample_runs_and_reruns_byte_identically() {
+    let tmp = tempfile::tempdir().unwrap();
+    for name in SAMPLES {
+        let a = tmp.path().join(format!("{name}-a"));
+        let b = tmp.path().join(format!("{name}-b"));
+        for dir in [&a, &b] {
+            let o = plateshell(&["run", &sample(name), "-o", dir.to_str().unwrap()], tmp.path());
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+        }
+        let (ta, tb) = (tree(&a), tree(&b));
+        let names: Vec<_> = ta.iter().map(|(p, _)| p.display().to_string()).collect();
+        for want in ["model.json", "report.json", "ornament.svg", "shell.obj"] {
+            assert!(names.iter().any(|n| n == want), "{name}: no {want} in {names:?}");
+        }
+        assert_eq!(ta, tb, "{name}: two runs differ");
+        let model: serde_json::Value =
+            serde_json::from_slice(&fs::read(a.join("model.json")).unwrap()).unwrap();
+        assert_eq!(model["format"], "plateshell-model");
+        assert_eq!(model["version"], 1);
+        assert!(!model["panels"].as_array().unwrap().is_empty());
+        assert_eq!(model["panels"][0]["label"], "P-0001");
+        assert_eq!(model["edges"][0]["label"], "E-0001");
+    }
+}
+
+#[test]
+fn check_prints_quality_and_compare_prints_five_strategies() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = plateshell(&["check", &sample("saddle-roof.toml")], tmp.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("panels"), "{}", stdout(&o));
+    assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0, "check without -o wrote files");
+
+    let o = plateshell(&["check", &sample("saddle-roof.toml"), "--compare"], tmp.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let header = stdout(&o).lines().next().unwrap_or_default().to_string();
+    for s in ["uv", "tangent", "paper", "curvature", "exact"] {
+        assert!(header.contains(s), "{header}");
+    }
+}
+
+#[test]
+fn timings_are_opt_in() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("t");
+    let job = sample("ellipsoid-cap.toml");
+    let o = plateshell(&["run", &job, "-o", dir.to_str().unwrap(), "--timings"], tmp.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("planarize"));
+    let report = fs::read_to_string(dir.join("report.json")).unwrap();
+    assert!(report.contains("timings_ms"));
+    let o = plateshell(&["run", &job, "-o", dir.to_str().unwrap()], tmp.path());
+    assert!(o.status.success());
+    assert!(!fs::read_to_string(dir.join("report.json")).unwrap().contains("timings_ms"));
+}
+
+#[test]
+fn init_writes_each_template_which_then_checks_and_never_overwrites() {
+    let tmp = tempfile::tempdir().unwrap();
+    let list = plateshell(&["init", "--list"], tmp.path());
+    let names: Vec<String> = stdout(&list)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect();
+    assert!(names.len() >= 3, "{names:?}");
+    for name in &names {
+        let file = format!("{name}.toml");
+        let o = plateshell(&["init", "--template", name, &file], tmp.path());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let o = plateshell(&["check", &file], tmp.path());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let again = plateshell(&["init", "--template", name, &file], tmp.path());
+        assert_eq!(again.status.code(), Some(2));
+        assert!(stderr(&again).contains("already exists"));
+    }
+    let o = plateshell(&["init", "--template", "nope"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn version_and_help_with_examples() {
+    let tmp = tempfile::tempdir().unwrap();
+    let v = plateshell(&["--version"], tmp.path());
+    assert!(stdout(&v).starts_with("plateshell "));
+    let h = plateshell(&["--help"], tmp.path());
+    assert!(stdout(&h).contains("Examples:"));
+    assert!(stdout(&h).contains("plateshell run samples/pavilion.toml"));
+}
+
+/// Writes `job` to a temp folder and runs `run` on it: exit 2, one line naming `needles`,
+/// nothing written.
+fn assert_refused(job: &str, needles: &[&str]) {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("job.toml");
+    fs::write(&path, job).unwrap();
+    let out = tmp.path().join("out");
+    let o = plateshell(&["run", "job.toml", "-o", out.to_str().unwrap()], tmp.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{job}\n{err}");
+    assert!(err.starts_with("plateshell: "), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "not one line: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "{err:?} lacks {n:?}");
+    }
+    let left: Vec<_> = fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("job.toml")], "files left behind");
+}
+
+const GOOD_SURFACE: &str = "[surface]\ntype = \"sphere\"\nradius = 5.0\n";
+
+#[test]
+fn bad_jobs_are_refused_with_one_line_naming_the_problem() {
+    assert_refused("[surface\ntype = 1", &["job.toml:1:"]);
+    assert_refused(&format!("{GOOD_SURFACE}colour = 3\n"), &["job.toml:", "colour"]);
+    assert_refused("[surface]\ntype = \"sphere\"\nradius = \"big\"\n", &["job.toml:3:"]);
+    assert_refused("[surface]\ntype = \"sphere\"\nradius = -1.0\n", &["surface.radius", "-1"]);
+    assert_refused("[surface]\ntype = \"sphere\"\nradius = nan\n", &["surface.radius", "NaN"]);
+    assert_refused("[surface]\ntype = \"blob\"\n", &["job.toml:", "blob"]);
+    assert_refused(
+        &format!("{GOOD_SURFACE}[surface.domain]\nu = [10.0, -10.0]\nv = [0.0, 45.0]\n"),
+        &["surface.domain.u"],
+    );
+    assert_refused(
+        &format!("{GOOD_SURFACE}[surface.domain]\nu = [0.0, 10.0]\nv = [0.0, 95.0]\n"),
+        &["surface.domain.v", "95"],
+    );
+    assert_refused(
+        "[surface]\ntype = \"height_field\"\nexpr = \"x*q\"\n",
+        &["surface.expr"],
+    );
+    assert_refused(
+        &format!("{GOOD_SURFACE}[planarize]\nneighbours = \"magic\"\n"),
+        &["job.toml:", "magic"],
+    );
+    assert_refused(
+        &format!("{GOOD_SURFACE}[planarize]\nanisotropy_clamp = 0.0\n"),
+        &["planarize.anisotropy_clamp", "0"],
+    );
+    assert_refused("[job]\nunits = \"ft\"\n[surface]\ntype = \"sphere\"\nradius = 1.0\n", &["ft"]);
+    assert_refused(&format!("{GOOD_SURFACE}[fabricate]\nthickness = 3\n"), &["thickness"]);
+}
+
+#[test]
+fn a_missing_job_file_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = plateshell(&["run", "nowhere.toml"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("nowhere.toml"));
+}
+
+#[test]
+fn an_output_path_that_is_a_file_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    fs::write(tmp.path().join("taken"), b"x").unwrap();
+    let o = plateshell(&["run", &sample("saddle-roof.toml"), "-o", "taken"], tmp.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("taken"));
+    assert_eq!(fs::read(tmp.path().join("taken")).unwrap(), b"x");
+}

@@ -1,0 +1,79 @@
+//! Plates of the samples through the library: bevel signs on a dome and a saddle, and the
+//! mitre and offset invariants on real meshes.
+
+use plateshell::pipeline::{self, Options, Outcome};
+use std::path::PathBuf;
+
+fn run_sample(name: &str) -> Outcome {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples").join(name);
+    let job = plateshell::job::load(&path).expect("the sample loads");
+    pipeline::run(&job, &Options::default()).expect("the sample runs")
+}
+
+fn interior_bevels(o: &Outcome) -> Vec<f64> {
+    let plates = o.plates.as_ref().expect("the sample has [fabricate]");
+    plates
+        .mesh
+        .edges
+        .iter()
+        .zip(&plates.edges)
+        .filter(|(e, _)| e.panels.len() == 2)
+        .map(|(_, c)| c.bevel_deg)
+        .collect()
+}
+
+#[test]
+fn a_dome_has_only_ridges_and_every_inner_face_is_smaller() {
+    let o = run_sample("pavilion.toml");
+    let bevels = interior_bevels(&o);
+    assert!(!bevels.is_empty());
+    let valleys: Vec<_> = bevels.iter().filter(|b| **b <= 0.0).collect();
+    assert!(valleys.is_empty(), "valleys on a dome: {valleys:?}");
+    for p in &o.plates.as_ref().unwrap().plates {
+        assert!(p.area_inner < p.area_outer);
+    }
+}
+
+#[test]
+fn a_saddle_has_ridges_and_valleys() {
+    let o = run_sample("saddle-roof.toml");
+    let bevels = interior_bevels(&o);
+    assert!(bevels.iter().any(|b| *b > 0.0), "no ridge");
+    assert!(bevels.iter().any(|b| *b < 0.0), "no valley");
+}
+
+#[test]
+fn inner_vertices_lie_on_every_plate_offset_plane_and_side_faces_are_mitres() {
+    for name in ["pavilion.toml", "saddle-roof.toml", "ellipsoid-cap.toml"] {
+        let o = run_sample(name);
+        let plates = o.plates.as_ref().unwrap();
+        let m = &plates.mesh;
+        let t = plates.thickness;
+        for p in &m.panels {
+            for &v in &p.vertices {
+                if !m.vertices[v].flags.is_empty() {
+                    continue;
+                }
+                let d = p.plane.signed_distance(plates.inner[v]) + t;
+                assert!(d.abs() <= 1e-9 * t, "{name}: vertex {v}: {d}");
+            }
+        }
+        let size = m.spacing;
+        for e in m.edges.iter().filter(|e| e.panels.len() == 2) {
+            let [a, b] = e.vertices;
+            if !(m.vertices[a].flags.is_empty() && m.vertices[b].flags.is_empty()) {
+                continue;
+            }
+            let (np, nq) = (m.panels[e.panels[0]].plane.normal, m.panels[e.panels[1]].plane.normal);
+            if (np - nq).length() < 1e-6 {
+                continue;
+            }
+            let mitre = (np - nq).normalize();
+            let quad = [m.vertices[a].point, m.vertices[b].point, plates.inner[b], plates.inner[a]];
+            for q in quad {
+                let off = (q - quad[0]).dot(mitre);
+                assert!(off.abs() < 1e-9 * size, "{name}: edge {}: {off}", e.id);
+            }
+        }
+    }
+}
