@@ -12,12 +12,16 @@
 //! lives only in [`job`] (reading) and [`export`] (writing). [`pipeline`] runs the stages.
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
+// `!(x > tol)` is this crate's idiom for "not safely above tol, NaN included": every guard on a
+// user-controlled number must reject NaN, which `x <= tol` silently lets through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod diagnostics;
 pub mod export;
 pub mod fabricate;
 pub mod geom;
 pub mod job;
+pub mod nest;
 pub mod ornament;
 pub mod pipeline;
 pub mod planarize;
