@@ -4,6 +4,8 @@
 pub mod folder;
 pub mod labels;
 pub mod model;
+pub mod nest_json;
+pub mod nest_svg;
 pub mod obj;
 pub mod ornament_svg;
 pub mod report;

@@ -7,6 +7,7 @@
 
 mod error;
 mod fabricate;
+mod nest;
 mod nurbs_file;
 mod ornament;
 mod planarize;
@@ -16,6 +17,7 @@ pub mod templates;
 
 pub use error::{Invalid, JobError};
 pub use fabricate::*;
+pub use nest::*;
 pub use ornament::*;
 pub use planarize::*;
 pub use surface::*;
@@ -72,12 +74,6 @@ impl Default for JobMeta {
     }
 }
 
-/// `[nest]`: stock sheets and nesting. Its keys arrive with the nesting stage; until then the
-/// section must be empty.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NestSpec {}
-
 /// `[output]`: which files to write and how. Its keys arrive with the writers; until then the
 /// section must be empty.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -102,9 +98,9 @@ pub struct JobFile {
     /// `[fabricate]`; without it the run stops after the panels.
     #[serde(default)]
     pub fabricate: Option<FabricateSpec>,
-    /// `[nest]`.
+    /// `[nest]`; without it the plates are not nested.
     #[serde(default)]
-    pub nest: NestSpec,
+    pub nest: Option<NestSpec>,
     /// `[output]`.
     #[serde(default)]
     pub output: OutputSpec,
@@ -125,6 +121,8 @@ pub struct Job {
     pub planarize: PlanarizeSpec,
     /// `[fabricate]`, validated; `None` when the job has no such section.
     pub fabricate: Option<Fabrication>,
+    /// `[nest]`, validated; `None` when the job has no such section.
+    pub nest: Option<Nesting>,
 }
 
 /// Reads, parses, validates and resolves the job at `path`.
@@ -154,6 +152,10 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         Some(f) => Some(f.resolve().map_err(invalid)?),
         None => None,
     };
+    let nest = match &file.nest {
+        Some(n) => Some(n.resolve(fabricate.as_ref()).map_err(invalid)?),
+        None => None,
+    };
     Ok(Job {
         path: path.to_path_buf(),
         meta: file.job,
@@ -161,5 +163,6 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         ornament,
         planarize,
         fabricate,
+        nest,
     })
 }

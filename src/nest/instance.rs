@@ -1,0 +1,301 @@
+//! `plateshell nest`: any parts given as a jagua-rs `ExtBPInstance` (items with shape, demand
+//! and orientation; bins with shape, stock and cost; `min_item_separation`), nested by our
+//! search and returned as a jagua-rs `ExtBPSolution` plus one drawing per used bin.
+
+use super::geometry::{ccw, signed_area};
+use super::search::{self, BinType, Budget, Orientation, PartType, Problem, Progress};
+use super::{DrawnPart, SheetDrawing, FREE_ROTATION_STEPS};
+use glam::DVec2;
+use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
+use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};
+
+/// Why an instance cannot be nested.
+#[derive(Debug, thiserror::Error)]
+pub enum NestError {
+    /// The JSON is not an `ExtBPInstance`.
+    #[error("not a jagua-rs ExtBPInstance: {0}")]
+    Json(#[from] serde_json::Error),
+    /// A value that parses but cannot be used.
+    #[error("{what}: {why}")]
+    Invalid {
+        /// The item, bin or field, e.g. `items[3] (id 7).shape`.
+        what: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// jagua-rs rejected a shape.
+    #[error("{0}")]
+    Setup(#[from] search::SetupError),
+}
+
+/// The nested instance.
+#[derive(Clone)]
+pub struct InstanceResult {
+    /// The solution in jagua-rs's external form (`solution.json`).
+    pub solution: ExtBPSolution,
+    /// One drawing per used bin, in the solution's order.
+    pub sheets: Vec<SheetDrawing>,
+    /// Items (external id, copies) that were not placed: they fit no bin, or stock ran out.
+    pub unplaced: Vec<(u64, usize)>,
+    /// Improvement iterations done.
+    pub iterations: usize,
+}
+
+/// Iterations of the improvement phase for `plateshell nest` (the time limit caps it).
+pub const INSTANCE_MAX_ITERATIONS: usize = 100_000;
+
+/// The outer ring of a shape (a rectangle's four corners), f64.
+pub fn shape_outline(shape: &ExtShape) -> Vec<DVec2> {
+    let ring = |p: &jagua_rs::io::ext_repr::ExtSPolygon| -> Vec<DVec2> {
+        let mut v: Vec<DVec2> =
+            p.0.iter()
+                .map(|&(x, y)| DVec2::new(f64::from(x), f64::from(y)))
+                .collect();
+        if v.len() > 1 && v.first() == v.last() {
+            v.pop();
+        }
+        v
+    };
+    match shape {
+        ExtShape::Rectangle {
+            x_min,
+            y_min,
+            width,
+            height,
+        } => {
+            let (x, y, w, h) = (
+                f64::from(*x_min),
+                f64::from(*y_min),
+                f64::from(*width),
+                f64::from(*height),
+            );
+            vec![
+                DVec2::new(x, y),
+                DVec2::new(x + w, y),
+                DVec2::new(x + w, y + h),
+                DVec2::new(x, y + h),
+            ]
+        }
+        ExtShape::SimplePolygon(p) => ring(p),
+        ExtShape::Polygon(p) => ring(&p.outer),
+        ExtShape::MultiPolygon(ps) => ps.first().map(|p| ring(&p.outer)).unwrap_or_default(),
+    }
+}
+
+fn holes(shape: &ExtShape) -> Vec<Vec<DVec2>> {
+    match shape {
+        ExtShape::Polygon(p) => p
+            .inner
+            .iter()
+            .map(|h| {
+                h.0.iter()
+                    .map(|&(x, y)| DVec2::new(f64::from(x), f64::from(y)))
+                    .collect()
+            })
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
+    let bad = |why: &str| NestError::Invalid {
+        what: what.to_string(),
+        why: why.to_string(),
+    };
+    let mut a: Vec<f64> = match rotation {
+        ExtRotation::Discrete { angles } => {
+            if angles.is_empty() || angles.iter().any(|a| !a.is_finite()) {
+                return Err(bad("discrete angles must be a non-empty list of numbers"));
+            }
+            angles
+                .iter()
+                .map(|&a| f64::from(a).rem_euclid(360.0))
+                .collect()
+        }
+        ExtRotation::Stepped { step } => {
+            let step = f64::from(*step);
+            let n = (360.0 / step).round();
+            if !(step > 0.0 && step <= 360.0 && (n * step - 360.0).abs() <= 360.0 * 1e-6) {
+                return Err(bad("the rotation step must divide 360"));
+            }
+            (0..n as usize).map(|i| i as f64 * 360.0 / n).collect()
+        }
+        ExtRotation::Continuous {} => (0..FREE_ROTATION_STEPS)
+            .map(|i| i as f64 * 360.0 / FREE_ROTATION_STEPS as f64)
+            .collect(),
+    };
+    a.sort_by(f64::total_cmp);
+    a.dedup();
+    Ok(a)
+}
+
+/// Reads an `ExtBPInstance` and nests it with `time_limit_s` as the cap and `seed`.
+pub fn nest_instance(
+    json: &str,
+    time_limit_s: f64,
+    seed: u64,
+    progress: &dyn Fn(Progress),
+) -> Result<InstanceResult, NestError> {
+    let instance: ExtBPInstance = serde_json::from_str(json)?;
+    let spacing = f64::from(instance.min_item_separation);
+    if !(spacing >= 0.0 && spacing.is_finite()) {
+        return Err(NestError::Invalid {
+            what: "min_item_separation".into(),
+            why: format!("{spacing} must be a finite distance ≥ 0"),
+        });
+    }
+    let mut parts = Vec::with_capacity(instance.items.len());
+    for (i, item) in instance.items.iter().enumerate() {
+        let what = format!("items[{i}] (id {})", item.base.id);
+        let shape = ccw(shape_outline(&item.base.shape));
+        if shape.len() < 3 || signed_area(&shape).abs() == 0.0 {
+            return Err(NestError::Invalid {
+                what: format!("{what}.shape"),
+                why: "needs at least three points enclosing an area".into(),
+            });
+        }
+        let rot = angles(
+            &item.base.orientation.rotation,
+            &format!("{what}.orientation"),
+        )?;
+        let mut orientations: Vec<Orientation> = rot
+            .iter()
+            .map(|&r| Orientation {
+                rotation_deg: r,
+                mirrored: false,
+            })
+            .collect();
+        // Reflecting across the axis at angle a, then rotating by r, is the x-axis reflection
+        // followed by the rotation r + 2a.
+        if let Some(&axis) = item.base.orientation.reflection_axes.first() {
+            let a = f64::from(axis);
+            orientations.extend(rot.iter().map(|&r| Orientation {
+                rotation_deg: (r + 2.0 * a).rem_euclid(360.0),
+                mirrored: true,
+            }));
+        }
+        parts.push(PartType {
+            shape,
+            orientations,
+            demand: item.demand as usize,
+        });
+    }
+    let extent = instance
+        .bins
+        .iter()
+        .map(|b| {
+            let (lo, hi) = super::geometry::bbox(&shape_outline(&b.base.shape));
+            (hi - lo).max_element()
+        })
+        .fold(0.0, f64::max);
+    let clearance = search::clearance(spacing, extent);
+    let mut bins: Vec<BinType> = instance
+        .bins
+        .iter()
+        .map(|b| {
+            let outline = shape_outline(&b.base.shape);
+            let hole_area: f64 = holes(&b.base.shape)
+                .iter()
+                .map(|h| signed_area(h).abs())
+                .sum();
+            BinType {
+                shape: b.base.shape.clone(),
+                stock: b.stock,
+                cost: b.cost,
+                area: signed_area(&outline).abs() - hole_area,
+            }
+        })
+        .collect();
+    // Open new bins cheapest per area first, larger first on ties.
+    let mut order: Vec<usize> = (0..bins.len()).collect();
+    order.sort_by(|&a, &b| {
+        let ca = bins[a].cost as f64 / bins[a].area;
+        let cb = bins[b].cost as f64 / bins[b].area;
+        ca.total_cmp(&cb)
+            .then(bins[b].area.total_cmp(&bins[a].area))
+            .then(a.cmp(&b))
+    });
+    bins = order.iter().map(|&i| bins[i].clone()).collect();
+    let problem = Problem {
+        parts,
+        bins,
+        separation: spacing + clearance,
+        clearance,
+    };
+    let solved = search::solve(
+        &problem,
+        Budget {
+            max_iterations: INSTANCE_MAX_ITERATIONS,
+            time_limit_s,
+            seed,
+        },
+        progress,
+    )?;
+    let mut layouts = Vec::new();
+    let mut sheets = Vec::new();
+    let mut cost = 0;
+    let (mut placed_area, mut bin_area) = (0.0, 0.0);
+    for b in &solved.bins {
+        let ext_bin = &instance.bins[order[b.bin]];
+        cost += ext_bin.cost;
+        bin_area += problem.bins[b.bin].area;
+        let mut placed_items = Vec::new();
+        let mut drawn = Vec::new();
+        for p in &b.placed {
+            let item = &instance.items[p.part];
+            placed_area += signed_area(&problem.parts[p.part].shape).abs();
+            placed_items.push(ExtPlacedItem {
+                item_id: item.base.id,
+                transformation: ExtTransformation {
+                    reflected: p.pose.mirrored,
+                    rotation: p.pose.rotation_deg as f32,
+                    translation: (p.pose.translation.x as f32, p.pose.translation.y as f32),
+                },
+            });
+            drawn.push(DrawnPart {
+                label: format!("{}", item.base.id),
+                polygon: p.pose.apply_polygon(&problem.parts[p.part].shape),
+                inner: None,
+            });
+        }
+        layouts.push(ExtLayout {
+            container_id: ext_bin.base.id,
+            placed_items,
+            density: b.utilization as f32,
+        });
+        sheets.push(SheetDrawing {
+            name: format!("bin {}", ext_bin.base.id),
+            outline: shape_outline(&ext_bin.base.shape),
+            holes: holes(&ext_bin.base.shape),
+            usable: None,
+            parts: drawn,
+        });
+    }
+    let mut unplaced: Vec<(u64, usize)> = Vec::new();
+    for &part in &solved.fits_nowhere {
+        unplaced.push((instance.items[part].base.id, problem.parts[part].demand));
+    }
+    for &(part, _) in &solved.unplaced {
+        let id = instance.items[part].base.id;
+        match unplaced.iter_mut().find(|(i, _)| *i == id) {
+            Some(u) => u.1 += 1,
+            None => unplaced.push((id, 1)),
+        }
+    }
+    unplaced.sort_unstable();
+    Ok(InstanceResult {
+        solution: ExtBPSolution {
+            cost,
+            layouts,
+            density: if bin_area > 0.0 {
+                (placed_area / bin_area) as f32
+            } else {
+                0.0
+            },
+            run_time_sec: solved.time_s as u64,
+        },
+        sheets,
+        unplaced,
+        iterations: solved.iterations,
+    })
+}

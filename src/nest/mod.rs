@@ -1,0 +1,427 @@
+//! Nesting (DESIGN §6): the plates' footprints placed on stock sheets, and the `plateshell nest`
+//! solver for any jagua-rs bin-packing instance.
+//!
+//! This module owns the parts (each plate's footprint in its frame: the union of its outer and
+//! inner outlines), the allowed orientations (`free`, `steps`, `grain`, optionally mirrored),
+//! the search ([`search`]: jagua-rs for collision detection only; construction and improvement
+//! are ours), the [`Layout`] it returns and the drawings of the used sheets.
+//!
+//! Sheet coordinates: x along the sheet's length, y along its width, origin at a corner, mm.
+//! A placement maps the panel frame to the sheet: mirror y → −y first when `mirrored`, then
+//! rotate by `rotation_deg` counter-clockwise about the frame origin, then translate by (x, y).
+//!
+//! Determinism: the improvement phase runs a fixed, seeded number of iterations
+//! (`max_iterations`); the time limit only caps it. The same job therefore gives the same layout
+//! on any machine fast enough to finish the iterations within the limit.
+
+mod geometry;
+mod instance;
+pub mod search;
+
+pub use geometry::{footprint, inflated_area, Pose};
+pub use instance::{nest_instance, InstanceResult, NestError, INSTANCE_MAX_ITERATIONS};
+pub use search::Progress;
+
+use crate::diagnostics::{Diagnostic, Level};
+use crate::fabricate::Plates;
+use crate::job::{Nesting, Rotation};
+use glam::DVec2;
+use jagua_rs::io::ext_repr::ExtShape;
+use search::{BinType, Budget, Orientation, PartType, Problem};
+use serde::Serialize;
+
+/// Angles per turn sampled for `rotation = "free"` (and jagua-rs `continuous` rotation), besides
+/// each part's minimum-area-rectangle alignments: every 15°.
+pub const FREE_ROTATION_STEPS: usize = 24;
+
+/// Where one panel lies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Placement {
+    /// Index into [`Layout::sheets`].
+    pub sheet: usize,
+    /// Translation x (along the sheet's length), mm.
+    pub x: f64,
+    /// Translation y (along the sheet's width), mm.
+    pub y: f64,
+    /// Rotation, degrees counter-clockwise, in [0, 360).
+    pub rotation_deg: f64,
+    /// Mirrored (y → −y) before the rotation.
+    pub mirrored: bool,
+}
+
+impl Placement {
+    /// The pose as a transform.
+    pub fn pose(&self) -> Pose {
+        Pose {
+            rotation_deg: self.rotation_deg,
+            mirrored: self.mirrored,
+            translation: DVec2::new(self.x, self.y),
+        }
+    }
+}
+
+/// One used sheet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SheetUse {
+    /// Index in [`Layout::sheets`] (0-based; `sheet-001` is 0).
+    pub id: usize,
+    /// Index of the stock size in [`Nesting::sheets`].
+    pub stock: usize,
+    /// Stock name.
+    pub name: String,
+    /// Width (sheet y), mm.
+    pub width_mm: f64,
+    /// Length (sheet x), mm.
+    pub length_mm: f64,
+    /// Panels on it, sorted.
+    pub panels: Vec<usize>,
+    /// Footprint area / sheet area.
+    pub utilization: f64,
+}
+
+/// The figures of report.json `nesting`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NestSummary {
+    /// Sheets used.
+    pub sheets_used: usize,
+    /// ceil(Σ footprint area inflated by half the spacing / largest usable sheet area).
+    pub lower_bound: usize,
+    /// Σ footprint area / Σ used sheet area.
+    pub utilization: f64,
+    /// Per used sheet, in sheet order.
+    pub utilization_per_sheet: Vec<f64>,
+    /// Spacing, mm.
+    pub spacing_mm: f64,
+    /// Edge margin, mm.
+    pub edge_margin_mm: f64,
+    /// Extra distance kept beyond spacing and margin because touching counts as collision, mm.
+    pub clearance_mm: f64,
+    /// Improvement iterations done (equal to the budget unless the time limit stopped it).
+    pub iterations: usize,
+    /// Search seed.
+    pub random_seed: u64,
+    /// Seconds spent (not part of the reproducible output).
+    pub time_s: f64,
+}
+
+/// The nested plates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Layout {
+    /// Used sheets, fullest first.
+    pub sheets: Vec<SheetUse>,
+    /// Per panel id: its placement, or `None` with an error diagnostic naming it.
+    pub placements: Vec<Option<Placement>>,
+    /// Figures.
+    pub summary: NestSummary,
+    /// Panels that fit no sheet or found no stock left.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// One part drawn on a sheet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DrawnPart {
+    /// Label written inside it.
+    pub label: String,
+    /// Cut contour in sheet coordinates (the footprint), counter-clockwise.
+    pub polygon: Vec<DVec2>,
+    /// The other face's contour where it differs (plates: the inner face), sheet coordinates.
+    pub inner: Option<Vec<DVec2>>,
+}
+
+/// A used sheet as plain geometry, for the SVG writer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SheetDrawing {
+    /// Title.
+    pub name: String,
+    /// Stock outline, sheet coordinates.
+    pub outline: Vec<DVec2>,
+    /// Holes in the stock.
+    pub holes: Vec<Vec<DVec2>>,
+    /// The usable area inside the edge margin, if there is one.
+    pub usable: Option<Vec<DVec2>>,
+    /// Parts.
+    pub parts: Vec<DrawnPart>,
+}
+
+/// The allowed orientations of a part under `spec`.
+fn orientations(spec: &Nesting, part: &[DVec2]) -> Vec<Orientation> {
+    let mut angles: Vec<f64> = match spec.rotation {
+        Rotation::Grain => vec![0.0, 180.0],
+        Rotation::Steps(s) => {
+            let n = (360.0 / s).round() as usize;
+            (0..n).map(|i| i as f64 * 360.0 / n as f64).collect()
+        }
+        Rotation::Free => {
+            let mut a: Vec<f64> = (0..FREE_ROTATION_STEPS)
+                .map(|i| i as f64 * 360.0 / FREE_ROTATION_STEPS as f64)
+                .collect();
+            a.extend(geometry::min_rectangle_angles(part));
+            a
+        }
+    };
+    angles.sort_by(f64::total_cmp);
+    angles.dedup();
+    let mut out: Vec<Orientation> = angles
+        .iter()
+        .map(|&a| Orientation {
+            rotation_deg: a,
+            mirrored: false,
+        })
+        .collect();
+    if spec.mirror {
+        out.extend(angles.iter().map(|&a| Orientation {
+            rotation_deg: a,
+            mirrored: true,
+        }));
+    }
+    out
+}
+
+fn rect(x: f64, y: f64, length: f64, width: f64) -> Vec<DVec2> {
+    vec![
+        DVec2::new(x, y),
+        DVec2::new(x + length, y),
+        DVec2::new(x + length, y + width),
+        DVec2::new(x, y + width),
+    ]
+}
+
+/// The footprint of each plate in its frame (the union of outer and inner faces).
+pub fn footprints(plates: &Plates) -> Vec<Vec<DVec2>> {
+    plates
+        .plates
+        .iter()
+        .map(|p| footprint(&p.outline, &p.inner_outline))
+        .collect()
+}
+
+/// Nests the plates on the stock sheets of `spec` (pure apart from the clock that caps the
+/// improvement phase). Every panel is placed exactly once or named in an error diagnostic.
+pub fn nest_plates(plates: &Plates, spec: &Nesting, progress: &dyn Fn(Progress)) -> Layout {
+    let parts = footprints(plates);
+    nest_parts(&parts, spec, progress)
+}
+
+/// [`nest_plates`] for plain footprints (panel id = index), counter-clockwise, mm.
+pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progress)) -> Layout {
+    let s = spec.spacing_mm;
+    let m = spec.edge_margin_mm;
+    let extent = spec
+        .sheets
+        .iter()
+        .map(|sh| sh.length_mm.max(sh.width_mm))
+        .fold(0.0, f64::max);
+    let clearance = search::clearance(s, extent);
+    let separation = s + clearance;
+    // New sheets are opened largest first (fewest sheets); stock order breaks ties.
+    let mut order: Vec<usize> = (0..spec.sheets.len()).collect();
+    order.sort_by(|&a, &b| {
+        let area = |i: usize| spec.sheets[i].length_mm * spec.sheets[i].width_mm;
+        area(b).total_cmp(&area(a)).then(a.cmp(&b))
+    });
+    // jagua-rs deflates the container by separation/2 and inflates parts by separation/2, so a
+    // part's own polygon stays `separation` inside the container: the container is the sheet
+    // less (margin − separation).
+    let bins: Vec<BinType> = order
+        .iter()
+        .map(|&i| {
+            let sh = &spec.sheets[i];
+            let inset = m - separation;
+            BinType {
+                shape: ExtShape::Rectangle {
+                    x_min: inset as f32,
+                    y_min: inset as f32,
+                    width: (sh.length_mm - 2.0 * inset) as f32,
+                    height: (sh.width_mm - 2.0 * inset) as f32,
+                },
+                stock: sh.count.unwrap_or(usize::MAX),
+                cost: 1,
+                area: sh.length_mm * sh.width_mm,
+            }
+        })
+        .collect();
+    let problem = Problem {
+        parts: parts
+            .iter()
+            .map(|p| PartType {
+                shape: geometry::ccw(p.clone()),
+                orientations: orientations(spec, p),
+                demand: 1,
+            })
+            .collect(),
+        bins,
+        separation,
+        clearance,
+    };
+    let usable = spec
+        .sheets
+        .iter()
+        .map(|sh| (sh.length_mm - 2.0 * m) * (sh.width_mm - 2.0 * m))
+        .fold(0.0, f64::max);
+    let needed: f64 = parts.iter().map(|p| inflated_area(p, 0.5 * s)).sum();
+    let lower_bound = if parts.is_empty() {
+        0
+    } else {
+        (needed / usable).ceil() as usize
+    };
+    let budget = Budget {
+        max_iterations: spec.max_iterations,
+        time_limit_s: spec.time_limit_s,
+        seed: spec.random_seed,
+    };
+    let mut diagnostics = Vec::new();
+    let solved = match search::solve(&problem, budget, progress) {
+        Ok(solved) => solved,
+        Err(e) => {
+            // A footprint jagua-rs cannot take (degenerate polygon): name it, place nothing.
+            diagnostics.push(Diagnostic::new(
+                Level::Error,
+                "nest-failed",
+                format!("nesting could not start: {e}"),
+            ));
+            search::Solved {
+                bins: Vec::new(),
+                unplaced: (0..parts.len()).map(|p| (p, 0)).collect(),
+                fits_nowhere: Vec::new(),
+                iterations: 0,
+                time_s: 0.0,
+            }
+        }
+    };
+    let mut placements: Vec<Option<Placement>> = vec![None; parts.len()];
+    let mut sheets = Vec::new();
+    for (id, b) in solved.bins.iter().enumerate() {
+        let stock = order[b.bin];
+        let sh = &spec.sheets[stock];
+        let mut panels: Vec<usize> = b.placed.iter().map(|p| p.part).collect();
+        panels.sort_unstable();
+        for p in &b.placed {
+            placements[p.part] = Some(Placement {
+                sheet: id,
+                x: p.pose.translation.x,
+                y: p.pose.translation.y,
+                rotation_deg: p.pose.rotation_deg.rem_euclid(360.0),
+                mirrored: p.pose.mirrored,
+            });
+        }
+        sheets.push(SheetUse {
+            id,
+            stock,
+            name: sh.name.clone(),
+            width_mm: sh.width_mm,
+            length_mm: sh.length_mm,
+            panels,
+            utilization: b.utilization,
+        });
+    }
+    for &p in &solved.fits_nowhere {
+        diagnostics.push(fits_nowhere(p, &parts[p], spec));
+    }
+    let mut no_stock: Vec<usize> = solved.unplaced.iter().map(|&(p, _)| p).collect();
+    no_stock.sort_unstable();
+    if !no_stock.is_empty() {
+        {
+            diagnostics.push(
+                Diagnostic::new(
+                    Level::Error,
+                    "sheet-stock-exhausted",
+                    format!(
+                        "panels {no_stock:?} fit a sheet but no stock is left: raise a sheet's \
+                         count or add a size"
+                    ),
+                )
+                .with_panels(no_stock),
+            );
+        }
+    }
+    let placed_area: f64 = sheets
+        .iter()
+        .flat_map(|s| s.panels.iter())
+        .map(|&p| geometry::signed_area(&parts[p]).abs())
+        .sum();
+    let sheet_area: f64 = sheets.iter().map(|s| s.length_mm * s.width_mm).sum();
+    Layout {
+        summary: NestSummary {
+            sheets_used: sheets.len(),
+            lower_bound,
+            utilization: if sheet_area > 0.0 {
+                placed_area / sheet_area
+            } else {
+                0.0
+            },
+            utilization_per_sheet: sheets.iter().map(|s| s.utilization).collect(),
+            spacing_mm: s,
+            edge_margin_mm: m,
+            clearance_mm: clearance,
+            iterations: solved.iterations,
+            random_seed: spec.random_seed,
+            time_s: solved.time_s,
+        },
+        sheets,
+        placements,
+        diagnostics,
+    }
+}
+
+/// The error for a panel that fits no sheet, with its size and, if it would fit exactly
+/// (within the clearance), the hint that touching counts as collision.
+fn fits_nowhere(panel: usize, part: &[DVec2], spec: &Nesting) -> Diagnostic {
+    let (lo, hi) = geometry::bbox(part);
+    let size = hi - lo;
+    let largest = spec
+        .sheets
+        .iter()
+        .map(|s| {
+            format!(
+                "{:?} usable {} × {} mm",
+                s.name,
+                s.width_mm - 2.0 * spec.edge_margin_mm,
+                s.length_mm - 2.0 * spec.edge_margin_mm
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    Diagnostic::new(
+        Level::Error,
+        "panel-fits-no-sheet",
+        format!(
+            "panel {panel} ({:.1} × {:.1} mm along its grain × across) fits no sheet in any \
+             allowed orientation ({largest}); a part must stay clear of the margin line, so an \
+             exact fit needs a slightly smaller edge_margin_mm, a larger sheet or rotation = \"free\"",
+            size.x, size.y
+        ),
+    )
+    .with_panels(vec![panel])
+}
+
+/// Drawings of the used sheets: stock outline, usable area, each panel's footprint (labelled
+/// `labels[panel]`) and, where it differs, its inner face.
+pub fn sheet_drawings(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<SheetDrawing> {
+    let parts = footprints(plates);
+    let m = layout.summary.edge_margin_mm;
+    layout
+        .sheets
+        .iter()
+        .map(|s| SheetDrawing {
+            name: s.name.clone(),
+            outline: rect(0.0, 0.0, s.length_mm, s.width_mm),
+            holes: Vec::new(),
+            usable: (m > 0.0).then(|| rect(m, m, s.length_mm - 2.0 * m, s.width_mm - 2.0 * m)),
+            parts: s
+                .panels
+                .iter()
+                .filter_map(|&p| {
+                    let pose = layout.placements.get(p).copied().flatten()?.pose();
+                    let plate = &plates.plates[p];
+                    let inner = (plate.inner_outline != plate.outline)
+                        .then(|| pose.apply_polygon(&plate.inner_outline));
+                    Some(DrawnPart {
+                        label: labels.get(p).cloned().unwrap_or_else(|| format!("{p}")),
+                        polygon: pose.apply_polygon(&parts[p]),
+                        inner,
+                    })
+                })
+                .collect(),
+        })
+        .collect()
+}

@@ -1,0 +1,268 @@
+//! Layouts checked with our own f64 polygon geometry, independently of jagua-rs: every part
+//! inside its sheet less the edge margin, every pair at least `spacing_mm` apart, every panel
+//! placed exactly once or named in an error diagnostic, grain along the sheet's length.
+
+use glam::DVec2;
+use plateshell::job::{Nesting, Rotation, Sheet};
+use plateshell::nest::{nest_parts, Layout};
+
+/// Float noise allowed in the checks, mm: coordinates are ≤ 16 m, f64 gives 1e-12 relative.
+const CHECK_TOL: f64 = 1e-6;
+
+fn seg_dist(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
+    let orient = |p: DVec2, q: DVec2, r: DVec2| (q - p).perp_dot(r - p);
+    let (o1, o2, o3, o4) = (
+        orient(a, b, c),
+        orient(a, b, d),
+        orient(c, d, a),
+        orient(c, d, b),
+    );
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        return 0.0;
+    }
+    let pt_seg = |p: DVec2, s: DVec2, t: DVec2| {
+        let e = t - s;
+        let u = ((p - s).dot(e) / e.length_squared()).clamp(0.0, 1.0);
+        p.distance(s + e * u)
+    };
+    pt_seg(a, c, d)
+        .min(pt_seg(b, c, d))
+        .min(pt_seg(c, a, b))
+        .min(pt_seg(d, a, b))
+}
+
+fn inside(p: DVec2, poly: &[DVec2]) -> bool {
+    let mut c = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            c = !c;
+        }
+    }
+    c
+}
+
+fn poly_dist(p: &[DVec2], q: &[DVec2]) -> f64 {
+    if inside(p[0], q) || inside(q[0], p) {
+        return 0.0;
+    }
+    let mut d = f64::INFINITY;
+    for i in 0..p.len() {
+        for j in 0..q.len() {
+            d = d.min(seg_dist(
+                p[i],
+                p[(i + 1) % p.len()],
+                q[j],
+                q[(j + 1) % q.len()],
+            ));
+        }
+    }
+    d
+}
+
+/// Mirror y, rotate, translate: DESIGN §7, written out again here.
+fn place(poly: &[DVec2], x: f64, y: f64, rot_deg: f64, mirrored: bool) -> Vec<DVec2> {
+    let (s, c) = rot_deg.to_radians().sin_cos();
+    poly.iter()
+        .map(|p| {
+            let py = if mirrored { -p.y } else { p.y };
+            DVec2::new(c * p.x - s * py + x, s * p.x + c * py + y)
+        })
+        .collect()
+}
+
+/// Checks a layout and returns the placed polygons per sheet.
+fn check(layout: &Layout, parts: &[Vec<DVec2>], spec: &Nesting) -> Vec<Vec<Vec<DVec2>>> {
+    assert_eq!(layout.placements.len(), parts.len());
+    let mut on_sheets = vec![Vec::new(); layout.sheets.len()];
+    for (id, pl) in layout.placements.iter().enumerate() {
+        match pl {
+            Some(pl) => {
+                let sheet = &layout.sheets[pl.sheet];
+                assert!(
+                    sheet.panels.contains(&id),
+                    "panel {id} not listed on its sheet"
+                );
+                let poly = place(&parts[id], pl.x, pl.y, pl.rotation_deg, pl.mirrored);
+                let m = spec.edge_margin_mm;
+                for p in &poly {
+                    assert!(
+                        p.x >= m - CHECK_TOL
+                            && p.y >= m - CHECK_TOL
+                            && p.x <= sheet.length_mm - m + CHECK_TOL
+                            && p.y <= sheet.width_mm - m + CHECK_TOL,
+                        "panel {id} leaves sheet {} at {p}",
+                        pl.sheet
+                    );
+                }
+                on_sheets[pl.sheet].push((id, poly));
+            }
+            None => assert!(
+                layout
+                    .diagnostics
+                    .iter()
+                    .any(|d| d.level == plateshell::Level::Error && d.panels.contains(&id)),
+                "panel {id} neither placed nor reported"
+            ),
+        }
+    }
+    let listed: usize = layout.sheets.iter().map(|s| s.panels.len()).sum();
+    let placed = layout.placements.iter().filter(|p| p.is_some()).count();
+    assert_eq!(listed, placed, "a panel is listed on two sheets or on none");
+    for sheet in &on_sheets {
+        for i in 0..sheet.len() {
+            for j in i + 1..sheet.len() {
+                let d = poly_dist(&sheet[i].1, &sheet[j].1);
+                assert!(
+                    d >= spec.spacing_mm - CHECK_TOL,
+                    "panels {} and {} are {d} mm apart (spacing {})",
+                    sheet[i].0,
+                    sheet[j].0,
+                    spec.spacing_mm
+                );
+            }
+        }
+    }
+    on_sheets
+        .into_iter()
+        .map(|s| s.into_iter().map(|(_, p)| p).collect())
+        .collect()
+}
+
+/// Deterministic pseudo-random numbers for the test parts.
+struct Lcg(u64);
+impl Lcg {
+    fn unit(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Star-shaped (often non-convex) polygons around the origin, like plates in their frames.
+fn parts(n: usize, size: f64, seed: u64) -> Vec<Vec<DVec2>> {
+    let mut r = Lcg(seed);
+    (0..n)
+        .map(|_| {
+            let k = 5 + (r.unit() * 4.0) as usize;
+            let s = size * (0.4 + 0.6 * r.unit());
+            let aspect = 0.5 + r.unit();
+            (0..k)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * (i as f64 + 0.3 * r.unit()) / k as f64;
+                    let rad = s * (0.55 + 0.45 * r.unit());
+                    DVec2::new(rad * a.cos() * aspect, rad * a.sin())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn spec(rotation: Rotation, mirror: bool) -> Nesting {
+    Nesting {
+        sheets: vec![
+            Sheet {
+                name: "big".into(),
+                width_mm: 600.0,
+                length_mm: 1200.0,
+                count: Some(2),
+            },
+            Sheet {
+                name: "small".into(),
+                width_mm: 400.0,
+                length_mm: 600.0,
+                count: None,
+            },
+        ],
+        spacing_mm: 4.0,
+        edge_margin_mm: 5.0,
+        rotation,
+        mirror,
+        time_limit_s: 20.0,
+        random_seed: 7,
+        max_iterations: 30,
+    }
+}
+
+#[test]
+fn free_layout_keeps_margin_and_spacing_and_places_every_panel_once() {
+    let mut ps = parts(40, 110.0, 3);
+    // One panel larger than every sheet: reported, never dropped silently.
+    ps.push(vec![
+        DVec2::new(-700.0, -10.0),
+        DVec2::new(700.0, -10.0),
+        DVec2::new(700.0, 10.0),
+        DVec2::new(-700.0, 10.0),
+    ]);
+    let spec = spec(Rotation::Free, true);
+    let layout = nest_parts(&ps, &spec, &|_| {});
+    check(&layout, &ps, &spec);
+    assert!(layout.placements[40].is_none());
+    let d = layout
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "panel-fits-no-sheet")
+        .expect("the oversize panel is reported");
+    assert_eq!(d.panels, vec![40]);
+    assert!(layout.placements[..40].iter().all(Option::is_some));
+    assert!(layout.summary.sheets_used >= layout.summary.lower_bound);
+    println!(
+        "free: {} sheets, lower bound {}, utilization {:.3}",
+        layout.summary.sheets_used, layout.summary.lower_bound, layout.summary.utilization
+    );
+}
+
+#[test]
+fn grain_layout_keeps_every_grain_along_the_sheet_length() {
+    let ps = parts(30, 120.0, 11);
+    let spec = spec(Rotation::Grain, false);
+    let layout = nest_parts(&ps, &spec, &|_| {});
+    check(&layout, &ps, &spec);
+    for (id, pl) in layout.placements.iter().enumerate() {
+        let pl = pl.expect("every panel fits");
+        // The frame's x axis (the grain) mapped to the sheet must be ±x (the sheet's length).
+        let g = place(&[DVec2::X], 0.0, 0.0, pl.rotation_deg, pl.mirrored)[0];
+        assert!(
+            g.y.abs() < 1e-9 && g.x.abs() > 1.0 - 1e-9,
+            "panel {id} grain {g}"
+        );
+        assert!(!pl.mirrored);
+    }
+}
+
+#[test]
+fn same_seed_same_layout() {
+    let ps = parts(20, 100.0, 5);
+    let spec = spec(Rotation::Steps(90.0), false);
+    let a = nest_parts(&ps, &spec, &|_| {});
+    let b = nest_parts(&ps, &spec, &|_| {});
+    assert_eq!(a.placements, b.placements);
+    check(&a, &ps, &spec);
+}
+
+#[test]
+fn an_exact_fit_is_reported_not_overlapped() {
+    // 590 = 600 − 2 × 5 mm margin exactly: touching the margin line counts as collision.
+    let exact = vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(100.0, 0.0),
+        DVec2::new(100.0, 390.0),
+        DVec2::new(0.0, 390.0),
+    ];
+    let mut spec = spec(Rotation::Grain, false);
+    spec.sheets.remove(0);
+    let layout = nest_parts(&[exact.clone()], &spec, &|_| {});
+    assert!(layout.placements[0].is_none());
+    assert_eq!(layout.diagnostics[0].code, "panel-fits-no-sheet");
+    // One clearance smaller fits.
+    let shrink = layout.summary.clearance_mm;
+    let fits: Vec<DVec2> = exact
+        .iter()
+        .map(|p| *p * (1.0 - 2.0 * shrink / 390.0))
+        .collect();
+    let layout = nest_parts(&[fits.clone()], &spec, &|_| {});
+    check(&layout, &[fits], &spec);
+    assert!(layout.placements[0].is_some());
+}
