@@ -131,7 +131,8 @@ pub(crate) fn assemble(
         }
     }
     sides.par_sort_unstable();
-    let mut edge_list: Vec<(usize, usize, Option<(usize, usize)>)> = Vec::new(); // (p, side, other)
+    type EdgeRow = (usize, usize, Option<(usize, usize)>); // (panel, side, other panel's side)
+    let mut edge_list: Vec<EdgeRow> = Vec::new();
     let mut k = 0;
     while k < sides.len() {
         let mut e = k + 1;

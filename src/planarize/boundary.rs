@@ -252,6 +252,7 @@ pub fn fit_plane(pts: &[DVec3], normals: &[DVec3]) -> Option<Plane> {
 
 /// Eigenvalues (ascending) and unit eigenvectors of a symmetric 3×3 matrix, by cyclic Jacobi
 /// rotations (converges quadratically; 50 sweeps is far beyond what f64 needs).
+#[allow(clippy::needless_range_loop)]
 fn symmetric_eigen_3x3(m: DMat3) -> ([f64; 3], [DVec3; 3]) {
     let mut a = [[0.0; 3]; 3];
     for (i, row) in a.iter_mut().enumerate() {

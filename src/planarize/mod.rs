@@ -137,6 +137,7 @@ pub fn planarize(
         cuts: cuts.iter().map(|c| c.plane).collect(),
         far_dist,
         ray_len: tpi::RAY_LENGTH_FACTOR * (extent + far_dist),
+        centre: centroid,
     };
 
     let mut stats = TpiStats::default();
@@ -176,10 +177,9 @@ pub fn planarize(
                         .iter()
                         .map(|&t_idx| (tri_key(t_idx), tri_v[t_idx].0, tri_v[t_idx].1))
                         .collect();
-                    let poly = tpi::fan_polygon(&ctx, i, &f.ring, &verts, f.closed, |a, b| {
-                        VKey::Far(a.min(b), a.max(b))
-                    });
-                    tpi::clip_all(&ctx, i, poly).map_err(|_| tpi::unclosed(&seeds[i]))
+                    let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
+                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, handed[i] > 0.0, far)
+                        .map_err(|_| tpi::unclosed(&seeds[i]))
                 })
                 .collect();
             (polys?, reverse)
@@ -242,8 +242,8 @@ pub fn planarize(
                             (key, p, fl)
                         })
                         .collect();
-                    let poly = tpi::fan_polygon(&ctx, i, &f.ring, &verts, f.closed, VKey::FarOwn);
-                    tpi::clip_all(&ctx, i, poly).map_err(|_| tpi::unclosed(&seeds[i]))
+                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, true, VKey::FarOwn)
+                        .map_err(|_| tpi::unclosed(&seeds[i]))
                 })
                 .collect();
             (polys?, false)
@@ -287,6 +287,28 @@ pub fn planarize(
         neighbour_stats,
         tpi_stats: stats,
     })
+}
+
+/// Builds seed `i`'s polygon and clips it by the cuts: an open fan's rays are joined by a
+/// straight far side first, by an arc through the fan's gap if that leaves the panel open.
+fn close_and_clip(
+    ctx: &Ctx,
+    i: usize,
+    ring: &[usize],
+    verts: &[(VKey, DVec3, u8)],
+    closed: bool,
+    ccw: bool,
+    far: impl Fn(usize, usize) -> VKey + Copy,
+) -> Result<Vec<Corner>, ()> {
+    let poly = tpi::fan_polygon(ctx, i, ring, verts, closed, None, far);
+    match tpi::clip_all(ctx, i, poly) {
+        Ok(p) => Ok(p),
+        Err(()) if !closed => {
+            let poly = tpi::fan_polygon(ctx, i, ring, verts, closed, Some(ccw), far);
+            tpi::clip_all(ctx, i, poly)
+        }
+        Err(()) => Err(()),
+    }
 }
 
 /// Diagnostics for flagged vertices, naming the panels around them.

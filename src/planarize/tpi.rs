@@ -51,12 +51,17 @@ pub(crate) enum VKey {
     FarOwn(usize, usize),
     /// A point on a panel's far side made by a cut (panel, serial). Never survives.
     Local(usize, usize),
+    /// A point of the arc that joins an open fan's two rays far out (panel, index).
+    Arc(usize, usize),
 }
 
 impl VKey {
     /// Whether the key is a point at the far end of an open fan (must be cut away).
     fn is_far(&self) -> bool {
-        matches!(self, VKey::Far(..) | VKey::FarOwn(..) | VKey::Local(..))
+        matches!(
+            self,
+            VKey::Far(..) | VKey::FarOwn(..) | VKey::Local(..) | VKey::Arc(..)
+        )
     }
 }
 
@@ -84,8 +89,10 @@ pub(crate) struct Ctx<'a> {
     pub cuts: Vec<Plane>,
     /// `far_factor`·h.
     pub far_dist: f64,
-    /// Length of the open fans' outer rays.
+    /// Length of the open fans' outer rays beyond the seeds' region.
     pub ray_len: f64,
+    /// The seeds' centroid: the rays end at least `ray_len` from it.
+    pub centre: DVec3,
 }
 
 impl Ctx<'_> {
@@ -146,7 +153,7 @@ impl Ctx<'_> {
         let mid = 0.5 * (pl + ph);
         let away = (self.seeds[third].geo.point - mid).dot(b);
         let dir = if dir.dot(b) * away > 0.0 { -dir } else { dir };
-        from + dir * self.ray_len
+        from + dir * (self.ray_len + (from - self.centre).length())
     }
 }
 
@@ -234,13 +241,17 @@ pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usi
 
 /// The symbolic polygon of seed `i` from a fan: `verts[k]` is the corner between ring[k] and
 /// ring[k+1]. Open fans are closed by their two outer rays joined far out. `far_key` makes the
-/// key of a ray end (i, neighbour).
+/// key of a ray end (i, neighbour). The ray ends are joined by a straight far side when `ccw`
+/// is `None`, else by an arc through the fan's gap (`ccw`: whether the ring runs
+/// counter-clockwise seen from the normal) — the fallback where the straight side crosses the
+/// cut region (a saddle whose hull ray runs back across the domain).
 pub(crate) fn fan_polygon(
     ctx: &Ctx,
     i: usize,
     ring: &[usize],
     verts: &[(VKey, DVec3, u8)],
     closed: bool,
+    ccw: Option<bool>,
     far_key: impl Fn(usize, usize) -> VKey,
 ) -> Vec<Corner> {
     let m = verts.len();
@@ -261,7 +272,7 @@ pub(crate) fn fan_polygon(
     if !closed && m >= 1 && ring.len() == m + 1 {
         let (first, last) = (ring[0], ring[m]);
         let end = ctx.far_point(i, last, ring[m - 1], verts[m - 1].1);
-        let start_third = if m >= 1 { ring[1] } else { last };
+        let start_third = if m >= 2 { ring[1] } else { last };
         let start = ctx.far_point(i, first, start_third, verts[0].1);
         poly.push(Corner {
             key: far_key(i, last),
@@ -269,6 +280,46 @@ pub(crate) fn fan_polygon(
             flags: 0,
             side: None,
         });
+        // Join the ray ends along a circle about the seed in τ_i, through the fan's gap (the
+        // polygon's own rotational sense from the last ray to the first), with a radius beyond
+        // every corner: the arc lies outside every bounded cut region, wherever the rays point
+        // (on a saddle a hull ray may run back across the domain).
+        let Some(ccw) = ccw else {
+            poly.push(Corner {
+                key: far_key(i, first),
+                point: start,
+                flags: 0,
+                side: Some(PlaneRef::Panel(first)),
+            });
+            return poly;
+        };
+        let centre = ctx.seeds[i].geo.point;
+        let n = ctx.tangents[i].normal;
+        let (e1, e2) = super::mesh::frame(n);
+        let radius = 2.0
+            * verts
+                .iter()
+                .map(|v| (v.1 - centre).length())
+                .chain([(end - centre).length(), (start - centre).length()])
+                .fold(0.0_f64, f64::max);
+        let angle = |x: DVec3| (x - centre).dot(e2).atan2((x - centre).dot(e1));
+        let (a0, a1) = (angle(end), angle(start));
+        let tau = std::f64::consts::TAU;
+        let sweep = if ccw {
+            (a1 - a0).rem_euclid(tau)
+        } else {
+            -(a0 - a1).rem_euclid(tau)
+        };
+        let steps = ((sweep.abs() / (std::f64::consts::PI / 8.0)).ceil() as usize).max(1);
+        for k in 0..=steps {
+            let a = a0 + sweep * k as f64 / steps as f64;
+            poly.push(Corner {
+                key: VKey::Arc(i, k),
+                point: centre + radius * (a.cos() * e1 + a.sin() * e2),
+                flags: 0,
+                side: None,
+            });
+        }
         poly.push(Corner {
             key: far_key(i, first),
             point: start,
