@@ -292,14 +292,20 @@ pub fn timing_lines(outcome: &Outcome) -> Vec<String> {
 
 /// The quality figures of one run as a two-column table.
 pub fn quality_table(outcome: &Outcome) -> Vec<String> {
-    let rows = flatten(&quality_value(outcome));
+    let all = flatten(&quality_value(outcome));
+    let empty = empty_groups(std::slice::from_ref(&all));
+    let rows: Vec<&(String, String)> = all
+        .iter()
+        .filter(|(k, _)| !empty.iter().any(|g| k.starts_with(g.as_str())))
+        .collect();
     let mut lines = summary_lines(outcome);
     let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     lines.extend(rows.iter().map(|(k, v)| format!("{k:<width$}  {v}")));
     lines
 }
 
-/// The quality figures of several runs side by side, one column per strategy.
+/// The quality figures of several runs side by side, one column per strategy. Curvature
+/// classes with no panels in any run are left out.
 pub fn compare_table(rows: &[(NeighbourStrategy, Outcome)]) -> Vec<String> {
     let columns: Vec<Vec<(String, String)>> = rows
         .iter()
@@ -308,14 +314,18 @@ pub fn compare_table(rows: &[(NeighbourStrategy, Outcome)]) -> Vec<String> {
     let Some(first) = columns.first() else {
         return Vec::new();
     };
-    let width = first.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let empty = empty_groups(&columns);
+    let shown: Vec<usize> = (0..first.len())
+        .filter(|&i| !empty.iter().any(|g| first[i].0.starts_with(g.as_str())))
+        .collect();
+    let width = shown.iter().map(|&i| first[i].0.len()).max().unwrap_or(0);
     let mut header = format!("{:<width$}", "figure");
     for (s, _) in rows {
         header.push_str(&format!("  {:>14}", s.name()));
     }
     let mut lines = vec![header];
-    for (i, (key, _)) in first.iter().enumerate() {
-        let mut line = format!("{key:<width$}");
+    for i in shown {
+        let mut line = format!("{:<width$}", first[i].0);
         for col in &columns {
             let v = col.get(i).map_or("", |(_, v)| v.as_str());
             line.push_str(&format!("  {v:>14}"));
@@ -325,8 +335,32 @@ pub fn compare_table(rows: &[(NeighbourStrategy, Outcome)]) -> Vec<String> {
     lines
 }
 
+/// The `group.` prefixes whose `group.panels` is 0 in every column.
+fn empty_groups(columns: &[Vec<(String, String)>]) -> Vec<String> {
+    let Some(first) = columns.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .filter_map(|(k, _)| k.strip_suffix(".panels"))
+        .filter(|group| {
+            let key = format!("{group}.panels");
+            columns
+                .iter()
+                .all(|c| c.iter().any(|(k, v)| *k == key && v == "0"))
+        })
+        .map(|group| format!("{group}."))
+        .collect()
+}
+
+/// The figures `check` prints: the quality block and, with plates, the plate summary.
 fn quality_value(outcome: &Outcome) -> Value {
-    serde_json::to_value(&outcome.planarized.quality).unwrap_or(Value::Null)
+    let mut value = serde_json::to_value(&outcome.planarized.quality).unwrap_or(Value::Null);
+    if let (Value::Object(map), Some(plates)) = (&mut value, &outcome.plates) {
+        let summary = serde_json::to_value(&plates.summary).unwrap_or(Value::Null);
+        map.insert("plates".to_string(), summary);
+    }
+    value
 }
 
 /// (dotted key, printed value) for every scalar in a JSON tree, in key order.
