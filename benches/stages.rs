@@ -1,0 +1,81 @@
+//! The pipeline's stages on the freeform pavilion surface (NURBS) at 10k and 100k seeds:
+//! seeds, planarize with uv / curvature / exact (TPI, cuts and quality included), plates — and
+//! a plain spade Delaunay triangulation of the same uv points as the reference the
+//! planarization is measured against (target: exact ≤ 8 × Delaunay).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use plateshell::job::{self, Job, NeighbourStrategy};
+use plateshell::planarize::{planarize, PlanarizeInput};
+use plateshell::{fabricate, ornament, surface};
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+use std::path::Path;
+
+fn job(cells: [usize; 2]) -> Job {
+    let text = format!(
+        "[job]\nname = \"bench\"\nunits = \"m\"\n\
+         [surface]\ntype = \"nurbs\"\nfile = \"pavilion-surface.json\"\n\
+         [ornament]\nlattice = \"hex\"\ncells = [{}, {}]\njitter = 0.2\n\
+         [fabricate]\nmaterial = \"clt-3\"\n",
+        cells[0], cells[1]
+    );
+    job::parse(&text, Path::new("samples/bench.toml")).expect("the bench job is valid")
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("stages");
+    g.sample_size(10);
+    for cells in [[115, 87], [365, 274]] {
+        let job = job(cells);
+        let surf = surface::build(&job.surface);
+        let domain = job.surface.domain;
+        let seeds = ornament::generate(&job.ornament, surf.as_ref(), &domain).expect("seeds");
+        let n = seeds.seeds.len();
+        g.bench_with_input(BenchmarkId::new("seeds", n), &job, |b, job| {
+            b.iter(|| ornament::generate(&job.ornament, surf.as_ref(), &domain))
+        });
+        let points: Vec<Point2<f64>> = seeds
+            .seeds
+            .iter()
+            .map(|s| Point2::new(s.uv.x, s.uv.y))
+            .collect();
+        g.bench_with_input(BenchmarkId::new("spade-delaunay", n), &points, |b, p| {
+            b.iter(|| {
+                DelaunayTriangulation::<Point2<f64>>::bulk_load(p.clone())
+                    .map(|t| t.num_inner_faces())
+            })
+        });
+        let input = PlanarizeInput {
+            seeds: seeds.seeds.iter().map(|s| (s.id, s.uv)).collect(),
+            domain,
+            flip_normal: false,
+            region_border: None,
+        };
+        for strategy in [
+            NeighbourStrategy::Uv,
+            NeighbourStrategy::Curvature,
+            NeighbourStrategy::Exact,
+        ] {
+            let mut spec = job.planarize.clone();
+            spec.neighbours = strategy;
+            g.bench_with_input(
+                BenchmarkId::new(format!("planarize-{}", strategy.name()), n),
+                &spec,
+                |b, spec| b.iter(|| planarize(surf.as_ref(), &input, spec)),
+            );
+        }
+        let mesh = planarize(surf.as_ref(), &input, &job.planarize)
+            .expect("planarizes")
+            .mesh;
+        let fab = job
+            .fabricate
+            .clone()
+            .expect("the bench job has [fabricate]");
+        g.bench_with_input(BenchmarkId::new("plates", n), &mesh, |b, mesh| {
+            b.iter(|| fabricate::make_plates(mesh, surf.as_ref(), &fab))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
