@@ -253,7 +253,7 @@ fn an_exact_fit_is_reported_not_overlapped() {
     ];
     let mut spec = spec(Rotation::Grain, false);
     spec.sheets.remove(0);
-    let layout = nest_parts(&[exact.clone()], &spec, &|_| {});
+    let layout = nest_parts(std::slice::from_ref(&exact), &spec, &|_| {});
     assert!(layout.placements[0].is_none());
     assert_eq!(layout.diagnostics[0].code, "panel-fits-no-sheet");
     // One clearance smaller fits.
@@ -262,7 +262,7 @@ fn an_exact_fit_is_reported_not_overlapped() {
         .iter()
         .map(|p| *p * (1.0 - 2.0 * shrink / 390.0))
         .collect();
-    let layout = nest_parts(&[fits.clone()], &spec, &|_| {});
+    let layout = nest_parts(std::slice::from_ref(&fits), &spec, &|_| {});
     check(&layout, &[fits], &spec);
     assert!(layout.placements[0].is_some());
 }

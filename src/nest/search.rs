@@ -34,9 +34,9 @@ const CLEARANCE_PER_SPACING: f64 = 1.5e-3;
 /// vertices closer than 1e-5 of a part's diameter, which may shave that much off a corner.
 const CLEARANCE_PER_EXTENT: f64 = 2e-5;
 /// Candidate positions sampled at random per orientation, besides the neighbours' corners.
-const RANDOM_CANDIDATES: usize = 4;
+const RANDOM_CANDIDATES: usize = 16;
 /// Free candidates, best first before pushing, that are pushed per orientation.
-const PUSHED_CANDIDATES: usize = 6;
+const PUSHED_CANDIDATES: usize = 8;
 /// Down-then-left push rounds per candidate.
 const PUSH_ROUNDS: usize = 4;
 
@@ -463,20 +463,20 @@ impl<'a> Solver<'a> {
     ) -> Vec<(usize, usize)> {
         let mut left = Vec::new();
         'copies: for &(part, copy) in copies {
-            for s in 0..sheets.len() {
-                if let Some((_, pose)) = self.best_pose(&sheets[s], part) {
-                    self.place(&mut sheets[s], part, copy, pose);
+            for sheet in sheets.iter_mut() {
+                if let Some((_, pose)) = self.best_pose(sheet, part) {
+                    self.place(sheet, part, copy, pose);
                     continue 'copies;
                 }
             }
-            for bin in 0..self.bins.len() {
-                if used[bin] >= self.problem.bins[bin].stock {
+            for (bin, n_used) in used.iter_mut().enumerate() {
+                if *n_used >= self.problem.bins[bin].stock {
                     continue;
                 }
                 let mut sheet = self.empty_sheet(bin);
                 if let Some((_, pose)) = self.best_pose(&sheet, part) {
                     self.place(&mut sheet, part, copy, pose);
-                    used[bin] += 1;
+                    *n_used += 1;
                     sheets.push(sheet);
                     continue 'copies;
                 }
@@ -504,7 +504,7 @@ fn score(pose: &Pose, lo: DVec2, hi: DVec2) -> f64 {
     let right = pose.translation.x + hi.x;
     let top = pose.translation.y + hi.y;
     let _ = lo;
-    right + 1e-3 * top
+    right + top
 }
 
 fn better(a: (usize, u64, usize, f64, f64), b: (usize, u64, usize, f64, f64)) -> bool {
