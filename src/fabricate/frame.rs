@@ -62,7 +62,12 @@ fn grain_direction(
     surface: &dyn Surface,
     spec: &Fabrication,
 ) -> Option<DVec3> {
-    let seed = mesh.seeds.iter().find(|s| s.id == panel.seed)?;
+    // Seeds are sorted by id (PanelMesh's invariant).
+    let at = mesh
+        .seeds
+        .binary_search_by_key(&panel.seed, |s| s.id)
+        .ok()?;
+    let seed = &mesh.seeds[at];
     match spec.grain {
         Grain::LongestEdge => None,
         Grain::T1 => Some(seed.geo.t1),
