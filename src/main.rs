@@ -6,7 +6,8 @@
 use clap::{Args, Parser, Subcommand};
 use plateshell::export::folder::OutputFolder;
 use plateshell::job::NeighbourStrategy;
-use plateshell::pipeline::{self, Options};
+use plateshell::nest::Progress;
+use plateshell::pipeline::{self, Options, Stop};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -15,7 +16,8 @@ const EXAMPLES: &str = "\
 Examples:
   plateshell run samples/pavilion.toml -o out/pavilion
   plateshell check samples/saddle-roof.toml --compare
-  plateshell init --template dome my-shell.toml";
+  plateshell init --template dome my-shell.toml
+  plateshell nest parts.json -o out/parts --time-limit 30";
 
 /// Turns a freeform surface and a 2D ornament into a buildable shell of planar plates.
 #[derive(Parser)]
@@ -40,6 +42,25 @@ enum Command {
     /// Write a starter job file from a template.
     #[command(after_help = "Example:\n  plateshell init --template saddle roof.toml")]
     Init(InitArgs),
+    /// Nest any parts given as a jagua-rs ExtBPInstance JSON; writes DIR/solution.json and
+    /// DIR/sheet-001.svg ….
+    #[command(after_help = "Example:\n  plateshell nest parts.json -o out/parts --time-limit 30")]
+    Nest(NestArgs),
+}
+
+#[derive(Args)]
+struct NestArgs {
+    /// The instance (jagua-rs ExtBPInstance JSON).
+    instance: PathBuf,
+    /// Output folder [default: out/<instance name>].
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Wall-clock cap of the search, seconds.
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    time_limit: f64,
+    /// Search seed.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    seed: u64,
 }
 
 #[derive(Args)]
@@ -100,6 +121,7 @@ fn main() -> ExitCode {
         Command::Run(a) => run(a, quiet),
         Command::Check(a) => check(a, quiet),
         Command::Init(a) => init(a, quiet),
+        Command::Nest(a) => nest(a, quiet),
     };
     match result {
         Ok(code) => code,
@@ -121,12 +143,15 @@ fn default_output(job: &Path) -> PathBuf {
 fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let job = plateshell::job::load(&a.job)?;
     let options = Options {
+        stop: Stop::Everything,
         neighbours: a.neighbours,
         timings: a.timings,
     };
     let dir = a.output.unwrap_or_else(|| default_output(&a.job));
     let folder = OutputFolder::create(&dir)?;
-    let outcome = pipeline::run(&job, &options)?;
+    let bar = ProgressBar::new(quiet);
+    let outcome = pipeline::run(&job, &options, &|p| bar.show(&p))?;
+    bar.finish();
     pipeline::write_outputs(folder, &job, &outcome, &options)?;
     if !quiet {
         print_lines(&pipeline::summary_lines(&outcome));
@@ -146,11 +171,12 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         return Ok(ExitCode::SUCCESS);
     }
     let options = Options {
+        stop: Stop::AfterPlates,
         neighbours: a.neighbours,
         timings: false,
     };
     let folder = a.output.as_deref().map(OutputFolder::create).transpose()?;
-    let outcome = pipeline::run(&job, &options)?;
+    let outcome = pipeline::run(&job, &options, &|_| {})?;
     if let Some(folder) = folder {
         pipeline::write_outputs(folder, &job, &outcome, &options)?;
     }
@@ -197,6 +223,62 @@ fn init(a: InitArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
         )]);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn nest(a: NestArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
+    let dir = a.output.unwrap_or_else(|| default_output(&a.instance));
+    let folder = OutputFolder::create(&dir)?;
+    let bar = ProgressBar::new(quiet);
+    let result =
+        pipeline::nest_instance_file(&a.instance, a.time_limit, a.seed, &|p| bar.show(&p))?;
+    bar.finish();
+    pipeline::write_instance_outputs(folder, &result)?;
+    if !quiet {
+        print_lines(&pipeline::instance_lines(&result));
+        print_lines(&[format!("wrote {}", dir.display())]);
+    }
+    Ok(if result.unplaced.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// The nesting progress on stderr: elapsed time, iterations, sheets and utilization. Hidden
+/// with --quiet or when stderr is not a terminal.
+struct ProgressBar(Option<indicatif::ProgressBar>);
+
+impl ProgressBar {
+    fn new(quiet: bool) -> Self {
+        if quiet {
+            return ProgressBar(None);
+        }
+        let bar = indicatif::ProgressBar::new(0);
+        let style = indicatif::ProgressStyle::with_template(
+            "nesting [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        bar.set_style(style);
+        ProgressBar(Some(bar))
+    }
+
+    fn show(&self, p: &Progress) {
+        if let Some(bar) = &self.0 {
+            bar.set_length(p.max_iterations as u64);
+            bar.set_position(p.iteration as u64);
+            bar.set_message(format!(
+                "{} sheets, {:.1} % used",
+                p.sheets,
+                100.0 * p.utilization
+            ));
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.0 {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 /// Prints lines to stdout; a closed pipe (`| head`) is not an error.

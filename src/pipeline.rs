@@ -1,15 +1,16 @@
 //! Runs the stages in order, times them, and lays the outputs out in a folder.
 //!
-//! `check` and `run` run the same stages until nesting lands; `check` then stops after the
-//! plates. Each stage is a pure
+//! `check` stops after the plates; `run` goes on to nest them. Each stage is a pure
 //! function of the previous stage's data; this module is the only place that strings them
 //! together, and (through [`crate::export::folder`]) the only place that decides file names.
 
 use crate::diagnostics::{has_errors, Diagnostic};
 use crate::export::folder::{OutputError, OutputFolder};
-use crate::export::{model, obj, ornament_svg, report};
+use crate::export::labels::panel_label;
+use crate::export::{model, nest_json, nest_svg, obj, ornament_svg, report};
 use crate::fabricate::{self, Plates};
 use crate::job::{Job, JobError, NeighbourStrategy};
+use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError, SeedSet};
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
 use crate::surface::{self, SurfaceSummary};
@@ -20,9 +21,21 @@ use std::time::Instant;
 /// Samples per side of the uv grid the surface summary is measured on.
 pub const SUMMARY_SAMPLES: usize = 64;
 
+/// Where the pipeline stops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Stop {
+    /// After the plates (`plateshell check`): no nesting, no cut files.
+    AfterPlates,
+    /// After every stage (`plateshell run`).
+    #[default]
+    Everything,
+}
+
 /// How to run a job.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Options {
+    /// Where to stop.
+    pub stop: Stop,
     /// Overrides `[planarize] neighbours`.
     pub neighbours: Option<NeighbourStrategy>,
     /// Record wall times into report.json (making it differ between runs).
@@ -54,6 +67,22 @@ pub enum PipelineError {
     /// An output could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A nest instance file cannot be read.
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A nest instance is malformed.
+    #[error("{path}: {source}")]
+    Instance {
+        /// The instance file.
+        path: PathBuf,
+        /// What is wrong.
+        source: nest::NestError,
+    },
     /// `init --template` with a name that is no template.
     #[error("no template {name:?}; `plateshell init --list` shows them")]
     UnknownTemplate {
@@ -83,6 +112,8 @@ pub struct Outcome {
     pub planarized: Planarized,
     /// The plates, when the job has `[fabricate]`.
     pub plates: Option<Plates>,
+    /// The nesting, when the job has `[fabricate]` and `[nest]` and the run goes that far.
+    pub layout: Option<Layout>,
     /// Wall time per stage, ms.
     pub timings: Vec<(&'static str, f64)>,
 }
@@ -94,6 +125,9 @@ impl Outcome {
         all.extend(self.planarized.mesh.diagnostics.iter().cloned());
         if let Some(p) = &self.plates {
             all.extend(p.diagnostics.iter().cloned());
+        }
+        if let Some(l) = &self.layout {
+            all.extend(l.diagnostics.iter().cloned());
         }
         all
     }
@@ -125,8 +159,12 @@ impl Clock {
     }
 }
 
-/// Runs every stage of `job`.
-pub fn run(job: &Job, options: &Options) -> Result<Outcome, PipelineError> {
+/// Runs the stages of `job` up to `options.stop`; `progress` hears from the nesting search.
+pub fn run(
+    job: &Job,
+    options: &Options,
+    progress: &dyn Fn(Progress),
+) -> Result<Outcome, PipelineError> {
     let strategy = options.neighbours.unwrap_or(job.planarize.neighbours);
     let mut clock = Clock::new();
     let surface = surface::build(&job.surface);
@@ -167,6 +205,13 @@ pub fn run(job: &Job, options: &Options) -> Result<Outcome, PipelineError> {
     if plates.is_some() {
         clock.lap("plates");
     }
+    let layout = match (&plates, &job.nest, options.stop) {
+        (Some(p), Some(spec), Stop::Everything) => Some(nest::nest_plates(p, spec, progress)),
+        _ => None,
+    };
+    if layout.is_some() {
+        clock.lap("nest");
+    }
     Ok(Outcome {
         name: job.meta.name.clone(),
         strategy,
@@ -174,6 +219,7 @@ pub fn run(job: &Job, options: &Options) -> Result<Outcome, PipelineError> {
         seeds,
         planarized,
         plates,
+        layout,
         timings: clock.laps,
     })
 }
@@ -196,7 +242,10 @@ pub fn write_outputs(
         neighbours: outcome.strategy.name(),
     };
     let plates = outcome.plates.as_ref();
-    folder.write("model.json", |w| model::write_model(w, meta, mesh, plates))?;
+    let layout = outcome.layout.as_ref();
+    folder.write("model.json", |w| {
+        model::write_model(w, meta, mesh, plates, layout)
+    })?;
     folder.write("report.json", |w| {
         report::write_report(w, outcome, options.timings)
     })?;
@@ -213,8 +262,82 @@ pub fn write_outputs(
             obj::write_plates_obj(w, &job.meta.name, p)
         })?;
     }
+    if let (Some(p), Some(l)) = (plates, layout) {
+        write_layout(&folder, p, l)?;
+    }
     folder.commit()?;
     Ok(())
+}
+
+/// nest.json and one SVG per used sheet (`cut/sheet-001.svg` …).
+fn write_layout(
+    folder: &OutputFolder,
+    plates: &Plates,
+    layout: &Layout,
+) -> Result<(), OutputError> {
+    folder.write("nest.json", |w| nest_json::write_nest_json(w, layout))?;
+    let labels: Vec<String> = (0..plates.plates.len()).map(panel_label).collect();
+    for (i, sheet) in nest::sheet_drawings(layout, plates, &labels)
+        .iter()
+        .enumerate()
+    {
+        let name = format!("cut/{}.svg", sheet_file_stem(i));
+        folder.write(&name, |w| nest_svg::write_sheet_svg(w, sheet))?;
+    }
+    Ok(())
+}
+
+/// The file stem of the `i`-th used sheet's cut files: `sheet-001` for 0.
+pub fn sheet_file_stem(i: usize) -> String {
+    format!("sheet-{:03}", i + 1)
+}
+
+/// Reads and nests a jagua-rs `ExtBPInstance` file (`plateshell nest`).
+pub fn nest_instance_file(
+    path: &Path,
+    time_limit_s: f64,
+    seed: u64,
+    progress: &dyn Fn(Progress),
+) -> Result<nest::InstanceResult, PipelineError> {
+    let json = std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    nest::nest_instance(&json, time_limit_s, seed, progress).map_err(|source| {
+        PipelineError::Instance {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// Writes `solution.json` and `sheet-001.svg` … into `folder` and moves it into place.
+pub fn write_instance_outputs(
+    folder: OutputFolder,
+    result: &nest::InstanceResult,
+) -> Result<(), PipelineError> {
+    folder.write("solution.json", |w| {
+        nest_json::write_solution_json(w, &result.solution)
+    })?;
+    for (i, sheet) in result.sheets.iter().enumerate() {
+        let name = format!("{}.svg", sheet_file_stem(i));
+        folder.write(&name, |w| nest_svg::write_sheet_svg(w, sheet))?;
+    }
+    folder.commit()?;
+    Ok(())
+}
+
+/// What `plateshell nest` prints.
+pub fn instance_lines(result: &nest::InstanceResult) -> Vec<String> {
+    let mut lines = vec![format!(
+        "{} bins used, {} improvement iterations",
+        result.sheets.len(),
+        result.iterations
+    )];
+    lines.extend(result.unplaced.iter().map(|(id, copies)| {
+        format!("error unplaced: item {id}: {copies} copies fit no bin or found no stock left")
+    }));
+    lines
 }
 
 /// Writes a new file, refusing to overwrite one (for `init`).
@@ -248,10 +371,11 @@ pub fn compare(job: &Job) -> Result<Vec<(NeighbourStrategy, Outcome)>, PipelineE
         .into_iter()
         .map(|s| {
             let options = Options {
+                stop: Stop::AfterPlates,
                 neighbours: Some(s),
                 timings: false,
             };
-            run(job, &options).map(|o| (s, o))
+            run(job, &options, &|_| {}).map(|o| (s, o))
         })
         .collect()
 }
@@ -268,6 +392,28 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
         mesh.edges.len(),
         outcome.strategy.name()
     )];
+    if let Some(p) = &outcome.plates {
+        let s = &p.summary;
+        lines.push(format!(
+            "plates: {} mm {}, {:.1} m², {:.2} m³, {:.0} kg, bevels {:.1}°–{:.1}°",
+            s.thickness_mm,
+            s.material,
+            s.area_outer_m2,
+            s.volume_m3,
+            s.mass_kg,
+            s.bevel_deg[0],
+            s.bevel_deg[2]
+        ));
+    }
+    if let Some(l) = &outcome.layout {
+        let s = &l.summary;
+        lines.push(format!(
+            "nesting: {} sheets (lower bound {}), utilization {:.1} %",
+            s.sheets_used,
+            s.lower_bound,
+            100.0 * s.utilization
+        ));
+    }
     lines.extend(diagnostic_lines(&outcome.diagnostics()));
     lines
 }

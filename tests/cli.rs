@@ -56,13 +56,19 @@ fn every_sample_runs_and_reruns_byte_identically() {
         let a = tmp.path().join(format!("{name}-a"));
         let b = tmp.path().join(format!("{name}-b"));
         for dir in [&a, &b] {
-            let o = plateshell(&["run", &sample(name), "-o", dir.to_str().unwrap()], tmp.path());
+            let o = plateshell(
+                &["run", &sample(name), "-o", dir.to_str().unwrap()],
+                tmp.path(),
+            );
             assert!(o.status.success(), "{name}: {}", stderr(&o));
         }
         let (ta, tb) = (tree(&a), tree(&b));
         let names: Vec<_> = ta.iter().map(|(p, _)| p.display().to_string()).collect();
         for want in ["model.json", "report.json", "ornament.svg", "shell.obj"] {
-            assert!(names.iter().any(|n| n == want), "{name}: no {want} in {names:?}");
+            assert!(
+                names.iter().any(|n| n == want),
+                "{name}: no {want} in {names:?}"
+            );
         }
         assert_eq!(ta, tb, "{name}: two runs differ");
         let model: serde_json::Value =
@@ -81,9 +87,16 @@ fn check_prints_quality_and_compare_prints_five_strategies() {
     let o = plateshell(&["check", &sample("saddle-roof.toml")], tmp.path());
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("panels"), "{}", stdout(&o));
-    assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0, "check without -o wrote files");
+    assert_eq!(
+        fs::read_dir(tmp.path()).unwrap().count(),
+        0,
+        "check without -o wrote files"
+    );
 
-    let o = plateshell(&["check", &sample("saddle-roof.toml"), "--compare"], tmp.path());
+    let o = plateshell(
+        &["check", &sample("saddle-roof.toml"), "--compare"],
+        tmp.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let header = stdout(&o).lines().next().unwrap_or_default().to_string();
     for s in ["uv", "tangent", "paper", "curvature", "exact"] {
@@ -96,14 +109,19 @@ fn timings_are_opt_in() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("t");
     let job = sample("ellipsoid-cap.toml");
-    let o = plateshell(&["run", &job, "-o", dir.to_str().unwrap(), "--timings"], tmp.path());
+    let o = plateshell(
+        &["run", &job, "-o", dir.to_str().unwrap(), "--timings"],
+        tmp.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("planarize"));
     let report = fs::read_to_string(dir.join("report.json")).unwrap();
     assert!(report.contains("timings_ms"));
     let o = plateshell(&["run", &job, "-o", dir.to_str().unwrap()], tmp.path());
     assert!(o.status.success());
-    assert!(!fs::read_to_string(dir.join("report.json")).unwrap().contains("timings_ms"));
+    assert!(!fs::read_to_string(dir.join("report.json"))
+        .unwrap()
+        .contains("timings_ms"));
 }
 
 #[test]
@@ -146,7 +164,10 @@ fn assert_refused(job: &str, needles: &[&str]) {
     let path = tmp.path().join("job.toml");
     fs::write(&path, job).unwrap();
     let out = tmp.path().join("out");
-    let o = plateshell(&["run", "job.toml", "-o", out.to_str().unwrap()], tmp.path());
+    let o = plateshell(
+        &["run", "job.toml", "-o", out.to_str().unwrap()],
+        tmp.path(),
+    );
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{job}\n{err}");
     assert!(err.starts_with("plateshell: "), "{err}");
@@ -155,8 +176,15 @@ fn assert_refused(job: &str, needles: &[&str]) {
     for n in needles {
         assert!(err.contains(n), "{err:?} lacks {n:?}");
     }
-    let left: Vec<_> = fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(left, vec![std::ffi::OsString::from("job.toml")], "files left behind");
+    let left: Vec<_> = fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("job.toml")],
+        "files left behind"
+    );
 }
 
 const GOOD_SURFACE: &str = "[surface]\ntype = \"sphere\"\nradius = 5.0\n";
@@ -164,10 +192,22 @@ const GOOD_SURFACE: &str = "[surface]\ntype = \"sphere\"\nradius = 5.0\n";
 #[test]
 fn bad_jobs_are_refused_with_one_line_naming_the_problem() {
     assert_refused("[surface\ntype = 1", &["job.toml:1:"]);
-    assert_refused(&format!("{GOOD_SURFACE}colour = 3\n"), &["job.toml:", "colour"]);
-    assert_refused("[surface]\ntype = \"sphere\"\nradius = \"big\"\n", &["job.toml:3:"]);
-    assert_refused("[surface]\ntype = \"sphere\"\nradius = -1.0\n", &["surface.radius", "-1"]);
-    assert_refused("[surface]\ntype = \"sphere\"\nradius = nan\n", &["surface.radius", "NaN"]);
+    assert_refused(
+        &format!("{GOOD_SURFACE}colour = 3\n"),
+        &["job.toml:", "colour"],
+    );
+    assert_refused(
+        "[surface]\ntype = \"sphere\"\nradius = \"big\"\n",
+        &["job.toml:3:"],
+    );
+    assert_refused(
+        "[surface]\ntype = \"sphere\"\nradius = -1.0\n",
+        &["surface.radius", "-1"],
+    );
+    assert_refused(
+        "[surface]\ntype = \"sphere\"\nradius = nan\n",
+        &["surface.radius", "NaN"],
+    );
     assert_refused("[surface]\ntype = \"blob\"\n", &["job.toml:", "blob"]);
     assert_refused(
         &format!("{GOOD_SURFACE}[surface.domain]\nu = [10.0, -10.0]\nv = [0.0, 45.0]\n"),
@@ -189,8 +229,14 @@ fn bad_jobs_are_refused_with_one_line_naming_the_problem() {
         &format!("{GOOD_SURFACE}[planarize]\nanisotropy_clamp = 0.0\n"),
         &["planarize.anisotropy_clamp", "0"],
     );
-    assert_refused("[job]\nunits = \"ft\"\n[surface]\ntype = \"sphere\"\nradius = 1.0\n", &["ft"]);
-    assert_refused(&format!("{GOOD_SURFACE}[fabricate]\nthickness = 3\n"), &["thickness"]);
+    assert_refused(
+        "[job]\nunits = \"ft\"\n[surface]\ntype = \"sphere\"\nradius = 1.0\n",
+        &["ft"],
+    );
+    assert_refused(
+        &format!("{GOOD_SURFACE}[fabricate]\nthickness = 3\n"),
+        &["thickness"],
+    );
 }
 
 #[test]
@@ -205,7 +251,10 @@ fn a_missing_job_file_is_refused() {
 fn an_output_path_that_is_a_file_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     fs::write(tmp.path().join("taken"), b"x").unwrap();
-    let o = plateshell(&["run", &sample("saddle-roof.toml"), "-o", "taken"], tmp.path());
+    let o = plateshell(
+        &["run", &sample("saddle-roof.toml"), "-o", "taken"],
+        tmp.path(),
+    );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("taken"));
     assert_eq!(fs::read(tmp.path().join("taken")).unwrap(), b"x");

@@ -5,9 +5,11 @@ use plateshell::pipeline::{self, Options, Outcome};
 use std::path::PathBuf;
 
 fn run_sample(name: &str) -> Outcome {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples").join(name);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name);
     let job = plateshell::job::load(&path).expect("the sample loads");
-    pipeline::run(&job, &Options::default()).expect("the sample runs")
+    pipeline::run(&job, &Options::default(), &|_| {}).expect("the sample runs")
 }
 
 fn interior_bevels(o: &Outcome) -> Vec<f64> {
@@ -64,12 +66,20 @@ fn inner_vertices_lie_on_every_plate_offset_plane_and_side_faces_are_mitres() {
             if !(m.vertices[a].flags.is_empty() && m.vertices[b].flags.is_empty()) {
                 continue;
             }
-            let (np, nq) = (m.panels[e.panels[0]].plane.normal, m.panels[e.panels[1]].plane.normal);
+            let (np, nq) = (
+                m.panels[e.panels[0]].plane.normal,
+                m.panels[e.panels[1]].plane.normal,
+            );
             if (np - nq).length() < 1e-6 {
                 continue;
             }
             let mitre = (np - nq).normalize();
-            let quad = [m.vertices[a].point, m.vertices[b].point, plates.inner[b], plates.inner[a]];
+            let quad = [
+                m.vertices[a].point,
+                m.vertices[b].point,
+                plates.inner[b],
+                plates.inner[a],
+            ];
             for q in quad {
                 let off = (q - quad[0]).dot(mitre);
                 assert!(off.abs() < 1e-9 * size, "{name}: edge {}: {off}", e.id);

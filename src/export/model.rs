@@ -1,9 +1,11 @@
 //! `model.json`: the full geometric model, the contract of DESIGN §7 (format
 //! `plateshell-model`, version 1; lengths mm, angles degrees, floats at full f64 precision).
 
-use super::labels::{edge_label, panel_label};
+use super::labels::{edge_label, panel_label, sheet_label};
 use crate::diagnostics::Diagnostic;
 use crate::fabricate::{Frame, Plates};
+use crate::nest::Layout;
+use crate::pipeline::sheet_file_stem;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
 use crate::surface::CurvatureClass;
 use serde::Serialize;
@@ -31,6 +33,8 @@ struct ModelOut<'a> {
     material: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     scale: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sheets: Option<Vec<SheetOut>>,
     seeds: Vec<SeedOut>,
     vertices: Vec<VertexOut<'a>>,
     panels: Vec<PanelOut<'a>>,
@@ -77,6 +81,28 @@ struct PanelOut<'a> {
     outline: Option<Vec<[f64; 2]>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     inner_outline: Option<Vec<[f64; 2]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sheet: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<PlacementOut>,
+}
+
+#[derive(Serialize)]
+struct PlacementOut {
+    x: f64,
+    y: f64,
+    rotation: f64,
+    mirrored: bool,
+}
+
+#[derive(Serialize)]
+struct SheetOut {
+    id: usize,
+    name: String,
+    label: String,
+    stock: String,
+    width: f64,
+    length: f64,
 }
 
 #[derive(Serialize)]
@@ -122,12 +148,14 @@ fn flat(points: &[glam::DVec2]) -> Vec<[f64; 2]> {
 }
 
 /// Writes model.json: the planarized shell, with the plate fields when `plates` is given (its
-/// scaled mesh, whose points are on the outer face, replaces `mesh`).
+/// scaled mesh, whose points are on the outer face, replaces `mesh`) and the sheets and
+/// placements when `layout` is.
 pub fn write_model(
     w: &mut dyn Write,
     meta: ModelMeta,
     mesh: &PanelMesh,
     plates: Option<&Plates>,
+    layout: Option<&Layout>,
 ) -> io::Result<()> {
     let mesh = plates.map_or(mesh, |p| &p.mesh);
     let out = ModelOut {
@@ -141,6 +169,19 @@ pub fn write_model(
         joint: plates.map(|p| p.spec.joint.name()),
         material: plates.map(|p| p.spec.material_name.as_str()),
         scale: plates.map(|p| p.spec.scale),
+        sheets: layout.map(|l| {
+            l.sheets
+                .iter()
+                .map(|s| SheetOut {
+                    id: s.id,
+                    name: sheet_file_stem(s.id),
+                    label: sheet_label(s.id),
+                    stock: s.name.clone(),
+                    width: s.width_mm,
+                    length: s.length_mm,
+                })
+                .collect()
+        }),
         seeds: mesh
             .seeds
             .iter()
@@ -170,6 +211,7 @@ pub fn write_model(
             .iter()
             .map(|p| {
                 let plate = plates.map(|pl| &pl.plates[p.id]);
+                let placed = layout.and_then(|l| l.placements.get(p.id).copied().flatten());
                 PanelOut {
                     id: p.id,
                     label: panel_label(p.id),
@@ -183,6 +225,13 @@ pub fn write_model(
                     frame: plate.map(|pl| FrameOut::from(&pl.frame)),
                     outline: plate.map(|pl| flat(&pl.outline)),
                     inner_outline: plate.map(|pl| flat(&pl.inner_outline)),
+                    sheet: placed.map(|pl| pl.sheet),
+                    placement: placed.map(|pl| PlacementOut {
+                        x: pl.x,
+                        y: pl.y,
+                        rotation: pl.rotation_deg,
+                        mirrored: pl.mirrored,
+                    }),
                 }
             })
             .collect(),

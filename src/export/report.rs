@@ -21,6 +21,8 @@ struct ReportOut<'a> {
     quality: &'a crate::planarize::quality::Quality,
     #[serde(skip_serializing_if = "Option::is_none")]
     plates: Option<&'a crate::fabricate::PlateSummary>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nesting: Option<serde_json::Value>,
     diagnostics: Vec<Diagnostic>,
     #[serde(skip_serializing_if = "Option::is_none")]
     timings_ms: Option<BTreeMap<&'static str, f64>>,
@@ -60,9 +62,19 @@ pub fn write_report(w: &mut dyn Write, outcome: &Outcome, timings: bool) -> io::
         surface: &outcome.surface,
         quality: &outcome.planarized.quality,
         plates: outcome.plates.as_ref().map(|p| &p.summary),
+        nesting: outcome.layout.as_ref().map(|l| nesting(l, timings)),
         diagnostics: outcome.diagnostics(),
         timings_ms: timings.then(|| outcome.timings.iter().copied().collect()),
     };
     serde_json::to_writer_pretty(&mut *w, &out)?;
     w.write_all(b"\n")
+}
+
+/// The nesting figures; the search time only with `timings` (it differs between runs).
+fn nesting(layout: &crate::nest::Layout, timings: bool) -> serde_json::Value {
+    let mut value = serde_json::to_value(&layout.summary).unwrap_or_default();
+    if let (false, serde_json::Value::Object(map)) = (timings, &mut value) {
+        map.remove("time_s");
+    }
+    value
 }
