@@ -10,6 +10,7 @@ mod fabricate;
 mod nest;
 mod nurbs_file;
 mod ornament;
+mod output;
 mod planarize;
 mod seeds_file;
 mod surface;
@@ -19,6 +20,7 @@ pub use error::{Invalid, JobError};
 pub use fabricate::*;
 pub use nest::*;
 pub use ornament::*;
+pub use output::*;
 pub use planarize::*;
 pub use surface::*;
 
@@ -74,12 +76,6 @@ impl Default for JobMeta {
     }
 }
 
-/// `[output]`: which files to write and how. Its keys arrive with the writers; until then the
-/// section must be empty.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputSpec {}
-
 /// A whole job as written in the TOML file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -121,6 +117,8 @@ pub struct Job {
     pub planarize: PlanarizeSpec,
     /// `[fabricate]`, validated; `None` when the job has no such section.
     pub fabricate: Option<Fabrication>,
+    /// `[output]`, validated.
+    pub output: OutputSpec,
     /// `[nest]`, validated; `None` when the job has no such section.
     pub nest: Option<Nesting>,
 }
@@ -156,6 +154,7 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         Some(n) => Some(n.resolve(fabricate.as_ref()).map_err(invalid)?),
         None => None,
     };
+    file.output.validate().map_err(invalid)?;
     Ok(Job {
         path: path.to_path_buf(),
         meta: file.job,
@@ -164,5 +163,6 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         planarize,
         fabricate,
         nest,
+        output: file.output,
     })
 }

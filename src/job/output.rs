@@ -1,0 +1,163 @@
+//! `[output]`: how the cut files and the bill of materials are written — DXF version and layer
+//! names a shop's CAM expects, per-panel DXFs, which face the laser SVG cuts, and the BOM's
+//! gross-area rounding. All lengths mm.
+
+use super::Invalid;
+use serde::{Deserialize, Serialize};
+
+/// DXF flavour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum DxfVersion {
+    /// AutoCAD R2000 (AC1015) with LWPOLYLINE contours (the default).
+    #[default]
+    R2000,
+    /// AutoCAD R12 (AC1009) with POLYLINE contours, for old CAM software.
+    R12,
+}
+
+/// Which contour the laser SVG cuts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SvgFace {
+    /// The outer face (the default; for square joints both faces are the same).
+    #[default]
+    Outer,
+    /// The inner face.
+    Inner,
+    /// The footprint: the union of both faces (what must be cut from the blank).
+    Footprint,
+}
+
+/// `[output.layers]`: DXF layer names, so a shop can match its CAM's conventions.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LayerNames {
+    /// Stock outline.
+    pub sheet: String,
+    /// Outer-face contour.
+    pub cut_top: String,
+    /// Inner-face contour (5-axis bevel cutting).
+    pub cut_bottom: String,
+    /// Panel label text.
+    pub label: String,
+    /// Per-edge bevel angle and neighbour label.
+    pub edge: String,
+}
+
+impl Default for LayerNames {
+    fn default() -> Self {
+        LayerNames {
+            sheet: "SHEET".into(),
+            cut_top: "CUT_TOP".into(),
+            cut_bottom: "CUT_BOTTOM".into(),
+            label: "LABEL".into(),
+            edge: "EDGE".into(),
+        }
+    }
+}
+
+/// Default `gross_area_step_mm`: CLT is priced by the enclosing rectangle rounded up to 50 mm.
+pub const DEFAULT_GROSS_AREA_STEP_MM: f64 = 50.0;
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// DXF version of the cut files.
+    pub dxf_version: DxfVersion,
+    /// Also write `cut/panels/P-0001.dxf` …, each part in its own frame.
+    pub panel_dxf: bool,
+    /// Which face the laser SVG's red cut lines follow.
+    pub svg_face: SvgFace,
+    /// DXF layer names.
+    pub layers: LayerNames,
+    /// BOM gross area: each panel's minimum-area rectangle rounded up to this step, mm.
+    pub gross_area_step_mm: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            dxf_version: DxfVersion::default(),
+            panel_dxf: false,
+            svg_face: SvgFace::default(),
+            layers: LayerNames::default(),
+            gross_area_step_mm: DEFAULT_GROSS_AREA_STEP_MM,
+        }
+    }
+}
+
+impl OutputSpec {
+    /// Validates the section.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let s = self.gross_area_step_mm;
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(Invalid::new(
+                "output.gross_area_step_mm",
+                s,
+                "must be a positive length (50 mm is usual)",
+            ));
+        }
+        let l = &self.layers;
+        let names = [
+            ("sheet", &l.sheet),
+            ("cut_top", &l.cut_top),
+            ("cut_bottom", &l.cut_bottom),
+            ("label", &l.label),
+            ("edge", &l.edge),
+        ];
+        for (i, (key, name)) in names.iter().enumerate() {
+            if !valid_layer_name(name) {
+                return Err(Invalid::new(
+                    format!("output.layers.{key}"),
+                    format!("{name:?}"),
+                    "a DXF layer name: 1–255 characters, none of <>/\\\":;?*|=`",
+                ));
+            }
+            if names[..i].iter().any(|(_, other)| other.eq_ignore_ascii_case(name)) {
+                return Err(Invalid::new(
+                    format!("output.layers.{key}"),
+                    format!("{name:?}"),
+                    "two layers with the same name (DXF layer names ignore case)",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn valid_layer_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.chars().count() <= 255
+        && !name.chars().any(|c| "<>/\\\":;?*|=`".contains(c) || c.is_control())
+        && name.trim() == name
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> OutputSpec {
+        toml::from_str(text).expect("parses")
+    }
+
+    #[test]
+    fn defaults_are_the_contract_layer_names() {
+        let s = spec("");
+        assert_eq!(s.layers.cut_top, "CUT_TOP");
+        assert_eq!(s.dxf_version, DxfVersion::R2000);
+        assert!(s.validate().is_ok());
+    }
+
+    #[test]
+    fn shop_layer_names_are_checked() {
+        let s = spec("[layers]\ncut_top = \"FRAESEN_OBEN\"\n");
+        assert!(s.validate().is_ok());
+        let e = spec("[layers]\nlabel = \"A/B\"\n").validate().unwrap_err();
+        assert_eq!(e.key, "output.layers.label");
+        let e = spec("[layers]\nedge = \"cut_top\"\n").validate().unwrap_err();
+        assert!(e.why.contains("same name"), "{e}");
+        let e = spec("gross_area_step_mm = 0.0").validate().unwrap_err();
+        assert_eq!(e.key, "output.gross_area_step_mm");
+    }
+}
