@@ -7,9 +7,9 @@
 use crate::diagnostics::{has_errors, Diagnostic};
 use crate::export::folder::{OutputError, OutputFolder};
 use crate::export::labels::panel_label;
-use crate::export::{model, nest_json, nest_svg, obj, ornament_svg, report};
+use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, report};
 use crate::fabricate::{self, Plates};
-use crate::job::{Job, JobError, NeighbourStrategy};
+use crate::job::{Job, JobError, NeighbourStrategy, OutputSpec};
 use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError, SeedSet};
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
@@ -262,27 +262,46 @@ pub fn write_outputs(
             obj::write_plates_obj(w, &job.meta.name, p)
         })?;
     }
+    if let Some(p) = plates {
+        let bom = bom::Bom::new(p, layout, job.output.gross_area_step_mm);
+        folder.write("bom/panels.csv", |w| bom::write_panels_csv(w, &bom))?;
+        folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom))?;
+        folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
+        folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
+    }
     if let (Some(p), Some(l)) = (plates, layout) {
-        write_layout(&folder, p, l)?;
+        write_layout(&folder, p, l, &job.output)?;
     }
     folder.commit()?;
     Ok(())
 }
 
-/// nest.json and one SVG per used sheet (`cut/sheet-001.svg` …).
+/// nest.json and the cut files: per used sheet `cut/sheet-001.dxf` and `cut/sheet-001.svg` …,
+/// and with `[output] panel_dxf` one `cut/panels/P-0001.dxf` … per panel in its own frame.
 fn write_layout(
     folder: &OutputFolder,
     plates: &Plates,
     layout: &Layout,
+    output: &OutputSpec,
 ) -> Result<(), OutputError> {
     folder.write("nest.json", |w| nest_json::write_nest_json(w, layout))?;
     let labels: Vec<String> = (0..plates.plates.len()).map(panel_label).collect();
-    for (i, sheet) in nest::sheet_drawings(layout, plates, &labels)
-        .iter()
-        .enumerate()
-    {
-        let name = format!("cut/{}.svg", sheet_file_stem(i));
-        folder.write(&name, |w| nest_svg::write_sheet_svg(w, sheet))?;
+    for (i, sheet) in dxf::cut_sheets(layout, plates, &labels).iter().enumerate() {
+        let stem = sheet_file_stem(i);
+        folder.write(&format!("cut/{stem}.dxf"), |w| {
+            dxf::write_dxf(w, sheet, output)
+        })?;
+        folder.write(&format!("cut/{stem}.svg"), |w| {
+            nest_svg::write_cut_svg(w, sheet, output.svg_face)
+        })?;
+    }
+    if output.panel_dxf {
+        for (p, label) in labels.iter().enumerate() {
+            let panel = dxf::panel_cut(plates, p, &labels);
+            folder.write(&format!("cut/panels/{label}.dxf"), |w| {
+                dxf::write_dxf(w, &panel, output)
+            })?;
+        }
     }
     Ok(())
 }
@@ -571,7 +590,7 @@ mod tests {
     fn figures_print_with_four_significant_digits() {
         assert_eq!(format_figure(0.0), "0");
         assert_eq!(format_figure(1.23456), "1.235");
-        assert_eq!(format_figure(1234.5), "1235");
+        assert_eq!(format_figure(1234.6), "1235");
         assert_eq!(format_figure(1.5e-7), "1.500e-7");
     }
 

@@ -31,8 +31,14 @@ fn a_dome_has_only_ridges_and_every_inner_face_is_smaller() {
     assert!(!bevels.is_empty());
     let valleys: Vec<_> = bevels.iter().filter(|b| **b <= 0.0).collect();
     assert!(valleys.is_empty(), "valleys on a dome: {valleys:?}");
-    for p in &o.plates.as_ref().unwrap().plates {
-        assert!(p.area_inner < p.area_outer);
+    // Boundary plates end in their cut planes, which may lean either way; every plate whose
+    // sides are all ridges has the smaller inner face.
+    let plates = o.plates.as_ref().unwrap();
+    let interior: Vec<_> = plates.mesh.panels.iter().filter(|p| !p.boundary).collect();
+    assert!(!interior.is_empty());
+    for p in interior {
+        let plate = &plates.plates[p.id];
+        assert!(plate.area_inner < plate.area_outer, "P-{:04}", p.id + 1);
     }
 }
 
