@@ -93,3 +93,33 @@ fn inner_vertices_lie_on_every_plate_offset_plane_and_side_faces_are_mitres() {
         }
     }
 }
+
+#[test]
+fn every_sample_mesh_is_planar_trivalent_and_watertight_with_one_panel_per_seed() {
+    for name in [
+        "pavilion.toml",
+        "pavilion-model.toml",
+        "saddle-roof.toml",
+        "ellipsoid-cap.toml",
+    ] {
+        let o = run_sample(name);
+        let mesh = &o.planarized.mesh;
+        if let Err(problems) = mesh.sanity_check() {
+            panic!(
+                "{name}: {} problems, first: {:?}",
+                problems.len(),
+                &problems[..problems.len().min(5)]
+            );
+        }
+        assert_eq!(
+            mesh.panels.len(),
+            mesh.seeds.len(),
+            "{name}: a panel per kept seed"
+        );
+        assert_eq!(
+            mesh.seeds.len(),
+            o.seeds.seeds.len(),
+            "{name}: every seed kept"
+        );
+    }
+}
