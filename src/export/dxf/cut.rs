@@ -1,0 +1,345 @@
+//! What a cut file draws, as plain data: per sheet the stock outline and, per part, both face
+//! contours as placed, the panel label and one note per edge (bevel and neighbour). Also where
+//! the texts go, so the DXF and the laser SVG put them in the same places.
+
+use crate::fabricate::Plates;
+use crate::nest::{Layout, Pose};
+use glam::DVec2;
+
+/// One sheet (or one panel on its own) as the cut files draw it, sheet coordinates, mm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CutSheet {
+    /// Title (the stock name, or the panel label for a per-panel file).
+    pub name: String,
+    /// Stock outline, `None` for a part in its own frame.
+    pub stock: Option<Vec<DVec2>>,
+    /// The usable area inside the edge margin, if there is one (drawn by the SVG only).
+    pub usable: Option<Vec<DVec2>>,
+    /// The parts on it.
+    pub parts: Vec<CutPart>,
+}
+
+/// One plate as placed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CutPart {
+    /// Panel label.
+    pub label: String,
+    /// Outer-face contour (the panel `outline` under its placement), counter-clockwise.
+    pub top: Vec<DVec2>,
+    /// Inner-face contour (`inner_outline` under the same placement), counter-clockwise.
+    pub bottom: Vec<DVec2>,
+    /// One note per side of the outer face.
+    pub edges: Vec<EdgeNote>,
+}
+
+/// What the crew needs at one edge to cut and match it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeNote {
+    /// Start of the side on the outer face; the part lies to the left of `from` → `to`.
+    pub from: DVec2,
+    /// End of the side.
+    pub to: DVec2,
+    /// Signed bevel from a square cut, degrees (+ where the inner face is smaller).
+    pub bevel_deg: f64,
+    /// The neighbouring panel's label, `None` on the shell's boundary.
+    pub neighbour: Option<String>,
+}
+
+impl EdgeNote {
+    /// The note as text, `degree` being the degree sign of the target format.
+    pub fn text(&self, degree: &str) -> String {
+        let other = self.neighbour.as_deref().unwrap_or(BOUNDARY_WORD);
+        format!("{:+.1}{degree} {other}", self.bevel_deg)
+    }
+}
+
+/// What an edge note names instead of a neighbour on the shell's boundary.
+pub const BOUNDARY_WORD: &str = "boundary";
+
+/// Where and how large a text is drawn: centred (horizontally and vertically) on `at`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TextPlacement {
+    /// Centre of the text, sheet coordinates.
+    pub at: DVec2,
+    /// Cap height, mm.
+    pub height: f64,
+    /// Direction of the baseline, degrees counter-clockwise from the sheet's x axis.
+    pub angle_deg: f64,
+}
+
+/// Width of one character over the text height, a generous estimate for the usual CAD fonts
+/// (txt, simplex, Arial caps are 0.6–0.9): texts are sized so that they fit at this width.
+pub const CHAR_WIDTH_OF_HEIGHT: f64 = 0.9;
+
+/// Label height over the part's clearance (the radius of the largest circle inside it): large
+/// enough to read across a workshop, small enough to leave room for the edge notes.
+pub const LABEL_HEIGHT_OF_CLEARANCE: f64 = 0.3;
+
+/// Share of the clearance circle's diameter the label may span.
+pub const LABEL_WIDTH_OF_DIAMETER: f64 = 0.8;
+
+/// Edge note height over the label height: secondary information.
+pub const EDGE_HEIGHT_OF_LABEL: f64 = 0.4;
+
+/// Share of its edge's length an edge note may span, so that notes of neighbouring sides do not
+/// run into each other at the corners.
+pub const EDGE_WIDTH_OF_LENGTH: f64 = 0.6;
+
+/// Distance of an edge note's centre line from its edge, in note heights: half a height clear.
+pub const EDGE_INSET_OF_HEIGHT: f64 = 1.0;
+
+/// Grid steps per side of the part's bounding box in the search for the label point.
+const LABEL_GRID: usize = 16;
+
+/// Refinement rounds around the best grid point (each halves the cell).
+const LABEL_REFINE_ROUNDS: usize = 12;
+
+/// The sheets of `layout` as the cut files draw them, in sheet order; `labels[p]` names panel p.
+pub fn cut_sheets(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<CutSheet> {
+    let m = layout.summary.edge_margin_mm;
+    layout
+        .sheets
+        .iter()
+        .map(|s| CutSheet {
+            name: s.name.clone(),
+            stock: Some(rect(DVec2::ZERO, DVec2::new(s.length_mm, s.width_mm))),
+            usable: (m > 0.0)
+                .then(|| rect(DVec2::splat(m), DVec2::new(s.length_mm - m, s.width_mm - m))),
+            parts: s
+                .panels
+                .iter()
+                .filter_map(|&p| {
+                    let pose = layout.placements.get(p).copied().flatten()?.pose();
+                    Some(cut_part(plates, p, &pose, labels))
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// Panel `panel` alone in its own frame (x along the grain), for shops that nest themselves.
+pub fn panel_cut(plates: &Plates, panel: usize, labels: &[String]) -> CutSheet {
+    let identity = Pose {
+        rotation_deg: 0.0,
+        mirrored: false,
+        translation: DVec2::ZERO,
+    };
+    let part = cut_part(plates, panel, &identity, labels);
+    CutSheet {
+        name: part.label.clone(),
+        stock: None,
+        usable: None,
+        parts: vec![part],
+    }
+}
+
+fn label_of(labels: &[String], p: usize) -> String {
+    labels.get(p).cloned().unwrap_or_else(|| format!("{p}"))
+}
+
+fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String]) -> CutPart {
+    let plate = &plates.plates[p];
+    let neighbours = plates.mesh.panels.get(p).map(|panel| &panel.neighbours);
+    let n = plate.outline.len();
+    let edges = (0..n)
+        .map(|i| {
+            let (a, b) = (
+                pose.apply(plate.outline[i]),
+                pose.apply(plate.outline[(i + 1) % n]),
+            );
+            // A mirror turns the counter-clockwise side around: keep the part on the left.
+            let (from, to) = if pose.mirrored { (b, a) } else { (a, b) };
+            EdgeNote {
+                from,
+                to,
+                bevel_deg: plate.bevels.get(i).copied().unwrap_or(0.0),
+                neighbour: neighbours
+                    .and_then(|ns| ns.get(i).copied().flatten())
+                    .map(|q| label_of(labels, q)),
+            }
+        })
+        .collect();
+    CutPart {
+        label: label_of(labels, p),
+        top: pose.apply_polygon(&plate.outline),
+        bottom: pose.apply_polygon(&plate.inner_outline),
+        edges,
+    }
+}
+
+fn rect(lo: DVec2, hi: DVec2) -> Vec<DVec2> {
+    vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]
+}
+
+/// Whether `p` lies inside `poly` (even-odd rule).
+pub fn contains(poly: &[DVec2], p: DVec2) -> bool {
+    let mut inside = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+/// Distance from `p` to the nearest side of `poly`.
+pub fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
+    (0..poly.len())
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let e = b - a;
+            let t = if e.length_squared() > 0.0 {
+                ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            p.distance(a + e * t)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The point deepest inside `poly` (centre of its largest inscribed circle, found on a grid and
+/// refined) and its distance to the boundary. Deterministic; `None` for a degenerate polygon.
+pub fn deepest_point(poly: &[DVec2]) -> Option<(DVec2, f64)> {
+    let (lo, hi) = poly.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let size = hi - lo;
+    if poly.len() < 3 || !(size.x > 0.0 && size.y > 0.0) {
+        return None;
+    }
+    let score = |p: DVec2| contains(poly, p).then(|| boundary_distance(poly, p));
+    let mut best: Option<(DVec2, f64)> = None;
+    let consider = |p: DVec2, best: &mut Option<(DVec2, f64)>| {
+        if let Some(d) = score(p) {
+            if best.is_none_or(|(_, b)| d > b) {
+                *best = Some((p, d));
+            }
+        }
+    };
+    let n = poly.len() as f64;
+    consider(poly.iter().copied().sum::<DVec2>() / n, &mut best);
+    let mut cell = size / LABEL_GRID as f64;
+    for i in 0..LABEL_GRID {
+        for j in 0..LABEL_GRID {
+            let p = lo + cell * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+            consider(p, &mut best);
+        }
+    }
+    for _ in 0..LABEL_REFINE_ROUNDS {
+        let (centre, _) = best?;
+        cell *= 0.5;
+        for dx in [-1.0, 0.0, 1.0] {
+            for dy in [-1.0, 0.0, 1.0] {
+                consider(centre + cell * DVec2::new(dx, dy), &mut best);
+            }
+        }
+    }
+    best
+}
+
+/// Where a part's label goes: at its deepest point, horizontal, sized to the part.
+pub fn label_placement(part: &CutPart) -> TextPlacement {
+    let (at, clearance) = deepest_point(&part.top).unwrap_or_else(|| {
+        let n = part.top.len().max(1) as f64;
+        (part.top.iter().copied().sum::<DVec2>() / n, 0.0)
+    });
+    let chars = part.label.chars().count().max(1) as f64;
+    let by_width = LABEL_WIDTH_OF_DIAMETER * 2.0 * clearance / (CHAR_WIDTH_OF_HEIGHT * chars);
+    TextPlacement {
+        at,
+        height: (LABEL_HEIGHT_OF_CLEARANCE * clearance).min(by_width),
+        angle_deg: 0.0,
+    }
+}
+
+/// Where each edge note goes: along its side, inside the part, `text(i)` being its text.
+pub fn edge_placements(
+    part: &CutPart,
+    label_height: f64,
+    text: impl Fn(&EdgeNote) -> String,
+) -> Vec<TextPlacement> {
+    part.edges
+        .iter()
+        .map(|e| {
+            let run = e.to - e.from;
+            let length = run.length();
+            let dir = if length > 0.0 { run / length } else { DVec2::X };
+            let chars = text(e).chars().count().max(1) as f64;
+            let height = (EDGE_HEIGHT_OF_LABEL * label_height)
+                .min(EDGE_WIDTH_OF_LENGTH * length / (CHAR_WIDTH_OF_HEIGHT * chars));
+            TextPlacement {
+                at: (e.from + e.to) * 0.5 + dir.perp() * (EDGE_INSET_OF_HEIGHT * height),
+                height,
+                angle_deg: dir.y.atan2(dir.x).to_degrees(),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(side: f64) -> Vec<DVec2> {
+        rect(DVec2::ZERO, DVec2::splat(side))
+    }
+
+    #[test]
+    fn the_deepest_point_of_a_square_is_its_centre() {
+        let (p, d) = deepest_point(&square(10.0)).expect("a square");
+        assert!(p.distance(DVec2::splat(5.0)) < 1e-3, "{p}");
+        assert!((d - 5.0).abs() < 1e-3, "{d}");
+    }
+
+    #[test]
+    fn the_label_of_an_l_shape_lies_inside_it() {
+        // An L whose centroid (about (3.5, 3.5)) lies outside the part.
+        let l = vec![
+            DVec2::ZERO,
+            DVec2::new(10.0, 0.0),
+            DVec2::new(10.0, 2.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(2.0, 10.0),
+            DVec2::new(0.0, 10.0),
+        ];
+        let part = CutPart {
+            label: "P-0001".into(),
+            top: l.clone(),
+            bottom: l.clone(),
+            edges: vec![],
+        };
+        let t = label_placement(&part);
+        assert!(contains(&l, t.at), "{:?}", t.at);
+        // Six characters in a clearance of 1 mm: the width limit 0.8·2·1/(0.9·6) wins.
+        assert!((t.height - 1.6 / 5.4).abs() < 1e-2, "{}", t.height);
+    }
+
+    #[test]
+    fn edge_notes_sit_inside_next_to_their_side() {
+        let top = square(100.0);
+        let note = EdgeNote {
+            from: top[0],
+            to: top[1],
+            bevel_deg: 2.34,
+            neighbour: Some("P-0002".into()),
+        };
+        assert_eq!(note.text("°"), "+2.3° P-0002");
+        let part = CutPart {
+            label: "P-0001".into(),
+            top: top.clone(),
+            bottom: top,
+            edges: vec![note],
+        };
+        let t = edge_placements(&part, 10.0, |e| e.text("°"))[0];
+        assert_eq!(t.angle_deg, 0.0);
+        assert!((t.height - 4.0).abs() < 1e-12);
+        assert!(
+            (t.at - DVec2::new(50.0, 4.0)).length() < 1e-12,
+            "{:?}",
+            t.at
+        );
+    }
+}
