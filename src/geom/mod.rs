@@ -4,9 +4,11 @@
 //! Tolerances are relative: to the seed spacing `h`, to a panel's size, or to an angle. A bare
 //! absolute epsilon would change meaning between a 1:20 card model and a 10 m CLT shell.
 
+mod min_rect;
 mod plane;
 mod polygon;
 
+pub use min_rect::{convex_hull, min_area_rect, MinRect};
 pub use plane::{intersect_three_planes, Plane, ThreePlanes};
 pub use polygon::{is_simple, signed_area};
 
