@@ -1,6 +1,7 @@
 //! Writers: every output format, each taking `impl Write` and plain stage data. The pipeline
 //! decides paths; writers never touch the file system.
 
+pub mod bom;
 pub mod dxf;
 pub mod folder;
 pub mod labels;
