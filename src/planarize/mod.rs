@@ -19,6 +19,7 @@ pub mod boundary;
 pub mod error;
 pub mod mesh;
 pub mod neighbours;
+mod peel;
 pub mod quality;
 pub mod tpi;
 
@@ -66,8 +67,11 @@ pub struct Planarized {
 /// Figures about the neighbour structure as the TPI stage saw it.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct TpiStats {
-    /// Triangles of the global triangulation (0 for `paper`).
+    /// Triangles of the global triangulation used for the panels (0 for `paper`).
     pub triangles: usize,
+    /// Hull slivers peeled off the triangulation because their TPI vertex was far or
+    /// degenerate (their third seed's fan is closed by rays instead; see `peel`).
+    pub peeled: usize,
     /// `paper`: neighbour pairs (i, j) where j is in i's ring but not i in j's.
     pub one_sided_pairs: usize,
     /// Panel sides whose neighbour's panel has no matching side (gaps; 0 when watertight).
@@ -143,10 +147,7 @@ pub fn planarize(
     let mut stats = TpiStats::default();
     let (polys, reverse) = match &hood {
         Neighbourhood::Global(t) => {
-            stats.triangles = t.triangles.len();
-            let fans = tpi::global_fans(n, &t.triangles)
-                .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
-            let tri_v: Vec<(DVec3, u8)> = t
+            let all_v: Vec<(DVec3, u8)> = t
                 .triangles
                 .par_iter()
                 .map(|&[a, b, c]| {
@@ -157,8 +158,25 @@ pub fn planarize(
                     ]))
                 })
                 .collect();
+            let bad: Vec<bool> = all_v
+                .iter()
+                .map(|v| v.1 & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) != 0)
+                .collect();
+            let keep = peel::peel_hull(n, &t.triangles, &bad);
+            let mut triangles = Vec::with_capacity(t.triangles.len());
+            let mut tri_v = Vec::with_capacity(t.triangles.len());
+            for (k, &tri) in t.triangles.iter().enumerate() {
+                if keep[k] {
+                    triangles.push(tri);
+                    tri_v.push(all_v[k]);
+                }
+            }
+            stats.peeled = t.triangles.len() - triangles.len();
+            stats.triangles = triangles.len();
+            let fans = tpi::global_fans(n, &triangles)
+                .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
             let tri_key = |t_idx: usize| {
-                let [a, b, c] = t.triangles[t_idx];
+                let [a, b, c] = triangles[t_idx];
                 VKey::Planes(tpi::sorted([
                     PlaneRef::Panel(a),
                     PlaneRef::Panel(b),
@@ -277,6 +295,7 @@ pub fn planarize(
         ));
     }
     flag_diagnostics(&mesh, &mut diags);
+    inverted_diagnostics(&mesh, &mut diags);
     mesh.cuts = cuts;
     mesh.spacing = h;
     mesh.diagnostics = diags;
@@ -355,6 +374,48 @@ fn flag_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
             .with_panels(panels),
         );
     }
+}
+
+/// Simple panels that run clockwise seen from their normal (their neighbour planes cut the
+/// tangent plane in the wrong order: a folded panel). They are kept, since the mesh is still
+/// watertight, but named in a warning so a fabricator never receives one unannounced.
+fn inverted_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
+    let inverted: Vec<usize> = mesh
+        .panels
+        .par_iter()
+        .filter(|p| {
+            let (e1, e2) = mesh::frame(p.plane.normal);
+            let pts: Vec<DVec2> = p
+                .vertices
+                .iter()
+                .filter_map(|&v| mesh.vertices.get(v))
+                .map(|v| DVec2::new(v.point.dot(e1), v.point.dot(e2)))
+                .collect();
+            crate::geom::is_simple(&pts) && crate::geom::signed_area(&pts) <= 0.0
+        })
+        .map(|p| p.id)
+        .collect();
+    if inverted.is_empty() {
+        return;
+    }
+    let labels: Vec<String> = inverted
+        .iter()
+        .take(20)
+        .map(|&p| format!("P-{:04}", p + 1))
+        .collect();
+    diags.push(
+        Diagnostic::new(
+            Level::Warning,
+            "inverted-panel",
+            format!(
+                "{} panels are clockwise seen from their normal (folded: their neighbours' planes cut them in the wrong order): {}{}",
+                inverted.len(),
+                labels.join(", "),
+                if inverted.len() > 20 { ", …" } else { "" }
+            ),
+        )
+        .with_panels(inverted),
+    );
 }
 
 /// Validates the seeds and evaluates their geometry (in seed-id order).

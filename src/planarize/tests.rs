@@ -1,7 +1,7 @@
 //! Tests of the planarization stage against closed-form answers (DESIGN §4).
 
 use super::*;
-use crate::surface::{Ellipsoid, Paraboloid, Sphere, Torus};
+use crate::surface::{Ellipsoid, Hypar, Paraboloid, Sphere, Torus};
 use glam::{DVec2, DVec3};
 
 /// Portable uniform floats in [0, 1) from PCG-64.
@@ -415,5 +415,98 @@ fn timing() {
             t.elapsed().as_secs_f64(),
             r.mesh.panels.len()
         );
+    }
+}
+
+
+/// Signed areas (in the panel plane, seen from the normal) of the simple panels, by panel id.
+fn simple_areas(m: &PanelMesh) -> Vec<(usize, f64)> {
+    m.panels
+        .iter()
+        .filter_map(|p| {
+            let (e1, e2) = super::mesh::frame(p.plane.normal);
+            let pts: Vec<DVec2> = p
+                .vertices
+                .iter()
+                .map(|&v| DVec2::new(m.vertices[v].point.dot(e1), m.vertices[v].point.dot(e2)))
+                .collect();
+            crate::geom::is_simple(&pts).then(|| (p.id, crate::geom::signed_area(&pts)))
+        })
+        .collect()
+}
+
+/// `samples/saddle-roof.toml` as it was: z = 0.06·x·y (per m) over 12 × 8 m, the unjittered
+/// hex lattice of cells [12, 8]. Every seed row lies on a ruling (and so does every column of
+/// border seeds), so the boundary rays run along their hull edges; their sense used to be
+/// rounding noise, which sent both rays of the low corners' panels across the whole domain
+/// and left them clockwise with 95 m² each.
+#[test]
+fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
+    let d = UvDomain {
+        u: [-6000.0, 6000.0],
+        v: [-4000.0, 4000.0],
+    };
+    let mut seeds = Vec::new();
+    for row in 0..8 {
+        let x0 = if row % 2 == 0 { -5250.0 } else { -5750.0 };
+        for j in 0..12 {
+            let id = seeds.len();
+            seeds.push((id, DVec2::new(x0 + 1000.0 * j as f64, -3500.0 + 1000.0 * row as f64)));
+        }
+    }
+    let surf = Hypar::new(0.06e-3, DVec3::ZERO);
+    let r = planarize(&surf, &input(d, seeds), &PlanarizeSpec::default()).expect("planarize");
+    let m = &r.mesh;
+    assert_sane(m);
+    // A 1 m cell's panel is about 1 m²; clipped boundary strips may reach along a side, but
+    // nothing may cover the shell (96 m²).
+    for (id, a) in simple_areas(m) {
+        assert!(a > 0.0, "panel {id} area {a}");
+        assert!(a < 20.0e6, "panel {id} area {a} mm²");
+    }
+    assert!(!m.diagnostics.iter().any(|d| d.code == "inverted-panel"));
+    // The low corners (u1, v0) and (u0, v1) are where the two rays used to cross.
+    for corner in [DVec2::new(5750.0, -3500.0), DVec2::new(-5750.0, 3500.0)] {
+        let seed = m.seeds.iter().find(|s| s.uv == corner).expect("corner seed");
+        let p = m.panels.iter().find(|p| p.seed == seed.id).expect("corner panel");
+        assert!(p.boundary, "{corner:?}");
+    }
+}
+
+/// The stage names clockwise panels in a warning: a folded panel is never silent.
+#[test]
+fn inverted_panels_are_named_in_a_diagnostic() {
+    let (_, _, r) = saddle_non_simple(crate::job::NeighbourStrategy::Uv);
+    let inverted: Vec<usize> = simple_areas(&r.mesh)
+        .into_iter()
+        .filter(|&(_, a)| a <= 0.0)
+        .map(|(id, _)| id)
+        .collect();
+    let named: Vec<usize> = r
+        .mesh
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "inverted-panel")
+        .flat_map(|d| d.panels.clone())
+        .collect();
+    assert_eq!(named, inverted);
+}
+
+/// Hull slivers of the jittered border on a saddle put their TPI vertex across the domain;
+/// they are peeled, so no vertex is far and the border rows stay counter-clockwise.
+#[test]
+fn saddle_hull_slivers_are_peeled() {
+    for st in [
+        crate::job::NeighbourStrategy::Uv,
+        crate::job::NeighbourStrategy::Exact,
+    ] {
+        let (_, _, r) = saddle_non_simple(st);
+        assert!(r.tpi_stats.peeled > 10, "{st:?} {:?}", r.tpi_stats);
+        assert_eq!(r.quality.far_vertices, 0, "{st:?}");
+        let border: Vec<(usize, f64)> = simple_areas(&r.mesh)
+            .into_iter()
+            .filter(|&(id, _)| r.mesh.seeds[id].uv.y < -960.0)
+            .collect();
+        assert!(border.iter().all(|&(_, a)| a > 0.0), "{st:?} {border:?}");
     }
 }

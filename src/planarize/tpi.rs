@@ -26,6 +26,13 @@ pub const TPI_MIN_DET: f64 = 1e-9;
 /// then runs in τ_a perpendicular to the seeds' chord instead of along the (undefined) line.
 pub const RAY_PARALLEL_SIN: f64 = 1e-9;
 
+/// |sin| of the angle between a hull ray's line τ_a ∩ τ_b and the seeds' chord below which the
+/// line runs along the chord: both seeds lie on one asymptotic line of the surface (a hypar's
+/// ruling), where the planes' rounding alone decides which side of the chord the line leans to
+/// (about 1e-15 of the normals' spread); 1e-9 is far above that noise and far below any real
+/// lean (a jittered seed moves the line by a fraction of a radian).
+pub const RAY_ALONG_CHORD_SIN: f64 = 1e-9;
+
 /// The far end of an open fan's outer rays, in multiples of the seeds' extent (bounding-box
 /// diagonal plus the far distance): far enough that every cut plane crosses the rays before.
 pub const RAY_LENGTH_FACTOR: f64 = 16.0;
@@ -152,7 +159,27 @@ impl Ctx<'_> {
         let b = (nl + nh).cross(ph - pl);
         let mid = 0.5 * (pl + ph);
         let away = (self.seeds[third].geo.point - mid).dot(b);
-        let dir = if dir.dot(b) * away > 0.0 { -dir } else { dir };
+        let across = dir.dot(b.normalize_or_zero());
+        let dir = if across.abs() <= RAY_ALONG_CHORD_SIN {
+            // The line runs along the chord (both seeds on one asymptotic line, e.g. a ruling
+            // of a hypar): "away from the third seed" is rounding noise. Take the hull's own
+            // sense instead, from the hull edge's start to its end (the ccw triangle runs
+            // start → end → third), the same for both panels of the edge. Then every ray of a
+            // straight run of hull edges points the same way and the corner panel, whose two
+            // rays both run along the hull, stays counter-clockwise.
+            let uv = |k: usize| self.seeds[k].uv;
+            let ccw = (uv(hi) - uv(lo)).perp_dot(uv(third) - uv(lo)) > 0.0;
+            let along = if ccw { ph - pl } else { pl - ph };
+            if dir.dot(along) < 0.0 {
+                -dir
+            } else {
+                dir
+            }
+        } else if across * away > 0.0 {
+            -dir
+        } else {
+            dir
+        };
         from + dir * (self.ray_len + (from - self.centre).length())
     }
 }
