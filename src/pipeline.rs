@@ -7,7 +7,7 @@
 use crate::diagnostics::{has_errors, Diagnostic};
 use crate::export::folder::{OutputError, OutputFolder};
 use crate::export::labels::panel_label;
-use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, report};
+use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report};
 use crate::fabricate::{self, Plates};
 use crate::job::{Job, JobError, NeighbourStrategy, OutputSpec};
 use crate::nest::{self, Layout, Progress};
@@ -268,6 +268,16 @@ pub fn write_outputs(
         folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom))?;
         folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
         folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
+    }
+    if let Some(p) = plates {
+        let title = pdf::TitleBlock::resolve(&job.output.pdf, &job.meta.name);
+        let input = pdf::AssemblyInput {
+            title: &title,
+            plates: p,
+            layout,
+            ornament: Some(&flat),
+        };
+        folder.write("assembly.pdf", |mut w| pdf::write_assembly_pdf(&mut w, &input))?;
     }
     if let (Some(p), Some(l)) = (plates, layout) {
         write_layout(&folder, p, l, &job.output)?;

@@ -10,4 +10,5 @@ pub mod nest_json;
 pub mod nest_svg;
 pub mod obj;
 pub mod ornament_svg;
+pub mod pdf;
 pub mod report;

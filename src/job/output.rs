@@ -56,6 +56,77 @@ impl Default for LayerNames {
     }
 }
 
+/// Page size of `assembly.pdf` (landscape).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PageSize {
+    /// 420 × 297 mm (the default: a site drawing).
+    #[default]
+    A3,
+    /// 297 × 210 mm.
+    A4,
+}
+
+impl PageSize {
+    /// Width and height in mm, landscape.
+    pub fn landscape_mm(self) -> (f64, f64) {
+        match self {
+            PageSize::A3 => (420.0, 297.0),
+            PageSize::A4 => (297.0, 210.0),
+        }
+    }
+}
+
+/// `[output.pdf]`: the title block of `assembly.pdf`. Every key left out takes its default from
+/// `templates/sheet.toml`; the project defaults to the job's `[job] name`. Date and revision are
+/// written as given (never the clock), so the same job gives the same PDF.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PdfSpec {
+    /// Project name (default: `[job] name`).
+    pub project: Option<String>,
+    /// Client.
+    pub client: Option<String>,
+    /// Who drew it.
+    pub drawn_by: Option<String>,
+    /// Date as it should be printed, e.g. `2025-03-14`.
+    pub date: Option<String>,
+    /// Revision, e.g. `A`.
+    pub revision: Option<String>,
+    /// Page size.
+    pub page: Option<PageSize>,
+}
+
+impl PdfSpec {
+    /// Validates the texts: the PDF's builtin Helvetica shows Latin-1 only.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let texts = [
+            ("project", &self.project),
+            ("client", &self.client),
+            ("drawn_by", &self.drawn_by),
+            ("date", &self.date),
+            ("revision", &self.revision),
+        ];
+        for (key, text) in texts {
+            if let Some(t) = text {
+                if !t.chars().all(pdf_printable) {
+                    return Err(Invalid::new(
+                        format!("output.pdf.{key}"),
+                        format!("{t:?}"),
+                        "the PDF's Helvetica shows Latin-1 letters only (no Greek, no CJK, \
+                         no control characters)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether the builtin Helvetica (WinAnsi encoding) can show `c`: printable ASCII and Latin-1.
+pub fn pdf_printable(c: char) -> bool {
+    matches!(c as u32, 0x20..=0x7E | 0xA0..=0xFF)
+}
+
 /// Default `gross_area_step_mm`: CLT is priced by the enclosing rectangle rounded up to 50 mm.
 pub const DEFAULT_GROSS_AREA_STEP_MM: f64 = 50.0;
 
@@ -73,6 +144,9 @@ pub struct OutputSpec {
     pub layers: LayerNames,
     /// BOM gross area: each panel's minimum-area rectangle rounded up to this step, mm.
     pub gross_area_step_mm: f64,
+    /// `[output.pdf]`: the assembly sheets' title block.
+    #[serde(default)]
+    pub pdf: PdfSpec,
 }
 
 impl Default for OutputSpec {
@@ -83,6 +157,7 @@ impl Default for OutputSpec {
             svg_face: SvgFace::default(),
             layers: LayerNames::default(),
             gross_area_step_mm: DEFAULT_GROSS_AREA_STEP_MM,
+            pdf: PdfSpec::default(),
         }
     }
 }
@@ -98,6 +173,7 @@ impl OutputSpec {
                 "must be a positive length (50 mm is usual)",
             ));
         }
+        self.pdf.validate()?;
         let l = &self.layers;
         let names = [
             ("sheet", &l.sheet),
@@ -159,5 +235,15 @@ mod tests {
         assert!(e.why.contains("same name"), "{e}");
         let e = spec("gross_area_step_mm = 0.0").validate().unwrap_err();
         assert_eq!(e.key, "output.gross_area_step_mm");
+    }
+
+    #[test]
+    fn pdf_title_block_keys_are_checked() {
+        let s = spec("[pdf]\nclient = \"Stadt Zürich\"\npage = \"A4\"\n");
+        assert_eq!(s.pdf.page, Some(PageSize::A4));
+        assert!(s.validate().is_ok());
+        let e = spec("[pdf]\nproject = \"Ωmega\"\n").validate().unwrap_err();
+        assert_eq!(e.key, "output.pdf.project");
+        assert!(toml::from_str::<OutputSpec>("[pdf]\npage = \"A5\"\n").is_err());
     }
 }

@@ -1,0 +1,514 @@
+//! The page drawings of `assembly.pdf`: cover, ornament, assembly map, panel drawings and
+//! sheet layouts. Each returns [`PageDraft`]s; the title blocks are added by the caller.
+
+use super::canvas::{
+    bounds, fit_scale, scale_text, text_width, Align, Canvas, Fit, Rgb3, Stroke, BLACK, FRONT_FILL,
+    GREY, HIGHLIGHT,
+};
+use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
+use super::{AssemblyInput, Frame, PageDraft};
+use crate::export::labels::{panel_label, sheet_label};
+use crate::fabricate::Plates;
+use crate::nest::{sheet_drawings, Layout, SheetDrawing};
+use crate::ornament::FlatOrnament;
+use glam::DVec2;
+
+/// Space kept around a panel drawing for the edge texts, paper mm.
+const EDGE_TEXT_ROOM_MM: f64 = 7.0;
+/// Edge text size on panel drawings, mm (about 6 pt: the smallest a crew reads on site).
+const EDGE_TEXT_MM: f64 = 2.1;
+/// Cells per panel page for growing panel counts: few large drawings for small shells, a
+/// denser grid so a 1000-panel shell stays at a few dozen pages.
+const PANEL_GRIDS_A3: [(usize, [usize; 2]); 3] = [(0, [3, 2]), (60, [4, 3]), (300, [6, 4])];
+/// The same on A4 (a quarter less room per page).
+const PANEL_GRIDS_A4: [(usize, [usize; 2]); 3] = [(0, [2, 2]), (60, [3, 2]), (300, [4, 3])];
+
+/// Fill colours of the ornament cells by symmetry copy (cycled); added seeds are grey.
+const ORNAMENT_PALETTE: [Rgb3; 8] = [
+    [0.55, 0.83, 0.78],
+    [1.0, 1.0, 0.70],
+    [0.75, 0.73, 0.85],
+    [0.98, 0.50, 0.45],
+    [0.50, 0.69, 0.83],
+    [0.99, 0.71, 0.38],
+    [0.70, 0.87, 0.41],
+    [0.99, 0.80, 0.90],
+];
+const ORNAMENT_ADDED: Rgb3 = [0.85, 0.85, 0.85];
+
+/// Every page, in order.
+pub fn build(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
+    let mut pages = vec![cover(input, frame)];
+    if let Some(o) = input.ornament {
+        pages.push(ornament_page(input.plates, o, frame));
+    }
+    pages.push(assembly_map(input.plates, frame));
+    pages.extend(panel_pages(input, frame));
+    if let Some(l) = input.layout {
+        let labels: Vec<String> = (0..input.plates.plates.len()).map(panel_label).collect();
+        for (i, s) in sheet_drawings(l, input.plates, &labels).iter().enumerate() {
+            pages.push(sheet_page(l, i, s, frame));
+        }
+    }
+    pages
+}
+
+/// Draws the shell in `view` fitted into the box at a standard scale; returns the scale n.
+fn shell_view(
+    c: &mut Canvas,
+    plates: &Plates,
+    view: &View,
+    at: DVec2,
+    room: DVec2,
+    labels: Labels,
+    n: Option<f64>,
+) -> f64 {
+    let (lo, hi) = shell_bounds(&plates.mesh, view);
+    let n = n.unwrap_or_else(|| fit_scale(hi - lo, room));
+    let fit = Fit::centred(lo, hi, at, room, n);
+    draw_shell(c, &plates.mesh, view, &fit, labels, None, 0.18);
+    n
+}
+
+fn cover(input: &AssemblyInput, frame: &Frame) -> PageDraft {
+    let mut c = Canvas::default();
+    let p = input.plates;
+    let s = &p.summary;
+    let t = input.title;
+    let left = frame.at + DVec2::new(6.0, frame.room.y - 14.0);
+    c.text(left, 9.0, &t.project, Align::Left, true);
+    c.text(
+        left - DVec2::new(0.0, 8.0),
+        4.0,
+        "Assembly sheets",
+        Align::Left,
+        false,
+    );
+    let sheets = input
+        .layout
+        .map_or("-".to_string(), |l| l.summary.sheets_used.to_string());
+    let utilization = input.layout.map_or("-".to_string(), |l| {
+        format!("{:.1} %", 100.0 * l.summary.utilization)
+    });
+    let rows = [
+        ("Date", t.date.clone()),
+        ("Revision", t.revision.clone()),
+        ("Client", t.client.clone()),
+        ("Panels", p.plates.len().to_string()),
+        ("Sheets", sheets),
+        ("Area (outer faces)", format!("{:.2} m²", s.area_outer_m2)),
+        ("Volume", format!("{:.3} m³", s.volume_m3)),
+        ("Mass", format!("{:.0} kg", s.mass_kg)),
+        ("Utilization", utilization),
+        (
+            "Material",
+            format!("{}, {:.0} mm", s.material, s.thickness_mm),
+        ),
+        ("Joint", s.joint.to_string()),
+        (
+            "Bevel min / median / max",
+            format!(
+                "{:.1}° / {:.1}° / {:.1}°",
+                s.bevel_deg[0], s.bevel_deg[1], s.bevel_deg[2]
+            ),
+        ),
+    ];
+    let mut y = left.y - 22.0;
+    for (k, v) in rows {
+        c.text(DVec2::new(left.x, y), 3.2, k, Align::Left, false);
+        c.text(DVec2::new(left.x + 52.0, y), 3.2, &v, Align::Left, true);
+        y -= 6.0;
+    }
+    let view_at = frame.at + DVec2::new(frame.room.x * 0.34, 0.0);
+    let room = DVec2::new(frame.room.x * 0.66, frame.room.y - 8.0);
+    let axo = View::axonometric();
+    let n = shell_view(&mut c, p, &axo, view_at, room, Labels::Facing(0.2), None);
+    c.text(
+        view_at + DVec2::new(room.x / 2.0, room.y + 2.0),
+        3.0,
+        &format!(
+            "{}, {}, labels on the panels facing the viewer",
+            axo.name,
+            scale_text(n)
+        ),
+        Align::Centre,
+        false,
+    );
+    PageDraft {
+        canvas: c,
+        title: "Cover".to_string(),
+        scale: scale_text(n),
+    }
+}
+
+fn ornament_page(plates: &Plates, o: &FlatOrnament, frame: &Frame) -> PageDraft {
+    let mut c = Canvas::default();
+    let d = o.domain;
+    let room = DVec2::new(frame.room.x * 0.62, frame.room.y - 10.0);
+    let fit = Fit::exact(
+        DVec2::new(d.u[0], d.v[0]),
+        DVec2::new(d.u[1], d.v[1]),
+        frame.at,
+        room,
+    );
+    for cell in &o.cells {
+        let fill = if cell.copy >= o.copies {
+            ORNAMENT_ADDED
+        } else {
+            ORNAMENT_PALETTE[cell.copy % ORNAMENT_PALETTE.len()]
+        };
+        c.polygon(
+            &fit.map_all(&cell.polygon),
+            Some(fill),
+            Some(Stroke::solid(GREY, 0.15)),
+        );
+    }
+    if let Some(region) = &o.region {
+        c.polygon(
+            &fit.map_all(region),
+            None,
+            Some(Stroke::dashed(HIGHLIGHT, 0.4, 2.0, 1.0)),
+        );
+    }
+    let domain = [
+        DVec2::new(d.u[0], d.v[0]),
+        DVec2::new(d.u[1], d.v[0]),
+        DVec2::new(d.u[1], d.v[1]),
+        DVec2::new(d.u[0], d.v[1]),
+    ];
+    c.polygon(
+        &fit.map_all(&domain),
+        None,
+        Some(Stroke::solid(BLACK, 0.35)),
+    );
+    c.text(
+        frame.at + DVec2::new(room.x / 2.0, room.y + 3.0),
+        3.0,
+        &format!(
+            "flat ornament: {} seeds in the uv domain (as ornament.svg)",
+            o.seeds.len()
+        ),
+        Align::Centre,
+        false,
+    );
+    let at = frame.at + DVec2::new(room.x + 8.0, frame.room.y * 0.25);
+    let small = DVec2::new(frame.room.x - room.x - 8.0, frame.room.y * 0.5);
+    let n = shell_view(
+        &mut c,
+        plates,
+        &View::axonometric(),
+        at,
+        small,
+        Labels::None,
+        None,
+    );
+    c.text(
+        at + DVec2::new(small.x / 2.0, small.y + 3.0),
+        3.0,
+        &format!("the shell, {}", scale_text(n)),
+        Align::Centre,
+        false,
+    );
+    PageDraft {
+        canvas: c,
+        title: "Flat ornament".to_string(),
+        scale: format!("uv; shell {}", scale_text(n)),
+    }
+}
+
+fn assembly_map(plates: &Plates, frame: &Frame) -> PageDraft {
+    let mut c = Canvas::default();
+    let views = [View::top(), View::front(), View::side()];
+    let half = DVec2::new(frame.room.x / 2.0 - 4.0, frame.room.y - 8.0);
+    let quarter = DVec2::new(half.x, frame.room.y / 2.0 - 10.0);
+    let boxes = [
+        (frame.at, half),
+        (
+            frame.at + DVec2::new(half.x + 8.0, quarter.y + 14.0),
+            quarter,
+        ),
+        (frame.at + DVec2::new(half.x + 8.0, 0.0), quarter),
+    ];
+    // One scale for all three views, so they can be measured against each other.
+    let n = views
+        .iter()
+        .zip(&boxes)
+        .map(|(v, (_, room))| {
+            let (lo, hi) = shell_bounds(&plates.mesh, v);
+            fit_scale(hi - lo, *room)
+        })
+        .fold(1.0, f64::max);
+    // Each panel is labelled in the view it faces most; a panel facing none (hanging down)
+    // is labelled in the top view.
+    let best = best_view(&plates.mesh, &views, 0.0);
+    for (i, (v, (at, room))) in views.iter().zip(&boxes).enumerate() {
+        let mask: Vec<bool> = best.iter().map(|b| b.unwrap_or(0) == i).collect();
+        shell_view(&mut c, plates, v, *at, *room, Labels::Only(&mask), Some(n));
+        c.text(
+            *at + DVec2::new(room.x / 2.0, room.y + 2.0),
+            3.0,
+            v.name,
+            Align::Centre,
+            true,
+        );
+    }
+    PageDraft {
+        canvas: c,
+        title: "Assembly map".to_string(),
+        scale: scale_text(n),
+    }
+}
+
+/// The locator: the shell's rim (its boundary edges) in the axonometric view with one panel
+/// highlighted. The rim, not every panel, keeps a 1000-panel shell's PDF small.
+fn locator(c: &mut Canvas, plates: &Plates, panel: usize, at: DVec2, room: DVec2) {
+    let mesh = &plates.mesh;
+    let view = View::axonometric();
+    let (lo, hi) = shell_bounds(mesh, &view);
+    let fit = Fit::exact(lo, hi, at, room);
+    let rim = Stroke::solid(GREY, 0.15);
+    for e in mesh.edges.iter().filter(|e| e.panels.len() == 1) {
+        let [a, b] = e.vertices;
+        let seg = [
+            fit.map(view.project(mesh.vertices[a].point)),
+            fit.map(view.project(mesh.vertices[b].point)),
+        ];
+        c.polyline(&seg, rim);
+    }
+    let p = &mesh.panels[panel];
+    let pts: Vec<DVec2> = p
+        .vertices
+        .iter()
+        .map(|&v| fit.map(view.project(mesh.vertices[v].point)))
+        .collect();
+    c.polygon(&pts, Some(HIGHLIGHT), Some(Stroke::solid(HIGHLIGHT, 0.2)));
+}
+
+fn panel_grid(input: &AssemblyInput) -> [usize; 2] {
+    let grids = match input.title.page {
+        crate::job::PageSize::A3 => PANEL_GRIDS_A3,
+        crate::job::PageSize::A4 => PANEL_GRIDS_A4,
+    };
+    let n = input.plates.plates.len();
+    grids
+        .iter()
+        .rev()
+        .find(|(min, _)| n > *min)
+        .map_or(grids[0].1, |g| g.1)
+}
+
+fn panel_pages(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
+    let plates = input.plates;
+    let [cols, rows] = panel_grid(input);
+    let per_page = cols * rows;
+    let cell = DVec2::new(frame.room.x / cols as f64, frame.room.y / rows as f64);
+    // Drawing box inside a cell: the left 70 %, below the label line.
+    let draw_room = DVec2::new(cell.x * 0.70, cell.y - 8.0) - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM);
+    // One scale per page, the largest at which its biggest panel fits: a long boundary panel
+    // does not shrink every other drawing.
+    let extent = |ids: std::ops::Range<usize>| {
+        plates.plates[ids]
+            .iter()
+            .filter_map(|p| bounds(p.outline.iter().chain(&p.inner_outline).copied()))
+            .map(|(lo, hi)| hi - lo)
+            .fold(DVec2::ZERO, DVec2::max)
+    };
+    let density = if plates.summary.volume_m3 > 0.0 {
+        plates.summary.mass_kg / plates.summary.volume_m3
+    } else {
+        0.0
+    };
+    let count = plates.plates.len();
+    (0..count.div_ceil(per_page))
+        .map(|page| {
+            let mut c = Canvas::default();
+            let first = page * per_page;
+            let last = (first + per_page).min(count);
+            let n = fit_scale(extent(first..last), draw_room.max(DVec2::ONE));
+            for (k, id) in (first..last).enumerate() {
+                let (col, row) = (k % cols, k / cols);
+                let at =
+                    frame.at + DVec2::new(col as f64 * cell.x, (rows - 1 - row) as f64 * cell.y);
+                panel_cell(&mut c, input, id, at, cell, n, density);
+            }
+            PageDraft {
+                canvas: c,
+                title: format!("Panels {} to {}", panel_label(first), panel_label(last - 1)),
+                scale: scale_text(n),
+            }
+        })
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn panel_cell(
+    c: &mut Canvas,
+    input: &AssemblyInput,
+    id: usize,
+    at: DVec2,
+    cell: DVec2,
+    n: f64,
+    density: f64,
+) {
+    let plates = input.plates;
+    let plate = &plates.plates[id];
+    let panel = &plates.mesh.panels[id];
+    c.rect(at, cell, None, Some(Stroke::solid(GREY, 0.15)));
+    let label = panel_label(id);
+    c.text(
+        at + DVec2::new(2.5, cell.y - 6.0),
+        4.0,
+        &label,
+        Align::Left,
+        true,
+    );
+    // The drawing, outer face seen from outside, centred in the left 70 %.
+    let draw_at = at + DVec2::splat(EDGE_TEXT_ROOM_MM);
+    let draw_room = DVec2::new(cell.x * 0.70, cell.y - 8.0) - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM);
+    let (lo, hi) = bounds(plate.outline.iter().chain(&plate.inner_outline).copied())
+        .unwrap_or((DVec2::ZERO, DVec2::ONE));
+    let fit = Fit::centred(lo, hi, draw_at, draw_room, n);
+    let outer = fit.map_all(&plate.outline);
+    c.polygon(&outer, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.35)));
+    if plate.inner_outline != plate.outline {
+        c.polygon(
+            &fit.map_all(&plate.inner_outline),
+            None,
+            Some(Stroke::dashed(BLACK, 0.2, 1.5, 1.0)),
+        );
+    }
+    let k = outer.len();
+    for i in 0..k {
+        let (a, b) = (outer[i], outer[(i + 1) % k]);
+        let d = b - a;
+        if d.length() < 1e-9 {
+            continue;
+        }
+        let out = DVec2::new(d.y, -d.x).normalize();
+        let mid = (a + b) * 0.5;
+        let length = plate.outline[(i + 1) % k].distance(plate.outline[i]);
+        let lift = DVec2::new(0.0, EDGE_TEXT_MM * 0.35);
+        c.text(
+            mid + out * 2.6 - lift,
+            EDGE_TEXT_MM,
+            &format!("{length:.0}"),
+            Align::Centre,
+            false,
+        );
+        let nb = panel
+            .neighbours
+            .get(i)
+            .copied()
+            .flatten()
+            .map_or("cut".to_string(), panel_label);
+        let bevel = plate.bevels.get(i).copied().unwrap_or(0.0);
+        let inside = format!("{nb} {bevel:+.1}°");
+        let shift = (text_width(&inside, EDGE_TEXT_MM) * 0.5 * out.x.abs()).max(2.8);
+        c.text(
+            mid - out * shift - lift,
+            EDGE_TEXT_MM,
+            &inside,
+            Align::Centre,
+            false,
+        );
+    }
+    // Data and locator in the right 30 %.
+    let col = at + DVec2::new(cell.x * 0.70 + 1.0, 0.0);
+    let sheet = input
+        .layout
+        .and_then(|l| l.placements.get(id).copied().flatten())
+        .map_or("-".to_string(), |p| sheet_label(p.sheet));
+    let max_bevel = plate.bevels.iter().fold(0.0_f64, |m, b| m.max(b.abs()));
+    let rows = [
+        ("Panel", label.clone()),
+        ("Sheet", sheet),
+        ("Area", format!("{:.3} m²", plate.area_outer * 1e-6)),
+        ("Mass", format!("{:.1} kg", plate.volume * 1e-9 * density)),
+        ("Thickness", format!("{:.0} mm", plates.thickness)),
+        ("Max bevel", format!("{max_bevel:.1}°")),
+    ];
+    let line = 3.0;
+    let mut y = at.y + cell.y - 6.0;
+    let size = (cell.x * 0.3 / 18.0).clamp(1.6, 2.4);
+    for (key, value) in &rows {
+        c.text(DVec2::new(col.x, y), size, key, Align::Left, false);
+        c.text(
+            DVec2::new(at.x + cell.x - 1.5, y),
+            size,
+            value,
+            Align::Right,
+            true,
+        );
+        y -= line * size / 2.4;
+    }
+    let loc_room = DVec2::new(cell.x * 0.30 - 3.0, (y - at.y - 3.0).min(cell.x * 0.3));
+    if loc_room.x > 5.0 && loc_room.y > 5.0 {
+        locator(c, plates, id, DVec2::new(col.x, at.y + 2.0), loc_room);
+    }
+}
+
+fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) -> PageDraft {
+    let mut c = Canvas::default();
+    let use_ = &layout.sheets[index];
+    let (lo, hi) = bounds(s.outline.iter().copied()).unwrap_or((DVec2::ZERO, DVec2::ONE));
+    let room = DVec2::new(frame.room.x, frame.room.y - 10.0);
+    let n = fit_scale(hi - lo, room);
+    let fit = Fit::centred(lo, hi, frame.at, room, n);
+    c.polygon(
+        &fit.map_all(&s.outline),
+        Some([0.97, 0.97, 0.95]),
+        Some(Stroke::solid(BLACK, 0.35)),
+    );
+    if let Some(u) = &s.usable {
+        c.polygon(
+            &fit.map_all(u),
+            None,
+            Some(Stroke::dashed(GREY, 0.15, 2.0, 1.5)),
+        );
+    }
+    for part in &s.parts {
+        let pts = fit.map_all(&part.polygon);
+        c.polygon(&pts, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.25)));
+        if let Some(inner) = &part.inner {
+            c.polygon(
+                &fit.map_all(inner),
+                None,
+                Some(Stroke::dashed(BLACK, 0.15, 1.2, 0.8)),
+            );
+        }
+        let Some((plo, phi)) = bounds(pts.iter().copied()) else {
+            continue;
+        };
+        let centre = pts.iter().copied().sum::<DVec2>() / pts.len() as f64;
+        let fit_w = (phi - plo).x * 0.8 / text_width(&part.label, 1.0).max(1e-9);
+        let size = fit_w.min((phi - plo).y * 0.4).clamp(1.0, 5.0);
+        c.text(
+            centre - DVec2::new(0.0, size * 0.35),
+            size,
+            &part.label,
+            Align::Centre,
+            true,
+        );
+    }
+    let label = sheet_label(index);
+    let caption = format!(
+        "{label}: {} ({:.0} × {:.0} mm), {} panels, utilization {:.1} %",
+        s.name,
+        use_.length_mm,
+        use_.width_mm,
+        s.parts.len(),
+        100.0 * use_.utilization
+    );
+    c.text(
+        frame.at + DVec2::new(3.0, room.y + 3.0),
+        4.0,
+        &caption,
+        Align::Left,
+        true,
+    );
+    PageDraft {
+        canvas: c,
+        title: format!("Sheet {label}, {}", s.name),
+        scale: scale_text(n),
+    }
+}
