@@ -120,17 +120,18 @@ fn run(squares: usize, limit: f64) -> (usize, f64, f32) {
     (res.solution.layouts.len(), secs, res.solution.density)
 }
 
-/// Regression guard at what the search reaches today (8 bins for 5 squares, ~0.68 per bin).
+/// Regression guard at what the search reaches today (7 bins for 5 squares: construction 8,
+/// improvement 7). The 9 s are the search's own cap; no wall-clock assertion (the test profile is
+/// slower, and the result must not depend on the machine more than the cap makes it).
 #[test]
-fn five_squares_fit_in_at_most_eight_bins_within_ten_seconds() {
-    let (bins, secs, _) = run(5, 9.0);
-    assert!(bins <= 8, "{bins} bins");
-    assert!(secs < 10.0 + 1.0, "{secs} s");
+fn five_squares_fit_in_at_most_seven_bins() {
+    let (bins, _, _) = run(5, 9.0);
+    assert!(bins <= 7, "{bins} bins");
 }
 
-/// The target; not met yet by the constructive + ruin-and-recreate search.
+/// The target; not met yet by the docking construction + ruin-and-recreate search.
 #[test]
-#[ignore = "target not met yet: the search reaches 8 bins, the target is 6"]
+#[ignore = "target not met yet: the search reaches 7 bins, the target is 6"]
 fn five_squares_fit_in_at_most_six_bins_within_ten_seconds() {
     let (bins, _, _) = run(5, 9.0);
     assert!(bins <= 6, "{bins} bins");

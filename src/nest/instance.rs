@@ -82,7 +82,8 @@ pub fn shape_outline(shape: &ExtShape) -> Vec<DVec2> {
     }
 }
 
-fn holes(shape: &ExtShape) -> Vec<Vec<DVec2>> {
+/// The holes of a shape (only `polygon` has them), f64.
+pub(super) fn shape_holes(shape: &ExtShape) -> Vec<Vec<DVec2>> {
     match shape {
         ExtShape::Polygon(p) => p
             .inner
@@ -194,7 +195,7 @@ pub fn nest_instance(
         .iter()
         .map(|b| {
             let outline = shape_outline(&b.base.shape);
-            let hole_area: f64 = holes(&b.base.shape)
+            let hole_area: f64 = shape_holes(&b.base.shape)
                 .iter()
                 .map(|h| signed_area(h).abs())
                 .sum();
@@ -266,7 +267,7 @@ pub fn nest_instance(
         sheets.push(SheetDrawing {
             name: format!("bin {}", ext_bin.base.id),
             outline: shape_outline(&ext_bin.base.shape),
-            holes: holes(&ext_bin.base.shape),
+            holes: shape_holes(&ext_bin.base.shape),
             usable: None,
             parts: drawn,
         });

@@ -1,13 +1,17 @@
 //! The search: jagua-rs answers "does this placed polygon collide?"; everything else is ours.
 //!
-//! Construction places the parts largest first; each goes to the first open sheet where some
-//! allowed orientation fits, at the best of a set of candidate positions (the sheet's corner,
-//! the right and top neighbours of every placed part, a few seeded samples), each pushed down
-//! and left until it touches. Improvement then repeats, for a fixed seeded number of iterations
-//! and at most until the time limit: take the weakest sheet and one or two others, empty them
-//! and re-insert their parts in a perturbed order; accept if the objective (cost, sheets, stock
-//! area, then Σ utilization² — which rewards an emptier last sheet) is not worse. The best
-//! solution so far is always kept.
+//! Construction fills one sheet at a time, greedily: at each step the free pose of highest
+//! value over all part types left. Candidates dock a part (one of its edges along an
+//! anti-parallel obstacle edge — a placed part's or the bin's border — at the docking distance,
+//! one end at either end of it, slid along it when a third part is in the way), lock it (both
+//! edges at one of its vertices along two obstacle edges), or are its bottom-left pose (the
+//! sheet's corner, the neighbours' corners and a few seeded samples, pushed down and left).
+//! Values (touching fraction, whole-edge touches, lock bonus, area, bottom-left) are computed
+//! before the collision test and candidates are tested best first, lazily. Improvement then
+//! repeats, for a fixed seeded number of iterations and at most until the time limit: take the
+//! weakest sheet and one or two others, empty them and re-fill them with seeded random scaling
+//! of the values; accept if the objective (cost, sheets, stock area, then Σ utilization² —
+//! which rewards an emptier last sheet) is not worse. The best solution so far is always kept.
 //!
 //! Touching counts as a collision in jagua-rs. Parts are therefore inflated by half of
 //! spacing + clearance, so two parts end up at least `spacing` apart in exact arithmetic even
@@ -39,6 +43,47 @@ const RANDOM_CANDIDATES: usize = 16;
 const PUSHED_CANDIDATES: usize = 8;
 /// Down-then-left push rounds per candidate.
 const PUSH_ROUNDS: usize = 4;
+/// Docking puts a part's edge this many clearances beyond the separation from the edge it docks
+/// to: half a clearance of room for jagua-rs's f32 coordinates (1e-3 mm at 16 m, far less than
+/// the 0.17 mm this gives there), and the rest of the clearance is what the spacing check keeps.
+const DOCK_SLACK: f64 = 0.5;
+/// Two edges count as anti-parallel when, over the shorter one, they drift apart by at most this
+/// many clearances: a docked part then stays clear of the edge at its far end too (it keeps
+/// DOCK_SLACK − DOCK_DRIFT of the clearance there).
+const DOCK_DRIFT: f64 = 0.25;
+/// An edge touches an obstacle edge when their gap is at most the separation plus this many
+/// clearances (docked parts: 0.5; pushed parts stop within 1–2; a slide adds up to 1).
+const TOUCH_BAND: f64 = 3.0;
+/// ... or this fraction of the part's size if that is more: the jiggle that frees a docked part
+/// between neighbours that are not quite where its exact fit wants them moves it that far.
+const TOUCH_REL: f64 = 1e-3;
+/// Directions of the jiggle around a colliding docked pose.
+const JIGGLE_DIRECTIONS: usize = 8;
+/// Angle buckets of the obstacle-edge index, rad: wide enough that a pair within DOCK_DRIFT
+/// over a short edge (≥ 5 clearances long) lies in the same or an adjacent bucket.
+const ANGLE_BUCKET: f64 = 0.05;
+/// Slide steps along the docking edge when the docked pose collides (a third part closes the
+/// corner): the slide doubles from one separation up to the edge's length.
+const SLIDE_STEPS: usize = 14;
+/// Bisection steps refining a successful slide.
+const SLIDE_REFINE: usize = 6;
+/// An edge is touched over its whole length when at most this fraction of it is free.
+const FULL_TOUCH: f64 = 1e-3;
+/// Two fully touched edges lock a pose when their directions differ by more than ~6°.
+const LOCK_SINE: f64 = 0.1;
+/// Weight of the part's area (relative to the largest part left) against its touching fraction
+/// in the greedy choice of the next part and pose (tuned on the jigsaw test: 0.1–0.6 tried).
+const AREA_WEIGHT: f64 = 0.6;
+/// Weight of the bottom-left term (right + top edge over the bin's extent): it makes the
+/// layout grow from the corner, so that parts dock against parts rather than far walls.
+const BOTTOM_LEFT_WEIGHT: f64 = 0.1;
+/// Extra weight of the length of edges touched over their whole length (exact fits).
+const FULL_WEIGHT: f64 = 0.5;
+/// Bonus of a locked pose (fully touched edges in two directions).
+const LOCK_WEIGHT: f64 = 0.5;
+/// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
+/// factor in [1 − BIAS, 1 + BIAS] drawn per iteration.
+const BIAS: f64 = 0.25;
 
 /// The clearance kept beyond the spacing for a given spacing and largest sheet extent, mm.
 pub fn clearance(spacing: f64, extent: f64) -> f64 {
@@ -196,14 +241,17 @@ impl Rng {
     }
 }
 
-/// Per part type: the jagua-rs item and, per orientation, the oriented raw bbox.
+/// Per part type: the jagua-rs item and, per orientation, the oriented raw polygon and bbox.
 struct PartData {
     item: Arc<Item>,
     /// jagua-rs's centring: internal = original + pre.
     pre: DVec2,
     area: f64,
+    perimeter: f64,
     /// (lo, hi) of the oriented shape (pose without translation).
     oriented: Vec<(DVec2, DVec2)>,
+    /// The oriented shape (pose without translation), counter-clockwise.
+    polys: Vec<Vec<DVec2>>,
 }
 
 struct BinData {
@@ -211,6 +259,45 @@ struct BinData {
     /// Where a part's raw polygon may lie: the container's bbox less the separation.
     lo: DVec2,
     hi: DVec2,
+    /// The container's boundary as obstacle edges (outward = into the bin).
+    walls: Vec<Edge>,
+}
+
+/// A directed edge of an obstacle (a placed part, counter-clockwise, or the container's
+/// boundary, oriented so that its outward side faces the free room).
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    a: DVec2,
+    /// Unit direction.
+    t: DVec2,
+    len: f64,
+}
+
+impl Edge {
+    fn new(a: DVec2, b: DVec2) -> Option<Edge> {
+        let len = a.distance(b);
+        (len > 0.0).then(|| Edge {
+            a,
+            t: (b - a) / len,
+            len,
+        })
+    }
+    /// Outward normal (the right-hand side of a counter-clockwise edge).
+    fn normal(&self) -> DVec2 {
+        DVec2::new(self.t.y, -self.t.x)
+    }
+    fn b(&self) -> DVec2 {
+        self.a + self.t * self.len
+    }
+}
+
+fn n_buckets() -> usize {
+    (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize
+}
+
+fn bucket_of(t: DVec2) -> usize {
+    let a = t.y.atan2(t.x) + std::f64::consts::PI;
+    ((a / ANGLE_BUCKET).floor() as usize).min(n_buckets() - 1)
 }
 
 #[derive(Clone)]
@@ -221,6 +308,74 @@ struct SheetState {
     /// Raw bbox of each placed copy, for candidate positions.
     boxes: Vec<(DVec2, DVec2)>,
     area: f64,
+    /// Obstacle edges: the walls and every placed part's edges.
+    edges: Vec<Edge>,
+    /// Edge indices per direction bucket.
+    index: Vec<Vec<usize>>,
+}
+
+impl SheetState {
+    fn add_edge(&mut self, e: Edge) {
+        self.index[bucket_of(e.t)].push(self.edges.len());
+        self.edges.push(e);
+    }
+
+    /// Obstacle edges roughly anti-parallel to the unit direction `t`.
+    fn antiparallel(&self, t: DVec2) -> impl Iterator<Item = &Edge> + '_ {
+        let n = n_buckets();
+        let k = bucket_of(-t);
+        [(k + n - 1) % n, k, (k + 1) % n]
+            .into_iter()
+            .flat_map(move |b| self.index[b].iter().map(|&i| &self.edges[i]))
+            .filter(move |f| f.t.dot(t) < 0.0)
+    }
+}
+
+/// See [`Solver::touch`].
+#[derive(Debug, Clone, Copy, Default)]
+struct Touch {
+    length: f64,
+    full: f64,
+    locked: bool,
+}
+
+/// A candidate of the greedy construction.
+#[derive(Debug, Clone, Copy)]
+struct Cand {
+    value: f64,
+    part: usize,
+    orient: usize,
+    translation: DVec2,
+    kind: CandKind,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum CandKind {
+    /// Docked to an obstacle edge with direction `slide`; not collision-checked yet.
+    Dock { slide: DVec2, max_slide: f64 },
+    /// The bottom-left search of the part, not run yet.
+    Fallback,
+    /// Checked: free at `translation`.
+    Free,
+}
+
+/// Heap key: value, then the earlier candidate (deterministic ties).
+struct Key(f64, std::cmp::Reverse<usize>);
+impl PartialEq for Key {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == std::cmp::Ordering::Equal
+    }
+}
+impl Eq for Key {}
+impl PartialOrd for Key {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Key {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0).then(self.1.cmp(&o.1))
+    }
 }
 
 struct Solver<'a> {
@@ -268,23 +423,25 @@ impl<'a> Solver<'a> {
                     why: format!("{e:#}"),
                 })?;
             let (tx, ty) = item.shape_orig().pre_transform.translation();
-            let oriented = p
+            let polys: Vec<Vec<DVec2>> = p
                 .orientations
                 .iter()
                 .map(|o| {
-                    let pose = Pose {
+                    Pose {
                         rotation_deg: o.rotation_deg,
                         mirrored: o.mirrored,
                         translation: DVec2::ZERO,
-                    };
-                    bbox(&p.shape.iter().map(|&q| pose.apply(q)).collect::<Vec<_>>())
+                    }
+                    .apply_polygon(&p.shape)
                 })
                 .collect();
             parts.push(PartData {
                 item,
                 pre: DVec2::new(f64::from(tx), f64::from(ty)),
                 area: super::geometry::signed_area(&p.shape).abs(),
-                oriented,
+                perimeter: super::geometry::perimeter(&p.shape),
+                oriented: polys.iter().map(|q| bbox(q)).collect(),
+                polys,
             });
         }
         let mut bins = Vec::with_capacity(problem.bins.len());
@@ -299,12 +456,25 @@ impl<'a> Solver<'a> {
                     bin: i,
                     why: format!("{e:#}"),
                 })?;
-            let (lo, hi) = bbox(&super::instance::shape_outline(&b.shape));
+            let outline = super::geometry::ccw(super::instance::shape_outline(&b.shape));
+            let (lo, hi) = bbox(&outline);
             let sep = DVec2::splat(problem.separation);
+            // The outer ring clockwise and the holes counter-clockwise: outward = into the bin.
+            let mut rings = vec![outline.into_iter().rev().collect::<Vec<_>>()];
+            rings.extend(
+                super::instance::shape_holes(&b.shape)
+                    .into_iter()
+                    .map(super::geometry::ccw),
+            );
+            let walls = rings
+                .iter()
+                .flat_map(|r| (0..r.len()).filter_map(|i| Edge::new(r[i], r[(i + 1) % r.len()])))
+                .collect();
             bins.push(BinData {
                 container,
                 lo: lo + sep,
                 hi: hi - sep,
+                walls,
             });
         }
         Ok(Solver {
@@ -316,13 +486,19 @@ impl<'a> Solver<'a> {
     }
 
     fn empty_sheet(&self, bin: usize) -> SheetState {
-        SheetState {
+        let mut sheet = SheetState {
             bin,
             layout: JLayout::new(self.bins[bin].container.clone()),
             placed: Vec::new(),
             boxes: Vec::new(),
             area: 0.0,
+            edges: Vec::new(),
+            index: vec![Vec::new(); n_buckets()],
+        };
+        for &w in &self.bins[bin].walls {
+            sheet.add_edge(w);
         }
+        sheet
     }
 
     /// The jagua-rs transformation of part `part` at `pose`.
@@ -370,12 +546,12 @@ impl<'a> Solver<'a> {
         at(free)
     }
 
-    /// The best free pose of `part` on `sheet`, if any: (score, orientation, pose).
-    fn best_pose(&mut self, sheet: &SheetState, part: usize) -> Option<(f64, Pose)> {
+    /// The best bottom-left free pose of `part` on `sheet`, if any: (score, orientation, pose).
+    fn best_pose(&mut self, sheet: &SheetState, part: usize) -> Option<(f64, usize, Pose)> {
         let bin = &self.bins[sheet.bin];
         let (ulo, uhi) = (bin.lo, bin.hi);
         let gap = self.problem.separation + 2.0 * self.problem.clearance;
-        let mut best: Option<(f64, Pose)> = None;
+        let mut best: Option<(f64, usize, Pose)> = None;
         let n_orient = self.problem.parts[part].orientations.len();
         for oi in 0..n_orient {
             let o = self.problem.parts[part].orientations[oi];
@@ -429,59 +605,397 @@ impl<'a> Solver<'a> {
                     }
                 }
                 let s = score(&pose, lo, hi);
-                if best.is_none_or(|(b, _)| s < b) {
-                    best = Some((s, pose));
+                if best.is_none_or(|(b, _, _)| s < b) {
+                    best = Some((s, oi, pose));
                 }
             }
         }
         best
     }
 
-    fn place(&self, sheet: &mut SheetState, part: usize, copy: usize, pose: Pose) {
+    fn place(&self, sheet: &mut SheetState, part: usize, copy: usize, oi: usize, pose: Pose) {
         let d = self.d_transf(part, &pose);
         sheet.layout.place_item(&self.parts[part].item, d);
-        let oi = self.problem.parts[part]
-            .orientations
-            .iter()
-            .position(|o| o.rotation_deg == pose.rotation_deg && o.mirrored == pose.mirrored)
-            .unwrap_or(0);
         let (lo, hi) = self.parts[part].oriented[oi];
         sheet
             .boxes
             .push((lo + pose.translation, hi + pose.translation));
+        let poly = &self.parts[part].polys[oi];
+        for i in 0..poly.len() {
+            let t = pose.translation;
+            if let Some(e) = Edge::new(poly[i] + t, poly[(i + 1) % poly.len()] + t) {
+                sheet.add_edge(e);
+            }
+        }
         sheet.placed.push(Placed { part, copy, pose });
         sheet.area += self.parts[part].area;
     }
 
-    /// Inserts copies first-fit into `sheets`, opening new ones from the stock in `used`.
-    /// Returns the copies that found no place.
+    fn pose_of(&self, part: usize, oi: usize, translation: DVec2) -> Pose {
+        let o = self.problem.parts[part].orientations[oi];
+        Pose {
+            rotation_deg: o.rotation_deg,
+            mirrored: o.mirrored,
+            translation,
+        }
+    }
+
+    /// The touching band of a part beyond the separation: TOUCH_BAND clearances, or
+    /// TOUCH_REL of the part's size if that is more.
+    fn band(&self, part: usize) -> f64 {
+        let (lo, hi) = self.parts[part].oriented[0];
+        (TOUCH_BAND * self.problem.clearance).max(TOUCH_REL * lo.distance(hi))
+    }
+
+    /// Whether obstacle edge `f` and part edge `e` are anti-parallel enough to dock.
+    fn parallel(&self, e: &Edge, f: &Edge) -> bool {
+        e.t.perp_dot(f.t).abs() * e.len.min(f.len) <= DOCK_DRIFT * self.problem.clearance
+    }
+
+    /// How the part (oriented `oi`, at `t`) runs along the obstacle edges within the touching
+    /// band: the touching length, the length of its edges touched over their whole length, and
+    /// whether those fully touched edges run in two directions (the pose is locked, as a jigsaw
+    /// piece between its neighbours or in a corner).
+    fn touch(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> Touch {
+        let c = self.problem.clearance;
+        let (dmin, dmax) = (
+            self.problem.separation - c,
+            self.problem.separation + self.band(part),
+        );
+        let poly = &self.parts[part].polys[oi];
+        let mut out = Touch::default();
+        let mut first_full: Option<DVec2> = None;
+        for i in 0..poly.len() {
+            let (p, q) = (poly[i] + t, poly[(i + 1) % poly.len()] + t);
+            let Some(e) = Edge::new(p, q) else { continue };
+            let mut along = 0.0;
+            for f in sheet.antiparallel(e.t) {
+                if !self.parallel(&e, f) {
+                    continue;
+                }
+                let n = f.normal();
+                let (d1, d2) = ((p - f.a).dot(n), (q - f.a).dot(n));
+                if d1.min(d2) < dmin || d1.max(d2) > dmax {
+                    continue;
+                }
+                let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
+                let lo = s1.min(s2).max(0.0);
+                let hi = s1.max(s2).min(f.len);
+                if hi > lo {
+                    along += hi - lo;
+                }
+            }
+            out.length += along.min(e.len);
+            if along >= e.len * (1.0 - FULL_TOUCH) {
+                out.full += e.len;
+                match first_full {
+                    None => first_full = Some(e.t),
+                    Some(d) if d.perp_dot(e.t).abs() > LOCK_SINE => out.locked = true,
+                    Some(_) => {}
+                }
+            }
+        }
+        out
+    }
+
+    /// The greedy value of a pose: the touching fractions, the lock bonus, the area weight and
+    /// the bottom-left tie-break.
+    fn value(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2, base: f64) -> f64 {
+        let bin = &self.bins[sheet.bin];
+        let hi = self.parts[part].oriented[oi].1 + t;
+        let span = (bin.hi - bin.lo).x + (bin.hi - bin.lo).y;
+        let bl = (hi.x + hi.y - bin.lo.x - bin.lo.y) / span.max(f64::MIN_POSITIVE);
+        let touch = self.touch(sheet, part, oi, t);
+        let per = self.parts[part].perimeter;
+        touch.length / per
+            + FULL_WEIGHT * touch.full / per
+            + if touch.locked { LOCK_WEIGHT } else { 0.0 }
+            + base
+            - BOTTOM_LEFT_WEIGHT * bl
+    }
+
+    /// Docking translations of `part` in orientation `oi`: each of its edges laid along an
+    /// anti-parallel obstacle edge at the docking distance, one end at either end of it.
+    fn docks(&self, sheet: &SheetState, part: usize, oi: usize, out: &mut Vec<Cand>) {
+        let bin = &self.bins[sheet.bin];
+        let (lo, hi) = self.parts[part].oriented[oi];
+        let d = self.problem.separation + DOCK_SLACK * self.problem.clearance;
+        let poly = &self.parts[part].polys[oi];
+        let start = out.len();
+        for i in 0..poly.len() {
+            let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+            let Some(e) = Edge::new(p, q) else { continue };
+            for f in sheet.antiparallel(e.t) {
+                if !self.parallel(&e, f) {
+                    continue;
+                }
+                let off = f.normal() * d;
+                for (t, slide) in [(f.a + off - q, f.t), (f.b() + off - p, -f.t)] {
+                    if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
+                        continue;
+                    }
+                    out.push(Cand {
+                        value: 0.0,
+                        part,
+                        orient: oi,
+                        translation: t,
+                        kind: CandKind::Dock {
+                            slide,
+                            max_slide: e.len.min(f.len),
+                        },
+                    });
+                }
+            }
+        }
+        // Locked docks: both edges at a vertex of the part laid along two non-parallel
+        // obstacle edges (a corner of the bin, or the notch between placed parts).
+        let n = poly.len();
+        let mut m_in: Vec<Edge> = Vec::new();
+        let mut m_out: Vec<Edge> = Vec::new();
+        for i in 0..n {
+            let v = poly[i];
+            let (Some(e_in), Some(e_out)) = (
+                Edge::new(poly[(i + n - 1) % n], v),
+                Edge::new(v, poly[(i + 1) % n]),
+            ) else {
+                continue;
+            };
+            m_in.clear();
+            m_out.clear();
+            m_in.extend(
+                sheet
+                    .antiparallel(e_in.t)
+                    .filter(|f| self.parallel(&e_in, f)),
+            );
+            if m_in.is_empty() {
+                continue;
+            }
+            m_out.extend(
+                sheet
+                    .antiparallel(e_out.t)
+                    .filter(|f| self.parallel(&e_out, f)),
+            );
+            for f1 in &m_in {
+                for f2 in &m_out {
+                    let (n1, n2) = (f1.normal(), f2.normal());
+                    let det = n1.perp_dot(n2);
+                    if det.abs() <= LOCK_SINE {
+                        continue;
+                    }
+                    // n1 · (v + t) = n1 · f1.a + d, n2 · (v + t) = n2 · f2.a + d.
+                    let (r1, r2) = (n1.dot(f1.a - v) + d, n2.dot(f2.a - v) + d);
+                    let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
+                    if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
+                        continue;
+                    }
+                    // Both edges must actually run along their obstacle edges.
+                    let overlap = |e: &Edge, f: &Edge| {
+                        let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
+                        s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
+                    };
+                    if !overlap(&e_in, f1) || !overlap(&e_out, f2) {
+                        continue;
+                    }
+                    out.push(Cand {
+                        value: 0.0,
+                        part,
+                        orient: oi,
+                        translation: t,
+                        kind: CandKind::Dock {
+                            slide: DVec2::ZERO,
+                            max_slide: 0.0,
+                        },
+                    });
+                }
+            }
+        }
+        // Docks that coincide (two edges giving the same pose) are tried once.
+        let c = self.problem.clearance;
+        out[start..].sort_by(|a, b| {
+            a.translation
+                .x
+                .total_cmp(&b.translation.x)
+                .then(a.translation.y.total_cmp(&b.translation.y))
+        });
+        let mut kept = start;
+        for i in start..out.len() {
+            if kept > start && out[kept - 1].translation.distance(out[i].translation) < c {
+                continue;
+            }
+            out[kept] = out[i];
+            kept += 1;
+        }
+        out.truncate(kept);
+    }
+
+    /// A free translation at or near a docked one: as docked, or slid along the docking edge
+    /// (both ways, doubling) and refined by bisection.
+    fn settle(
+        &self,
+        sheet: &SheetState,
+        part: usize,
+        oi: usize,
+        t: DVec2,
+        slide: DVec2,
+        max_slide: f64,
+    ) -> Option<DVec2> {
+        let free = |t: DVec2| self.is_free(sheet, part, &self.pose_of(part, oi, t));
+        if free(t) {
+            return Some(t);
+        }
+        let mut step = self.problem.separation.max(self.problem.clearance);
+        let mut last = 0.0;
+        for _ in 0..SLIDE_STEPS {
+            if step > max_slide {
+                break;
+            }
+            for dir in [slide, -slide] {
+                if free(t + dir * step) {
+                    let (mut bad, mut good) = (last, step);
+                    for _ in 0..SLIDE_REFINE {
+                        let mid = 0.5 * (bad + good);
+                        if free(t + dir * mid) {
+                            good = mid;
+                        } else {
+                            bad = mid;
+                        }
+                    }
+                    return Some(t + dir * good);
+                }
+            }
+            last = step;
+            step *= 2.0;
+        }
+        // Jiggle: the nearest free pose in a few directions, up to the touching band.
+        let band = self.band(part);
+        let mut step = self.problem.clearance;
+        while step <= band {
+            for k in 0..JIGGLE_DIRECTIONS {
+                let a = std::f64::consts::TAU * k as f64 / JIGGLE_DIRECTIONS as f64;
+                let u = t + DVec2::from_angle(a) * step;
+                if free(u) {
+                    return Some(u);
+                }
+            }
+            step *= 2.0;
+        }
+        None
+    }
+
+    /// Fills `sheet` greedily from `left`: at each step the free pose of highest value over
+    /// all part types left (docked candidates, and each part's bottom-left pose), until none
+    /// fits. `bias` scales each part type's values.
+    fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
+        let mut no_fallback = vec![false; self.problem.parts.len()];
+        loop {
+            let mut types: Vec<usize> = left.iter().map(|&(p, _)| p).collect();
+            types.sort_unstable();
+            types.dedup();
+            if types.is_empty() {
+                return;
+            }
+            let max_area = types
+                .iter()
+                .map(|&p| self.parts[p].area)
+                .fold(0.0, f64::max);
+            let mut cands: Vec<Cand> = Vec::new();
+            for &p in &types {
+                let base = AREA_WEIGHT * self.parts[p].area / max_area;
+                let start = cands.len();
+                for oi in 0..self.problem.parts[p].orientations.len() {
+                    self.docks(sheet, p, oi, &mut cands);
+                }
+                for c in &mut cands[start..] {
+                    c.value = bias[p] * self.value(sheet, p, c.orient, c.translation, base);
+                }
+                if !no_fallback[p] {
+                    cands.push(Cand {
+                        value: bias[p] * (base - BOTTOM_LEFT_WEIGHT),
+                        part: p,
+                        orient: 0,
+                        translation: DVec2::ZERO,
+                        kind: CandKind::Fallback,
+                    });
+                }
+            }
+            let mut heap: std::collections::BinaryHeap<Key> = cands
+                .iter()
+                .enumerate()
+                .map(|(i, c)| Key(c.value, std::cmp::Reverse(i)))
+                .collect();
+            let mut chosen = None;
+            while let Some(Key(_, std::cmp::Reverse(i))) = heap.pop() {
+                let c = cands[i];
+                let base = AREA_WEIGHT * self.parts[c.part].area / max_area;
+                let settled = match c.kind {
+                    CandKind::Free => {
+                        chosen = Some(c);
+                        break;
+                    }
+                    CandKind::Dock { slide, max_slide } => self
+                        .settle(sheet, c.part, c.orient, c.translation, slide, max_slide)
+                        .map(|t| (c.orient, t)),
+                    CandKind::Fallback => match self.best_pose(sheet, c.part) {
+                        Some((_, oi, pose)) => Some((oi, pose.translation)),
+                        None => {
+                            no_fallback[c.part] = true;
+                            None
+                        }
+                    },
+                };
+                if let Some((oi, t)) = settled {
+                    let v = bias[c.part] * self.value(sheet, c.part, oi, t, base);
+                    cands.push(Cand {
+                        value: v,
+                        orient: oi,
+                        translation: t,
+                        kind: CandKind::Free,
+                        ..c
+                    });
+                    heap.push(Key(v, std::cmp::Reverse(cands.len() - 1)));
+                }
+            }
+            let Some(c) = chosen else { return };
+            let Some(k) = left.iter().position(|&(p, _)| p == c.part) else {
+                return;
+            };
+            let (part, copy) = left.remove(k);
+            let pose = self.pose_of(part, c.orient, c.translation);
+            self.place(sheet, part, copy, c.orient, pose);
+        }
+    }
+
+    /// Fills `sheets` in order with the copies, then opens new ones from the stock in `used`
+    /// (the first bin type, in order, that takes a copy). Returns the copies that found no place.
     fn insert(
         &mut self,
         sheets: &mut Vec<SheetState>,
         used: &mut [usize],
         copies: &[(usize, usize)],
+        bias: &[f64],
     ) -> Vec<(usize, usize)> {
-        let mut left = Vec::new();
-        'copies: for &(part, copy) in copies {
-            for sheet in sheets.iter_mut() {
-                if let Some((_, pose)) = self.best_pose(sheet, part) {
-                    self.place(sheet, part, copy, pose);
-                    continue 'copies;
-                }
+        let mut left = copies.to_vec();
+        for sheet in sheets.iter_mut() {
+            if left.is_empty() {
+                break;
             }
+            self.fill(sheet, &mut left, bias);
+        }
+        'open: while !left.is_empty() {
             for (bin, n_used) in used.iter_mut().enumerate() {
                 if *n_used >= self.problem.bins[bin].stock {
                     continue;
                 }
                 let mut sheet = self.empty_sheet(bin);
-                if let Some((_, pose)) = self.best_pose(&sheet, part) {
-                    self.place(&mut sheet, part, copy, pose);
+                let before = left.len();
+                self.fill(&mut sheet, &mut left, bias);
+                if left.len() < before {
                     *n_used += 1;
                     sheets.push(sheet);
-                    continue 'copies;
+                    continue 'open;
                 }
             }
-            left.push((part, copy));
+            break;
         }
         left
     }
@@ -560,7 +1074,8 @@ pub fn solve(
     });
     let mut used = vec![0usize; problem.bins.len()];
     let mut sheets = Vec::new();
-    let mut unplaced = solver.insert(&mut sheets, &mut used, &copies);
+    let unit_bias = vec![1.0; problem.parts.len()];
+    let mut unplaced = solver.insert(&mut sheets, &mut used, &copies, &unit_bias);
     let mut best = (sheets.clone(), unplaced.clone());
     let mut best_obj = solver.objective(&sheets, unplaced.len());
     let report = |it: usize, sheets: &[SheetState], solver: &Solver| {
@@ -616,21 +1131,14 @@ pub fn solve(
             trial_used[sheets[c].bin] += 1;
             reopened.push(solver.empty_sheet(sheets[c].bin));
         }
-        // Perturbed largest-first order.
-        let mut keyed: Vec<(f64, (usize, usize))> = removed
-            .iter()
-            .map(|&pc| {
-                (
-                    solver.parts[pc.0].area * (0.6 + 0.8 * solver.rng.unit()),
-                    pc,
-                )
-            })
+        // Perturbed greedy values.
+        let bias: Vec<f64> = (0..problem.parts.len())
+            .map(|_| 1.0 + BIAS * (2.0 * solver.rng.unit() - 1.0))
             .collect();
-        keyed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        let order: Vec<(usize, usize)> = keyed.into_iter().map(|(_, pc)| pc).collect();
+        removed.sort_unstable();
         let mut pool: Vec<SheetState> = reopened;
         pool.append(&mut trial);
-        let left = solver.insert(&mut pool, &mut trial_used, &order);
+        let left = solver.insert(&mut pool, &mut trial_used, &removed, &bias);
         pool.retain(|s| !s.placed.is_empty());
         let obj = solver.objective(&pool, left.len());
         let cur = solver.objective(&sheets, unplaced.len());
