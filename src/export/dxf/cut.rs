@@ -313,8 +313,11 @@ mod tests {
         };
         let t = label_placement(&part);
         assert!(contains(&l, t.at), "{:?}", t.at);
-        // Six characters in a clearance of 1 mm: the width limit 0.8·2·1/(0.9·6) wins.
-        assert!((t.height - 1.6 / 5.4).abs() < 1e-2, "{}", t.height);
+        // The largest circle touches x = 0, y = 0 and the inner corner (2, 2): centre (a, a)
+        // with a = √2·(2 − a). For six characters the width limit 0.8·2·a/(0.9·6) wins.
+        let a = 2.0 * 2f64.sqrt() / (1.0 + 2f64.sqrt());
+        assert!((t.at - DVec2::splat(a)).length() < 1e-3, "{:?}", t.at);
+        assert!((t.height - 1.6 * a / 5.4).abs() < 1e-3, "{}", t.height);
     }
 
     #[test]
