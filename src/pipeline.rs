@@ -261,28 +261,41 @@ pub fn write_outputs(
         folder.write("plates.obj", |w| {
             obj::write_plates_obj(w, &job.meta.name, p)
         })?;
-    }
-    if let Some(p) = plates {
-        let bom = bom::Bom::new(p, layout, job.output.gross_area_step_mm);
-        folder.write("bom/panels.csv", |w| bom::write_panels_csv(w, &bom))?;
-        folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom))?;
-        folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
-        folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
-    }
-    if let Some(p) = plates {
-        let title = pdf::TitleBlock::resolve(&job.output.pdf, &job.meta.name);
-        let input = pdf::AssemblyInput {
-            title: &title,
-            plates: p,
-            layout,
-            ornament: Some(&flat),
-        };
-        folder.write("assembly.pdf", |mut w| pdf::write_assembly_pdf(&mut w, &input))?;
-    }
-    if let (Some(p), Some(l)) = (plates, layout) {
-        write_layout(&folder, p, l, &job.output)?;
+        if options.stop == Stop::Everything {
+            write_workshop_files(&folder, job, p, layout, &flat)?;
+        }
     }
     folder.commit()?;
+    Ok(())
+}
+
+/// What `run` adds to `check`'s outputs: the bill of materials, the assembly sheets and, with a
+/// layout, nest.json and the cut files.
+fn write_workshop_files(
+    folder: &OutputFolder,
+    job: &Job,
+    plates: &Plates,
+    layout: Option<&Layout>,
+    flat: &ornament::FlatOrnament,
+) -> Result<(), OutputError> {
+    let bom = bom::Bom::new(plates, layout, job.output.gross_area_step_mm);
+    folder.write("bom/panels.csv", |w| bom::write_panels_csv(w, &bom))?;
+    folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom))?;
+    folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
+    folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
+    let title = pdf::TitleBlock::resolve(&job.output.pdf, &job.meta.name);
+    let input = pdf::AssemblyInput {
+        title: &title,
+        plates,
+        layout,
+        ornament: Some(flat),
+    };
+    folder.write("assembly.pdf", |mut w| {
+        pdf::write_assembly_pdf(&mut w, &input)
+    })?;
+    if let Some(l) = layout {
+        write_layout(folder, plates, l, &job.output)?;
+    }
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! Plates of the samples through the library: bevel signs on a dome and a saddle, and the
 //! mitre and offset invariants on real meshes.
 
-use plateshell::pipeline::{self, Options, Outcome};
+use plateshell::pipeline::{self, Options, Outcome, Stop};
 use std::path::PathBuf;
 
 fn run_sample(name: &str) -> Outcome {
@@ -9,7 +9,11 @@ fn run_sample(name: &str) -> Outcome {
         .join("samples")
         .join(name);
     let job = plateshell::job::load(&path).expect("the sample loads");
-    pipeline::run(&job, &Options::default(), &|_| {}).expect("the sample runs")
+    let options = Options {
+        stop: Stop::AfterPlates,
+        ..Options::default()
+    };
+    pipeline::run(&job, &options, &|_| {}).expect("the sample runs")
 }
 
 fn interior_bevels(o: &Outcome) -> Vec<f64> {

@@ -190,7 +190,10 @@ impl OutputSpec {
                     "a DXF layer name: 1–255 characters, none of <>/\\\":;?*|=`",
                 ));
             }
-            if names[..i].iter().any(|(_, other)| other.eq_ignore_ascii_case(name)) {
+            if names[..i]
+                .iter()
+                .any(|(_, other)| other.eq_ignore_ascii_case(name))
+            {
                 return Err(Invalid::new(
                     format!("output.layers.{key}"),
                     format!("{name:?}"),
@@ -205,7 +208,9 @@ impl OutputSpec {
 fn valid_layer_name(name: &str) -> bool {
     !name.is_empty()
         && name.chars().count() <= 255
-        && !name.chars().any(|c| "<>/\\\":;?*|=`".contains(c) || c.is_control())
+        && !name
+            .chars()
+            .any(|c| "<>/\\\":;?*|=`".contains(c) || c.is_control())
         && name.trim() == name
 }
 
@@ -231,7 +236,9 @@ mod tests {
         assert!(s.validate().is_ok());
         let e = spec("[layers]\nlabel = \"A/B\"\n").validate().unwrap_err();
         assert_eq!(e.key, "output.layers.label");
-        let e = spec("[layers]\nedge = \"cut_top\"\n").validate().unwrap_err();
+        let e = spec("[layers]\nedge = \"cut_top\"\n")
+            .validate()
+            .unwrap_err();
         assert!(e.why.contains("same name"), "{e}");
         let e = spec("gross_area_step_mm = 0.0").validate().unwrap_err();
         assert_eq!(e.key, "output.gross_area_step_mm");

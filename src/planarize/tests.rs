@@ -418,7 +418,6 @@ fn timing() {
     }
 }
 
-
 /// Signed areas (in the panel plane, seen from the normal) of the simple panels, by panel id.
 fn simple_areas(m: &PanelMesh) -> Vec<(usize, f64)> {
     m.panels
@@ -451,7 +450,10 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
         let x0 = if row % 2 == 0 { -5250.0 } else { -5750.0 };
         for j in 0..12 {
             let id = seeds.len();
-            seeds.push((id, DVec2::new(x0 + 1000.0 * j as f64, -3500.0 + 1000.0 * row as f64)));
+            seeds.push((
+                id,
+                DVec2::new(x0 + 1000.0 * j as f64, -3500.0 + 1000.0 * row as f64),
+            ));
         }
     }
     let surf = Hypar::new(0.06e-3, DVec3::ZERO);
@@ -467,8 +469,16 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
     assert!(!m.diagnostics.iter().any(|d| d.code == "inverted-panel"));
     // The low corners (u1, v0) and (u0, v1) are where the two rays used to cross.
     for corner in [DVec2::new(5750.0, -3500.0), DVec2::new(-5750.0, 3500.0)] {
-        let seed = m.seeds.iter().find(|s| s.uv == corner).expect("corner seed");
-        let p = m.panels.iter().find(|p| p.seed == seed.id).expect("corner panel");
+        let seed = m
+            .seeds
+            .iter()
+            .find(|s| s.uv == corner)
+            .expect("corner seed");
+        let p = m
+            .panels
+            .iter()
+            .find(|p| p.seed == seed.id)
+            .expect("corner panel");
         assert!(p.boundary, "{corner:?}");
     }
 }
