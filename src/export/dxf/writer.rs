@@ -319,6 +319,20 @@ fn table_head(t: &mut Tags, name: &str, h: u64, count: usize) -> io::Result<()> 
 }
 
 /// The start of a table entry: handle, owner, subclass markers.
+/// The Standard text style after its name (R2000 and R12 alike): no flags, variable height,
+/// width 1, upright, last height 2.5, the `txt` font.
+fn text_style_body(t: &mut Tags) -> io::Result<()> {
+    t.tag(70, 0)?;
+    t.real(40, 0.0)?;
+    t.real(41, 1.0)?;
+    t.real(50, 0.0)?;
+    t.tag(71, 0)?;
+    t.real(42, 2.5)?;
+    t.tag(3, "txt")?;
+    t.tag(4, "")?;
+    Ok(())
+}
+
 fn record(t: &mut Tags, kind: &str, h: u64, table: u64, subclass: &str) -> io::Result<()> {
     t.tag(0, kind)?;
     t.handle(if kind == "DIMSTYLE" { 105 } else { 5 }, h)?;
@@ -422,14 +436,7 @@ fn tables_r2000(t: &mut Tags, spec: &OutputSpec, ext: (DVec2, DVec2)) -> io::Res
         "AcDbTextStyleTableRecord",
     )?;
     t.tag(2, "Standard")?;
-    t.tag(70, 0)?;
-    t.real(40, 0.0)?;
-    t.real(41, 1.0)?;
-    t.real(50, 0.0)?;
-    t.tag(71, 0)?;
-    t.real(42, 2.5)?;
-    t.tag(3, "txt")?;
-    t.tag(4, "")?;
+    text_style_body(t)?;
     t.tag(0, "ENDTAB")?;
 
     table_head(t, "VIEW", VIEW_TABLE, 0)?;
@@ -680,14 +687,7 @@ fn write_r12(t: &mut Tags, sheet: &CutSheet, spec: &OutputSpec, c: &Content) -> 
     t.tag(70, 1)?;
     t.tag(0, "STYLE")?;
     t.tag(2, "STANDARD")?;
-    t.tag(70, 0)?;
-    t.real(40, 0.0)?;
-    t.real(41, 1.0)?;
-    t.real(50, 0.0)?;
-    t.tag(71, 0)?;
-    t.real(42, 2.5)?;
-    t.tag(3, "txt")?;
-    t.tag(4, "")?;
+    text_style_body(t)?;
     t.tag(0, "ENDTAB")?;
     t.end_section()?;
     t.section("BLOCKS")?;
