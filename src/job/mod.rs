@@ -8,11 +8,11 @@
 mod error;
 mod fabricate;
 mod nest;
-mod nurbs_file;
+pub mod nurbs_file;
 mod ornament;
 mod output;
 mod planarize;
-mod seeds_file;
+pub mod seeds_file;
 mod surface;
 pub mod templates;
 
@@ -136,6 +136,26 @@ pub fn load(path: &Path) -> Result<Job, JobError> {
 pub fn parse(text: &str, path: &Path) -> Result<Job, JobError> {
     let file: JobFile = toml::from_str(text).map_err(|e| JobError::syntax(path, text, &e))?;
     resolve(file, path)
+}
+
+/// Parses and validates NURBS JSON text (the format of `[surface] file`) into the surface,
+/// control points scaled by `len_mm` (mm per job unit); `path` names the file in errors.
+pub fn parse_nurbs(
+    text: &str,
+    path: &Path,
+    len_mm: f64,
+) -> Result<crate::surface::Nurbs, JobError> {
+    nurbs_file::NurbsFile::parse(text, path)?.to_surface(len_mm, path)
+}
+
+/// Parses seeds CSV text (the format of `[ornament] points`) into (1-based line, uv) pairs in
+/// job uv units; more than `max_seeds` rows is an error. `path` names the file in errors.
+pub fn parse_seeds(
+    text: &str,
+    path: &Path,
+    max_seeds: usize,
+) -> Result<Vec<(usize, glam::DVec2)>, JobError> {
+    seeds_file::parse(text, path, max_seeds)
 }
 
 /// Validates a parsed job file and converts it to internal units.

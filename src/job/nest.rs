@@ -208,6 +208,17 @@ impl NestSpec {
                     ),
                 ));
             }
+            if spacing_mm >= width_mm.min(length_mm) {
+                return Err(Invalid::new(
+                    "nest.spacing_mm",
+                    spacing_mm,
+                    format!(
+                        "is not less than the short side of sheet {:?} ({width_mm} × \
+                         {length_mm} mm): no two parts could share it",
+                        s.name
+                    ),
+                ));
+            }
             if s.count == Some(0) {
                 return Err(Invalid::new(
                     format!("nest.{key}.count"),

@@ -45,6 +45,20 @@ impl NurbsFile {
     /// Validates and builds the surface with control points scaled by `len_mm` (mm per job
     /// unit).
     pub fn to_surface(&self, len_mm: f64, path: &Path) -> Result<Nurbs, JobError> {
+        let mut points = self.control_points.iter().flatten();
+        if let Some(first) = points.next() {
+            if points.all(|p| p == first) {
+                return Err(JobError::SideFile {
+                    path: path.to_path_buf(),
+                    line: None,
+                    detail: format!(
+                        "control_points: every point is [{}, {}, {}]: the surface is a single \
+                         point",
+                        first[0], first[1], first[2]
+                    ),
+                });
+            }
+        }
         let control = self
             .control_points
             .iter()

@@ -85,6 +85,10 @@ pub struct OrnamentSpec {
     /// Local control: move, remove or add one seed each.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub adjust: Vec<AdjustSpec>,
+    /// The most seeds a job may ask for (default [`MAX_SEEDS`], 2 million): more is refused
+    /// before any seed is made.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seeds: Option<i64>,
 }
 
 /// `[ornament]` in internal uv, with the seeds file (if any) read.
@@ -102,6 +106,8 @@ pub struct ResolvedOrnament {
     pub adjust: Vec<Adjust>,
     /// Internal uv per job uv unit (to write uv values back in job units in messages).
     pub uv_scale: f64,
+    /// The most seeds the ornament may make (`[ornament] max_seeds`).
+    pub max_seeds: usize,
 }
 
 impl Default for ResolvedOrnament {
@@ -118,6 +124,7 @@ impl Default for ResolvedOrnament {
             region: None,
             adjust: Vec::new(),
             uv_scale: 1.0,
+            max_seeds: MAX_SEEDS,
         }
     }
 }
@@ -160,6 +167,7 @@ impl OrnamentSpec {
         let invalid = |e: Invalid| JobError::invalid(job, e);
         let scale = surface.uv_scale;
         let domain = surface.domain;
+        let max_seeds = self.max_seeds().map_err(invalid)?;
         let source = match &self.points {
             Some(file) => {
                 let conflicts = [
@@ -178,7 +186,7 @@ impl OrnamentSpec {
                     )));
                 }
                 let path = base.join(file);
-                let rows = seeds_file::read(&path)?;
+                let rows = seeds_file::read(&path, max_seeds)?;
                 let mut uv = Vec::with_capacity(rows.len());
                 for (line, p) in rows {
                     let q = p * scale;
@@ -202,7 +210,7 @@ impl OrnamentSpec {
                 }
                 SeedSource::Points { file: path, uv }
             }
-            None => SeedSource::Lattice(self.pattern(len_mm).map_err(invalid)?),
+            None => SeedSource::Lattice(self.pattern(len_mm, max_seeds).map_err(invalid)?),
         };
         let jitter = self.jitter.unwrap_or(0.0);
         if !(0.0..MAX_JITTER).contains(&jitter) {
@@ -228,10 +236,24 @@ impl OrnamentSpec {
             region,
             adjust,
             uv_scale: scale,
+            max_seeds,
         })
     }
 
-    fn pattern(&self, len_mm: f64) -> Result<Pattern, Invalid> {
+    /// `max_seeds`, validated (≥ 1), or the default.
+    fn max_seeds(&self) -> Result<usize, Invalid> {
+        match self.max_seeds {
+            None => Ok(MAX_SEEDS),
+            Some(n) if n >= 1 => Ok(usize::try_from(n).unwrap_or(usize::MAX)),
+            Some(n) => Err(Invalid::new(
+                "ornament.max_seeds",
+                n,
+                "must be at least 1 (the default is 2000000)",
+            )),
+        }
+    }
+
+    fn pattern(&self, len_mm: f64, max_seeds: usize) -> Result<Pattern, Invalid> {
         let lattice = match &self.lattice {
             None => Lattice::Hex,
             Some(name) => Lattice::from_name(name).ok_or_else(|| {
@@ -315,13 +337,13 @@ impl OrnamentSpec {
                     ));
                 }
                 let count = (c[0] as f64) * (c[1] as f64) * copies as f64;
-                if count > MAX_SEEDS as f64 {
+                if count > max_seeds as f64 {
                     return Err(Invalid::new(
                         "ornament.cells",
                         format!("[{}, {}]", c[0], c[1]),
                         format!(
-                            "gives about {count} seeds, more than the limit of {MAX_SEEDS}; use \
-                             fewer cells"
+                            "gives about {count} seeds, more than ornament.max_seeds = \
+                             {max_seeds}; use fewer cells or raise max_seeds"
                         ),
                     ));
                 }

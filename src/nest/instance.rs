@@ -130,6 +130,82 @@ fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
     Ok(a)
 }
 
+/// Parses and checks an `ExtBPInstance`: a finite separation ≥ 0, finite coordinates, every
+/// item and bin shape with at least three points enclosing an area, usable rotations, and at
+/// most a million copies in all.
+pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
+    let instance: ExtBPInstance = serde_json::from_str(json)?;
+    let bad = |what: String, why: &str| NestError::Invalid {
+        what,
+        why: why.to_string(),
+    };
+    let sep = instance.min_item_separation;
+    if !(sep.is_finite() && sep >= 0.0) {
+        return Err(bad(
+            "min_item_separation".into(),
+            &format!("{sep} must be a finite distance ≥ 0"),
+        ));
+    }
+    let check_shape = |what: String, shape: &ExtShape| -> Result<(), NestError> {
+        let outline = shape_outline(shape);
+        let holes = shape_holes(shape);
+        if outline
+            .iter()
+            .chain(holes.iter().flatten())
+            .any(|p| !p.is_finite())
+        {
+            return Err(bad(
+                what,
+                "coordinates must be finite numbers (within ±3.4e38)",
+            ));
+        }
+        let area = signed_area(&outline).abs();
+        if outline.len() < 3 || area.is_nan() || area == 0.0 {
+            return Err(bad(what, "needs at least three points enclosing an area"));
+        }
+        Ok(())
+    };
+    for (i, item) in instance.items.iter().enumerate() {
+        let what = format!("items[{i}] (id {})", item.base.id);
+        check_shape(format!("{what}.shape"), &item.base.shape)?;
+        angles(
+            &item.base.orientation.rotation,
+            &format!("{what}.orientation"),
+        )?;
+        if item
+            .base
+            .orientation
+            .reflection_axes
+            .iter()
+            .any(|a| !a.is_finite())
+        {
+            return Err(bad(
+                format!("{what}.orientation.reflection_axes"),
+                "must be finite angles",
+            ));
+        }
+    }
+    // Every copy is a part in memory: a demand of 10^12 is a typo, refused before allocating.
+    const MAX_COPIES: u64 = 1_000_000;
+    let copies = instance
+        .items
+        .iter()
+        .fold(0u64, |a, i| a.saturating_add(i.demand));
+    if copies > MAX_COPIES {
+        return Err(bad(
+            "items[].demand".into(),
+            &format!("{copies} copies in all, more than the limit of {MAX_COPIES}"),
+        ));
+    }
+    for (i, bin) in instance.bins.iter().enumerate() {
+        check_shape(
+            format!("bins[{i}] (id {}).shape", bin.base.id),
+            &bin.base.shape,
+        )?;
+    }
+    Ok(instance)
+}
+
 /// Reads an `ExtBPInstance` and nests it with `time_limit_s` as the cap and `seed`.
 pub fn nest_instance(
     json: &str,
@@ -137,7 +213,7 @@ pub fn nest_instance(
     seed: u64,
     progress: &dyn Fn(Progress),
 ) -> Result<InstanceResult, NestError> {
-    let instance: ExtBPInstance = serde_json::from_str(json)?;
+    let instance = parse_instance(json)?;
     let spacing = f64::from(instance.min_item_separation);
     if !(spacing >= 0.0 && spacing.is_finite()) {
         return Err(NestError::Invalid {

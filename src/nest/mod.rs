@@ -19,7 +19,9 @@ mod instance;
 pub mod search;
 
 pub use geometry::{footprint, inflated_area, Pose};
-pub use instance::{nest_instance, InstanceResult, NestError, INSTANCE_MAX_ITERATIONS};
+pub use instance::{
+    nest_instance, parse_instance, InstanceResult, NestError, INSTANCE_MAX_ITERATIONS,
+};
 pub use search::Progress;
 
 use crate::diagnostics::{Diagnostic, Level};

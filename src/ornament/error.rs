@@ -76,8 +76,8 @@ pub enum OrnamentError {
     },
     /// The pattern would be too large to be meant.
     #[error(
-        "{key}: the ornament would have about {count} seeds (the limit is {max}); use fewer \
-         cells or a larger spacing"
+        "{key}: the ornament would have about {count} seeds (the limit is ornament.max_seeds = \
+         {max}); use fewer cells or a larger spacing, or raise max_seeds"
     )]
     TooManySeeds {
         /// `ornament.cells` or `ornament.spacing` (with its value).

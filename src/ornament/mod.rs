@@ -48,8 +48,9 @@ pub const BORDER_TOL: f64 = 1e-9;
 /// Largest jitter, as a fraction of the cell: at ½ two neighbouring seeds could coincide.
 pub const MAX_JITTER: f64 = 0.5;
 
-/// More seeds than this is a typo (a spacing in mm with units = "m"), not a shell.
-pub const MAX_SEEDS: usize = 200_000;
+/// The default of `[ornament] max_seeds`: more seeds than this is a typo (a spacing in mm with
+/// units = "m"), not a shell, and is refused before any memory is spent on it.
+pub const MAX_SEEDS: usize = 2_000_000;
 
 /// How the cell count is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -227,6 +228,7 @@ fn cells_for_spacing(
     ops: &[CellOp],
     surface: &dyn Surface,
     domain: &UvDomain,
+    max_seeds: usize,
 ) -> Result<[usize; 2], OrnamentError> {
     const N: usize = 8;
     let (mut su, mut sv) = (0.0, 0.0);
@@ -258,7 +260,7 @@ fn cells_for_spacing(
     let nu = (domain.width() * su / unit_mm).round();
     let nv = (domain.height() * sv / (unit_mm * p.lattice.row_height())).round();
     let est = nu.max(1.0) * nv.max(1.0) * (p.motif.len() * ops.len()) as f64;
-    if !est.is_finite() || est > MAX_SEEDS as f64 {
+    if !est.is_finite() || est > max_seeds as f64 {
         return Err(OrnamentError::TooManySeeds {
             key: format!("ornament.spacing = {written}"),
             count: if est.is_finite() {
@@ -266,7 +268,7 @@ fn cells_for_spacing(
             } else {
                 usize::MAX
             },
-            max: MAX_SEEDS,
+            max: max_seeds,
         });
     }
     Ok([nu.max(1.0) as usize, nv.max(1.0) as usize])
@@ -404,15 +406,18 @@ pub fn generate(
             let cells = match p.size {
                 CellSize::Cells(c) => c,
                 CellSize::Spacing { mm, written } => {
-                    cells_for_spacing(p, mm, written, &ops, surface, domain)?
+                    cells_for_spacing(p, mm, written, &ops, surface, domain, o.max_seeds)?
                 }
             };
-            let count = cells[0] * cells[1] * p.motif.len() * ops.len();
-            if count > MAX_SEEDS {
+            let count = cells[0]
+                .saturating_mul(cells[1])
+                .saturating_mul(p.motif.len())
+                .saturating_mul(ops.len());
+            if count > o.max_seeds {
                 return Err(OrnamentError::TooManySeeds {
                     key: format!("ornament.cells = [{}, {}]", cells[0], cells[1]),
                     count,
-                    max: MAX_SEEDS,
+                    max: o.max_seeds,
                 });
             }
             let basis = p.lattice.basis();
