@@ -99,7 +99,15 @@ fn instance(squares: usize, seed: u64) -> String {
 fn run(squares: usize, limit: f64) -> (usize, f64, f32) {
     let json = instance(squares, 42);
     let t = Instant::now();
-    let res = nest_instance(&json, limit, 1, &|_| {}).expect("valid instance");
+    // When the best solution reached its final sheet count (seconds, iteration).
+    let reached = std::cell::RefCell::new((usize::MAX, 0.0, 0));
+    let res = nest_instance(&json, limit, 1, &|p| {
+        let mut r = reached.borrow_mut();
+        if p.sheets < r.0 {
+            *r = (p.sheets, p.elapsed_s, p.iteration);
+        }
+    })
+    .expect("valid instance");
     let secs = t.elapsed().as_secs_f64();
     assert!(res.unplaced.is_empty(), "unplaced {:?}", res.unplaced);
     let placed: usize = res
@@ -111,8 +119,10 @@ fn run(squares: usize, limit: f64) -> (usize, f64, f32) {
     assert_eq!(placed, squares * 15);
     let dens: Vec<f32> = res.solution.layouts.iter().map(|l| l.density).collect();
     println!("per bin {dens:?}");
+    let (_, at_s, at_it) = *reached.borrow();
     println!(
-        "jigsaw {squares}: {} bins (optimum {squares}) in {secs:.1} s, density {:.3}, {} iterations",
+        "jigsaw {squares}: {} bins (optimum {squares}) in {secs:.1} s, density {:.3}, {} \
+         iterations; reached at {at_s:.1} s, iteration {at_it}",
         res.solution.layouts.len(),
         res.solution.density,
         res.iterations
@@ -120,18 +130,10 @@ fn run(squares: usize, limit: f64) -> (usize, f64, f32) {
     (res.solution.layouts.len(), secs, res.solution.density)
 }
 
-/// Regression guard at what the search reaches today (7 bins for 5 squares: construction 8,
-/// improvement 7). The 9 s are the search's own cap; no wall-clock assertion (the test profile is
-/// slower, and the result must not depend on the machine more than the cap makes it).
+/// The issue's target: at most 6 bins for 5 squares within 10 s (the search's own cap is 9 s;
+/// no wall-clock assertion: the result must not depend on the machine more than the cap makes
+/// it). Release builds reach 6 bins after about 370 iterations (3.4 s).
 #[test]
-fn five_squares_fit_in_at_most_seven_bins() {
-    let (bins, _, _) = run(5, 9.0);
-    assert!(bins <= 7, "{bins} bins");
-}
-
-/// The issue's target; not met yet by the docking construction + ruin-and-recreate search.
-#[test]
-#[ignore = "target not met yet: the search reaches 7 bins, the target is 6"]
 fn five_squares_fit_in_at_most_six_bins_within_ten_seconds() {
     let (bins, _, _) = run(5, 9.0);
     assert!(bins <= 6, "{bins} bins");

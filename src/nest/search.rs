@@ -81,6 +81,10 @@ const BOTTOM_LEFT_WEIGHT: f64 = 0.1;
 const FULL_WEIGHT: f64 = 0.5;
 /// Bonus of a locked pose (fully touched edges in two directions).
 const LOCK_WEIGHT: f64 = 0.5;
+/// Part types the greedy construction weighs at each step: the largest ones left that may
+/// still fit the sheet. It bounds a step's work on large jobs (1,000 panels) and leaves the
+/// choice unchanged on small ones (the jigsaw's 75 pieces: all of them).
+const GREEDY_WINDOW: usize = 96;
 /// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
 /// factor in [1 − BIAS, 1 + BIAS] drawn per iteration.
 const BIAS: f64 = 0.25;
@@ -321,13 +325,13 @@ impl SheetState {
     }
 
     /// Obstacle edges roughly anti-parallel to the unit direction `t`.
-    fn antiparallel(&self, t: DVec2) -> impl Iterator<Item = &Edge> + '_ {
+    fn antiparallel(&self, t: DVec2) -> impl Iterator<Item = (usize, &Edge)> + '_ {
         let n = n_buckets();
         let k = bucket_of(-t);
         [(k + n - 1) % n, k, (k + 1) % n]
             .into_iter()
-            .flat_map(move |b| self.index[b].iter().map(|&i| &self.edges[i]))
-            .filter(move |f| f.t.dot(t) < 0.0)
+            .flat_map(move |b| self.index[b].iter().map(|&i| (i, &self.edges[i])))
+            .filter(move |(_, f)| f.t.dot(t) < 0.0)
     }
 }
 
@@ -347,6 +351,9 @@ struct Cand {
     orient: usize,
     translation: DVec2,
     kind: CandKind,
+    /// Found by (or standing for) the part's bottom-left search: when it stops being free, the
+    /// search runs again.
+    from_fallback: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -357,6 +364,8 @@ enum CandKind {
     Fallback,
     /// Checked: free at `translation`.
     Free,
+    /// Was free, but a part has been placed near it since: free if it still does not collide.
+    Recheck,
 }
 
 /// Heap key: value, then the earlier candidate (deterministic ties).
@@ -669,7 +678,7 @@ impl<'a> Solver<'a> {
             let (p, q) = (poly[i] + t, poly[(i + 1) % poly.len()] + t);
             let Some(e) = Edge::new(p, q) else { continue };
             let mut along = 0.0;
-            for f in sheet.antiparallel(e.t) {
+            for (_, f) in sheet.antiparallel(e.t) {
                 if !self.parallel(&e, f) {
                     continue;
                 }
@@ -715,8 +724,16 @@ impl<'a> Solver<'a> {
     }
 
     /// Docking translations of `part` in orientation `oi`: each of its edges laid along an
-    /// anti-parallel obstacle edge at the docking distance, one end at either end of it.
-    fn docks(&self, sheet: &SheetState, part: usize, oi: usize, out: &mut Vec<Cand>) {
+    /// anti-parallel obstacle edge at the docking distance, one end at either end of it. Only
+    /// docks that use an obstacle edge with index ≥ `new_from` (added since the last call).
+    fn docks(
+        &self,
+        sheet: &SheetState,
+        part: usize,
+        oi: usize,
+        new_from: usize,
+        out: &mut Vec<Cand>,
+    ) {
         let bin = &self.bins[sheet.bin];
         let (lo, hi) = self.parts[part].oriented[oi];
         let d = self.problem.separation + DOCK_SLACK * self.problem.clearance;
@@ -725,8 +742,8 @@ impl<'a> Solver<'a> {
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
-            for f in sheet.antiparallel(e.t) {
-                if !self.parallel(&e, f) {
+            for (k, f) in sheet.antiparallel(e.t) {
+                if k < new_from || !self.parallel(&e, f) {
                     continue;
                 }
                 let off = f.normal() * d;
@@ -743,6 +760,7 @@ impl<'a> Solver<'a> {
                             slide,
                             max_slide: e.len.min(f.len),
                         },
+                        from_fallback: false,
                     });
                 }
             }
@@ -750,8 +768,8 @@ impl<'a> Solver<'a> {
         // Locked docks: both edges at a vertex of the part laid along two non-parallel
         // obstacle edges (a corner of the bin, or the notch between placed parts).
         let n = poly.len();
-        let mut m_in: Vec<Edge> = Vec::new();
-        let mut m_out: Vec<Edge> = Vec::new();
+        let mut m_in: Vec<(usize, Edge)> = Vec::new();
+        let mut m_out: Vec<(usize, Edge)> = Vec::new();
         for i in 0..n {
             let v = poly[i];
             let (Some(e_in), Some(e_out)) = (
@@ -765,7 +783,8 @@ impl<'a> Solver<'a> {
             m_in.extend(
                 sheet
                     .antiparallel(e_in.t)
-                    .filter(|f| self.parallel(&e_in, f)),
+                    .filter(|(_, f)| self.parallel(&e_in, f))
+                    .map(|(k, f)| (k, *f)),
             );
             if m_in.is_empty() {
                 continue;
@@ -773,10 +792,14 @@ impl<'a> Solver<'a> {
             m_out.extend(
                 sheet
                     .antiparallel(e_out.t)
-                    .filter(|f| self.parallel(&e_out, f)),
+                    .filter(|(_, f)| self.parallel(&e_out, f))
+                    .map(|(k, f)| (k, *f)),
             );
-            for f1 in &m_in {
-                for f2 in &m_out {
+            for (k1, f1) in &m_in {
+                for (k2, f2) in &m_out {
+                    if *k1 < new_from && *k2 < new_from {
+                        continue;
+                    }
                     let (n1, n2) = (f1.normal(), f2.normal());
                     let det = n1.perp_dot(n2);
                     if det.abs() <= LOCK_SINE {
@@ -805,6 +828,7 @@ impl<'a> Solver<'a> {
                             slide: DVec2::ZERO,
                             max_slide: 0.0,
                         },
+                        from_fallback: false,
                     });
                 }
             }
@@ -882,55 +906,119 @@ impl<'a> Solver<'a> {
         None
     }
 
-    /// Fills `sheet` greedily from `left`: at each step the free pose of highest value over
-    /// all part types left (docked candidates, and each part's bottom-left pose), until none
-    /// fits. `bias` scales each part type's values.
+    /// Fills `sheet` greedily from `left`: at each step the free pose of highest value over the
+    /// part types in the window (docked candidates, and each part's bottom-left pose), until
+    /// none fits. `bias` scales each part type's values.
+    ///
+    /// The candidates are kept from step to step: placing a part only adds obstacles, so a
+    /// candidate that collided stays dropped, docks are generated only against the new part's
+    /// edges, and only the candidates near the new part are re-valued (their touching grows) or
+    /// re-checked. The window holds the GREEDY_WINDOW largest part types left that may still
+    /// fit this sheet; a type leaves it when its copies are placed or its bottom-left search
+    /// finds no room, and the next largest type enters.
     fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
-        let mut no_fallback = vec![false; self.problem.parts.len()];
+        let n = self.problem.parts.len();
+        let mut count = vec![0usize; n];
+        for &(p, _) in left.iter() {
+            count[p] += 1;
+        }
+        let mut order: Vec<usize> = (0..n).filter(|&p| count[p] > 0).collect();
+        order.sort_by(|&a, &b| {
+            self.parts[b]
+                .area
+                .total_cmp(&self.parts[a].area)
+                .then(a.cmp(&b))
+        });
+        let Some(&first) = order.first() else { return };
+        let max_area = self.parts[first].area;
+        let base = |s: &Self, p: usize| AREA_WEIGHT * s.parts[p].area / max_area;
+        let mut next = 0;
+        let mut in_window = 0;
+        let mut active = vec![false; n];
+        let mut cands: Vec<Cand> = Vec::new();
+        let mut alive: Vec<bool> = Vec::new();
+        let mut live: Vec<usize> = Vec::new();
+        let mut heap: std::collections::BinaryHeap<Key> = std::collections::BinaryHeap::new();
+        let push = |c: Cand,
+                    cands: &mut Vec<Cand>,
+                    alive: &mut Vec<bool>,
+                    live: &mut Vec<usize>,
+                    heap: &mut std::collections::BinaryHeap<Key>| {
+            let i = cands.len();
+            heap.push(Key(c.value, std::cmp::Reverse(i)));
+            cands.push(c);
+            alive.push(true);
+            live.push(i);
+        };
+        let fallback = |s: &Self, p: usize| Cand {
+            value: bias[p] * (base(s, p) - BOTTOM_LEFT_WEIGHT),
+            part: p,
+            orient: 0,
+            translation: DVec2::ZERO,
+            kind: CandKind::Fallback,
+            from_fallback: true,
+        };
+        let mut scratch: Vec<Cand> = Vec::new();
         loop {
-            let mut types: Vec<usize> = left.iter().map(|&(p, _)| p).collect();
-            types.sort_unstable();
-            types.dedup();
-            if types.is_empty() {
-                return;
-            }
-            let max_area = types
-                .iter()
-                .map(|&p| self.parts[p].area)
-                .fold(0.0, f64::max);
-            let mut cands: Vec<Cand> = Vec::new();
-            for &p in &types {
-                let base = AREA_WEIGHT * self.parts[p].area / max_area;
-                let start = cands.len();
+            // Admit the next types into the window.
+            while in_window < GREEDY_WINDOW && next < order.len() {
+                let p = order[next];
+                next += 1;
+                active[p] = true;
+                in_window += 1;
+                scratch.clear();
                 for oi in 0..self.problem.parts[p].orientations.len() {
-                    self.docks(sheet, p, oi, &mut cands);
+                    self.docks(sheet, p, oi, 0, &mut scratch);
                 }
-                for c in &mut cands[start..] {
-                    c.value = bias[p] * self.value(sheet, p, c.orient, c.translation, base);
+                for mut c in scratch.drain(..) {
+                    c.value =
+                        bias[p] * self.value(sheet, p, c.orient, c.translation, base(self, p));
+                    push(c, &mut cands, &mut alive, &mut live, &mut heap);
                 }
-                if !no_fallback[p] {
-                    cands.push(Cand {
-                        value: bias[p] * (base - BOTTOM_LEFT_WEIGHT),
-                        part: p,
-                        orient: 0,
-                        translation: DVec2::ZERO,
-                        kind: CandKind::Fallback,
-                    });
-                }
+                push(
+                    fallback(self, p),
+                    &mut cands,
+                    &mut alive,
+                    &mut live,
+                    &mut heap,
+                );
             }
-            let mut heap: std::collections::BinaryHeap<Key> = cands
-                .iter()
-                .enumerate()
-                .map(|(i, c)| Key(c.value, std::cmp::Reverse(i)))
-                .collect();
             let mut chosen = None;
+            let mut admit = false;
             while let Some(Key(_, std::cmp::Reverse(i))) = heap.pop() {
+                if !alive[i] {
+                    continue;
+                }
+                alive[i] = false;
                 let c = cands[i];
-                let base = AREA_WEIGHT * self.parts[c.part].area / max_area;
+                if count[c.part] == 0 {
+                    continue;
+                }
+                let b = base(self, c.part);
                 let settled = match c.kind {
                     CandKind::Free => {
                         chosen = Some(c);
                         break;
+                    }
+                    CandKind::Recheck => {
+                        if self.is_free(
+                            sheet,
+                            c.part,
+                            &self.pose_of(c.part, c.orient, c.translation),
+                        ) {
+                            chosen = Some(c);
+                            break;
+                        }
+                        if c.from_fallback && active[c.part] {
+                            push(
+                                fallback(self, c.part),
+                                &mut cands,
+                                &mut alive,
+                                &mut live,
+                                &mut heap,
+                            );
+                        }
+                        None
                     }
                     CandKind::Dock { slide, max_slide } => self
                         .settle(sheet, c.part, c.orient, c.translation, slide, max_slide)
@@ -938,30 +1026,116 @@ impl<'a> Solver<'a> {
                     CandKind::Fallback => match self.best_pose(sheet, c.part) {
                         Some((_, oi, pose)) => Some((oi, pose.translation)),
                         None => {
-                            no_fallback[c.part] = true;
+                            // No room left for it on this sheet: the next type takes its slot.
+                            if active[c.part] {
+                                active[c.part] = false;
+                                in_window -= 1;
+                                if next < order.len() {
+                                    admit = true;
+                                    break;
+                                }
+                            }
                             None
                         }
                     },
                 };
                 if let Some((oi, t)) = settled {
-                    let v = bias[c.part] * self.value(sheet, c.part, oi, t, base);
-                    cands.push(Cand {
+                    let v = bias[c.part] * self.value(sheet, c.part, oi, t, b);
+                    let free = Cand {
                         value: v,
                         orient: oi,
                         translation: t,
                         kind: CandKind::Free,
                         ..c
-                    });
-                    heap.push(Key(v, std::cmp::Reverse(cands.len() - 1)));
+                    };
+                    push(free, &mut cands, &mut alive, &mut live, &mut heap);
                 }
+            }
+            if admit {
+                continue;
             }
             let Some(c) = chosen else { return };
             let Some(k) = left.iter().position(|&(p, _)| p == c.part) else {
                 return;
             };
             let (part, copy) = left.remove(k);
+            count[part] -= 1;
+            if count[part] == 0 && active[part] {
+                active[part] = false;
+                in_window -= 1;
+            } else if count[part] > 0 {
+                // The next copy may take the same pose's neighbourhood again.
+                if c.from_fallback {
+                    push(
+                        fallback(self, part),
+                        &mut cands,
+                        &mut alive,
+                        &mut live,
+                        &mut heap,
+                    );
+                }
+            }
             let pose = self.pose_of(part, c.orient, c.translation);
+            let e0 = sheet.edges.len();
             self.place(sheet, part, copy, c.orient, pose);
+            // Candidates near the new part: re-valued, and re-checked if they were free.
+            let (plo, phi) = *sheet.boxes.last().expect("just placed");
+            let mut kept = Vec::with_capacity(live.len());
+            let old_live = std::mem::take(&mut live);
+            for i in old_live {
+                if !alive[i] {
+                    continue;
+                }
+                let c = cands[i];
+                if count[c.part] == 0 {
+                    alive[i] = false;
+                    continue;
+                }
+                let (lo, hi) = self.parts[c.part].oriented[c.orient];
+                let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
+                let slack = match c.kind {
+                    CandKind::Dock { max_slide, .. } => max_slide,
+                    _ => 0.0,
+                };
+                let r = DVec2::splat(reach + slack);
+                let (clo, chi) = (lo + c.translation - r, hi + c.translation + r);
+                let near = c.kind != CandKind::Fallback
+                    && clo.x <= phi.x
+                    && plo.x <= chi.x
+                    && clo.y <= phi.y
+                    && plo.y <= chi.y;
+                if !near {
+                    kept.push(i);
+                    continue;
+                }
+                alive[i] = false;
+                let kind = match c.kind {
+                    CandKind::Free | CandKind::Recheck => CandKind::Recheck,
+                    k => k,
+                };
+                let v = bias[c.part]
+                    * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
+                scratch.push(Cand {
+                    value: v,
+                    kind,
+                    ..c
+                });
+            }
+            live = kept;
+            for c in scratch.drain(..) {
+                push(c, &mut cands, &mut alive, &mut live, &mut heap);
+            }
+            // Docks against the new part's edges.
+            for p in (0..n).filter(|&p| active[p]) {
+                for oi in 0..self.problem.parts[p].orientations.len() {
+                    self.docks(sheet, p, oi, e0, &mut scratch);
+                }
+                for mut c in scratch.drain(..) {
+                    c.value =
+                        bias[p] * self.value(sheet, p, c.orient, c.translation, base(self, p));
+                    push(c, &mut cands, &mut alive, &mut live, &mut heap);
+                }
+            }
         }
     }
 
@@ -1091,8 +1265,20 @@ pub fn solve(
         let _ = solver;
     };
     report(0, &sheets, &solver);
+    // Fewer sheets than Σ part area / the largest bin's area are impossible: the search stops
+    // there (deterministically: it depends on the solution, not the clock).
+    let total_area: f64 = copies.iter().map(|&(p, _)| solver.parts[p].area).sum();
+    let largest = problem.bins.iter().map(|b| b.area).fold(0.0, f64::max);
+    let lower_bound = if largest > 0.0 {
+        (total_area / largest).ceil() as usize
+    } else {
+        0
+    };
     let mut iterations = 0;
-    while iterations < budget.max_iterations && sheets.len() > 1 {
+    while iterations < budget.max_iterations
+        && sheets.len() > 1
+        && !(best.1.is_empty() && best.0.len() <= lower_bound)
+    {
         if start.elapsed().as_secs_f64() > budget.time_limit_s {
             break;
         }
