@@ -31,7 +31,7 @@ pub use neighbours::{Neighbourhood, SeedFan, Triangulation};
 pub use quality::Quality;
 
 use crate::diagnostics::{Diagnostic, Level};
-use crate::job::PlanarizeSpec;
+use crate::job::{NeighbourStrategy, PlanarizeSpec};
 use crate::surface::{Surface, UvDomain};
 use glam::{DVec2, DVec3};
 
@@ -91,7 +91,7 @@ pub fn planarize(
     let mut diags: Vec<Diagnostic> = Vec::new();
     let seeds = seed_points(surface, input, &mut diags)?;
     let n = seeds.len();
-    let (hood, neighbour_stats) = neighbours::build(
+    let (hood, mut neighbour_stats) = neighbours::build(
         &seeds,
         spec.neighbours,
         spec.anisotropy_clamp,
@@ -147,31 +147,24 @@ pub fn planarize(
     let mut stats = TpiStats::default();
     let (polys, reverse) = match &hood {
         Neighbourhood::Global(t) => {
-            let all_v: Vec<(DVec3, u8)> = t
-                .triangles
-                .par_iter()
-                .map(|&[a, b, c]| {
-                    ctx.solve(tpi::sorted([
-                        PlaneRef::Panel(a),
-                        PlaneRef::Panel(b),
-                        PlaneRef::Panel(c),
-                    ]))
-                })
-                .collect();
-            let bad: Vec<bool> = all_v
-                .iter()
-                .map(|v| v.1 & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) != 0)
-                .collect();
-            let keep = peel::peel_hull(n, &t.triangles, &bad);
-            let mut triangles = Vec::with_capacity(t.triangles.len());
-            let mut tri_v = Vec::with_capacity(t.triangles.len());
-            for (k, &tri) in t.triangles.iter().enumerate() {
-                if keep[k] {
-                    triangles.push(tri);
-                    tri_v.push(all_v[k]);
-                }
+            let (mut triangles, mut tri_v, peeled) = solve_and_peel(&ctx, t.triangles.clone());
+            stats.peeled = peeled;
+            if matches!(
+                spec.neighbours,
+                NeighbourStrategy::Curvature | NeighbourStrategy::Exact
+            ) {
+                let (untangled, phase) =
+                    neighbours::untangle(&seeds, triangles, spec.max_flip_rounds);
+                let flipped = phase.flips > 0;
+                neighbour_stats.push_phase(phase);
+                (triangles, tri_v) = if flipped {
+                    let (tr, tv, again) = solve_and_peel(&ctx, untangled);
+                    stats.peeled += again;
+                    (tr, tv)
+                } else {
+                    (untangled, tri_v)
+                };
             }
-            stats.peeled = t.triangles.len() - triangles.len();
             stats.triangles = triangles.len();
             let fans = tpi::global_fans(n, &triangles)
                 .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
@@ -306,6 +299,35 @@ pub fn planarize(
         neighbour_stats,
         tpi_stats: stats,
     })
+}
+
+/// The TPI vertex of every triangle, then the triangles left after peeling the hull slivers
+/// whose vertex is far or degenerate ([`peel`]): (triangles, their vertices, number peeled).
+fn solve_and_peel(ctx: &Ctx, all: Vec<[usize; 3]>) -> (Vec<[usize; 3]>, Vec<(DVec3, u8)>, usize) {
+    let all_v: Vec<(DVec3, u8)> = all
+        .par_iter()
+        .map(|&[a, b, c]| {
+            ctx.solve(tpi::sorted([
+                PlaneRef::Panel(a),
+                PlaneRef::Panel(b),
+                PlaneRef::Panel(c),
+            ]))
+        })
+        .collect();
+    let bad: Vec<bool> = all_v
+        .iter()
+        .map(|v| v.1 & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) != 0)
+        .collect();
+    let keep = peel::peel_hull(ctx.seeds.len(), &all, &bad);
+    let kept: Vec<([usize; 3], (DVec3, u8))> = all
+        .into_iter()
+        .zip(all_v)
+        .zip(keep)
+        .filter_map(|(tv, k)| k.then_some(tv))
+        .collect();
+    let peeled = bad.len() - kept.len();
+    let (triangles, tri_v) = kept.into_iter().unzip();
+    (triangles, tri_v, peeled)
 }
 
 /// Builds seed `i`'s polygon and clips it by the cuts: an open fan's rays are joined by a

@@ -21,6 +21,7 @@ mod metric;
 mod paper;
 #[cfg(test)]
 mod tests;
+mod untangle;
 
 pub use adjacency::Adjacency;
 
@@ -196,6 +197,29 @@ pub fn build(
     stats.flips = stats.phases.iter().map(|p| p.flips).sum();
     stats.round_cap_hit = stats.phases.iter().any(|p| p.round_cap_hit);
     Ok((Neighbourhood::Global(mesh.to_triangulation()), stats))
+}
+
+/// The `untangle` pass ([`untangle`]) on a finished (possibly peeled) triangulation of
+/// `seeds`: flips that make self-intersecting or clockwise interior panels simple. Returns the
+/// new triangles and what the pass did.
+pub fn untangle(
+    seeds: &[SeedPoint],
+    triangles: Vec<[usize; 3]>,
+    max_flip_rounds: usize,
+) -> (Vec<[usize; 3]>, PhaseStats) {
+    let mut mesh = halfedge::Mesh::from_triangles(triangles, seeds.len());
+    let orient = flips::orientation(seeds, &mesh);
+    let phase = untangle::run(&mut mesh, seeds, orient, max_flip_rounds.max(1));
+    (mesh.tri, phase)
+}
+
+impl NeighbourStats {
+    /// Appends a phase and updates the totals.
+    pub fn push_phase(&mut self, phase: PhaseStats) {
+        self.flips += phase.flips;
+        self.round_cap_hit |= phase.round_cap_hit;
+        self.phases.push(phase);
+    }
 }
 
 impl Triangulation {

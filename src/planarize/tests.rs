@@ -345,22 +345,49 @@ fn saddle_non_simple(strategy: crate::job::NeighbourStrategy) -> (usize, usize, 
     (r.quality.all.non_simple, r.quality.all.panels, r)
 }
 
+/// Self-intersecting panels among those whose seed lies more than 100 mm (1⅔ spacings) inside
+/// the border of `saddle_non_simple`'s square.
+fn centre_non_simple(r: &Planarized) -> (usize, usize) {
+    let m = &r.mesh;
+    let centre = |id: usize| {
+        let u = m.seeds[m.panels[id].seed].uv;
+        u.x.abs() < 900.0 && u.y.abs() < 900.0
+    };
+    let total = (0..m.panels.len()).filter(|&id| centre(id)).count();
+    let simple = simple_areas(m)
+        .into_iter()
+        .filter(|&(id, _)| centre(id))
+        .count();
+    (total - simple, total)
+}
+
 #[test]
 #[allow(clippy::print_stderr)]
 fn anisotropic_saddle_exact_panels_are_simple_where_uv_are_not() {
     use crate::job::NeighbourStrategy as S;
-    let (uv, n, _) = saddle_non_simple(S::Uv);
-    let (ex, n2, _) = saddle_non_simple(S::Exact);
-    let (cu, n3, _) = saddle_non_simple(S::Curvature);
+    let (uv, n, ru) = saddle_non_simple(S::Uv);
+    let (ex, n2, re) = saddle_non_simple(S::Exact);
+    let (cu, n3, rc) = saddle_non_simple(S::Curvature);
     eprintln!("saddle non-simple panels: uv {uv}/{n}, curvature {cu}/{n3}, exact {ex}/{n2}");
-    // Target ≤ 1 % not met yet (4 %, concentrated in the boundary rows next to hull slivers);
-    // asserted here: many times fewer than uv, and uv mostly self-intersecting.
-    assert!(
-        ex * 10 <= uv && cu * 10 <= uv,
-        "exact {ex}, curvature {cu}, uv {uv}"
-    );
+    assert_eq!((n, n2, n3), (1254, 1254, 1254));
+    // uv: most panels self-intersect, everywhere.
     assert!(uv * 2 >= n, "uv {uv}/{n}");
-    let _ = (n2, n3);
+    let (uc, total) = centre_non_simple(&ru);
+    assert!(uc * 2 >= total, "uv centre {uc}/{total}");
+    // curvature/exact: the untangle pass leaves at most 1 in 1000 away from the border.
+    // Target ≤ 1 % overall is not met: 18 (1.4 %), all in the two outer rows next to the
+    // hull, where no sequence of up to three flips helps.
+    for (st, r, k) in [(S::Exact, &re, ex), (S::Curvature, &rc, cu)] {
+        let (c, total) = centre_non_simple(r);
+        assert!(c * 1000 <= total, "{st:?} centre {c}/{total}");
+        assert!(k * 1000 <= 15 * n, "{st:?} {k}/{n}");
+        let untangle = r
+            .neighbour_stats
+            .phases
+            .iter()
+            .find(|p| p.phase == "untangle");
+        assert!(untangle.is_some_and(|p| p.flips > 0), "{st:?}");
+    }
 }
 
 #[test]

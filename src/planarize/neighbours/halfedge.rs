@@ -175,12 +175,12 @@ impl Mesh {
     }
 
     #[inline]
-    fn prev(h: usize) -> usize {
+    pub(super) fn prev(h: usize) -> usize {
         3 * (h / 3) + (h % 3 + 2) % 3
     }
 
     #[inline]
-    fn next(h: usize) -> usize {
+    pub(super) fn next(h: usize) -> usize {
         3 * (h / 3) + (h % 3 + 1) % 3
     }
 

@@ -1,0 +1,292 @@
+//! The `untangle` pass: flips that turn self-intersecting or clockwise interior panels simple.
+//!
+//! On a hyperbolic patch no triangulation makes every dual edge positive: in the metric
+//! normalised by the principal curvatures the second fundamental form is x² − y², the
+//! bisector of two seeds is the *Lorentz*-perpendicular of the edge between them, and an edge
+//! near an asymptotic direction puts its two TPI vertices far apart along a line almost
+//! parallel to it. The |II|-metric in-circle test does not see the asymptotic directions, so a
+//! jittered seed lattice keeps a few panels whose TPI polygon crosses itself or runs clockwise
+//! (every side folded). Their repair is local and measurable: flipping an edge of the quad
+//! a, d, b, c changes exactly the four panels of a, b, c and d.
+//!
+//! The pass visits every bad panel of a seed with a closed fan (in seed order) and searches
+//! the sequences of up to [`MAX_MOVES`] flips that start on an edge around it, each next flip
+//! on an edge around a seed the previous one changed, shortest first. It makes the sequence
+//! that removes the most bad panels among the seeds it touches (ties: the first found) without
+//! making an open fan worse. The count of bad panels falls with every sequence made, so the
+//! pass ends; a round cap bounds it anyway. A hull seed's panel is finished later by the
+//! boundary cuts, not by its TPI ring, so it is judged by a proxy: the polygon of the seed and
+//! its chain of TPI vertices must be simple and counter-clockwise.
+
+use super::flips::strictly_convex;
+use super::folded::tpi_vertex;
+use super::halfedge::{Mesh, Quad, NONE};
+use super::PhaseStats;
+use crate::geom::{is_simple, signed_area};
+use crate::planarize::SeedPoint;
+use glam::{DVec2, DVec3};
+
+/// A panel counts as clockwise when its signed area is below this fraction of its seed's
+/// squared distance to the nearest ring neighbour: relative, so a flat-ish but correct panel
+/// of any size is never flipped for rounding noise, and one of a millionth of its expected
+/// area is.
+const MIN_AREA_REL: f64 = 1e-9;
+
+/// Longest flip sequence searched from one bad panel. One flip repairs most interior panels;
+/// two and three repair those whose neighbour would break in turn (on the jittered saddle
+/// z = ½(x² − 0.2y²) they take the self-intersecting panels from 2.6 % to the figure in the
+/// tests). The search grows about 24-fold per extra flip, and runs only where the shorter
+/// ones found nothing.
+const MAX_MOVES: usize = 3;
+
+/// The seeds counter-clockwise around `s` (in uv) and whether they close around it; an open
+/// fan runs from its clockwise-most to its counter-clockwise-most neighbour.
+fn fan(mesh: &Mesh, s: usize) -> Option<(Vec<usize>, bool)> {
+    let start = *mesh.out.get(s)?;
+    if start == NONE {
+        return None;
+    }
+    let limit = mesh.tri.len() + 1;
+    // Clockwise to the first outgoing half-edge of an open fan (or once round a closed one).
+    let mut h = start;
+    for _ in 0..limit {
+        let t = mesh.twin[h];
+        if t == NONE {
+            break;
+        }
+        h = Mesh::next(t);
+        if h == start {
+            break;
+        }
+    }
+    let first = h;
+    let mut ring = Vec::new();
+    for _ in 0..limit {
+        ring.push(mesh.to(h));
+        let g = mesh.twin[Mesh::prev(h)];
+        if g == NONE {
+            ring.push(mesh.from(Mesh::prev(h)));
+            return Some((ring, false));
+        }
+        if g == first {
+            return Some((ring, true));
+        }
+        h = g;
+    }
+    None
+}
+
+/// Whether seed `s`'s panel is simple and counter-clockwise seen from the normal's tip
+/// (`orient` as in [`super::flips::orientation`]). A closed fan is judged by its TPI polygon;
+/// an open one, whose panel the boundary cuts finish later, by the polygon of the seed and its
+/// TPI vertices, which is simple and counter-clockwise when the chain runs round the seed.
+fn panel_is_good(seeds: &[SeedPoint], orient: f64, s: usize, ring: &[usize], closed: bool) -> bool {
+    let n = seeds[s].geo.normal * orient;
+    let e1 = n.any_orthonormal_vector();
+    let e2 = n.cross(e1);
+    let origin = seeds[s].geo.point;
+    let pairs = if closed { ring.len() } else { ring.len() - 1 };
+    let mut pts = Vec::with_capacity(pairs + 1);
+    if !closed {
+        if pairs < 2 {
+            return true;
+        }
+        pts.push(DVec2::ZERO);
+    }
+    for i in 0..pairs {
+        let (x, y) = (ring[i], ring[(i + 1) % ring.len()]);
+        let Some(v) = tpi_vertex(seeds, s, x, y) else {
+            return false;
+        };
+        let d: DVec3 = v - origin;
+        pts.push(DVec2::new(d.dot(e1), d.dot(e2)));
+    }
+    let reach = ring
+        .iter()
+        .map(|&x| (seeds[x].geo.point - origin).length_squared())
+        .fold(f64::INFINITY, f64::min);
+    is_simple(&pts) && signed_area(&pts) > MIN_AREA_REL * reach
+}
+
+/// Judges panels by their TPI polygons.
+struct Judge<'a> {
+    seeds: &'a [SeedPoint],
+    orient: f64,
+}
+
+/// A seed's panel verdict: whether it is bad, and whether its fan is closed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Verdict {
+    bad: bool,
+    closed: bool,
+}
+
+impl Judge<'_> {
+    /// The verdict on seed `s`'s panel, or `None` when its fan is broken (or it has none).
+    fn verdict(&self, mesh: &Mesh, s: usize) -> Option<Verdict> {
+        let (ring, closed) = fan(mesh, s)?;
+        let bad = !panel_is_good(self.seeds, self.orient, s, &ring, closed);
+        Some(Verdict { bad, closed })
+    }
+
+    /// Bad panels among `set`: [closed fans, open fans], or `None` if a fan is broken.
+    fn bad_among(&self, mesh: &Mesh, set: &[usize]) -> Option<[usize; 2]> {
+        let mut n = [0, 0];
+        for &s in set {
+            let v = self.verdict(mesh, s)?;
+            n[usize::from(!v.closed)] += usize::from(v.bad);
+        }
+        Some(n)
+    }
+
+    /// The flippable quads of the edges around `s`.
+    fn candidates(&self, mesh: &Mesh, s: usize) -> Vec<Quad> {
+        let Some((ring, _)) = fan(mesh, s) else {
+            return Vec::new();
+        };
+        let uv = |i: usize| self.seeds[i].uv;
+        ring.iter()
+            .filter_map(|&x| mesh.quad(s.min(x), s.max(x)))
+            .filter(|q| strictly_convex(uv(q.a), uv(q.b), uv(q.c), uv(q.d)))
+            .collect()
+    }
+
+    /// The best improving flip sequence from seed `s`, shortest first, as the seed pairs of
+    /// the edges to flip in order. The mesh is left as it was.
+    fn best_moves(
+        &self,
+        mesh: &mut Mesh,
+        status: &[Option<Verdict>],
+        s: usize,
+    ) -> Option<Vec<[usize; 2]>> {
+        (1..=MAX_MOVES).find_map(|depth| {
+            let mut search = Search {
+                status,
+                moves: Vec::new(),
+                touched: Vec::new(),
+                best: None,
+            };
+            self.extend(mesh, &mut search, &[s], depth);
+            search.best.map(|(_, moves)| moves)
+        })
+    }
+
+    /// Tries every flip around the seeds `around` after the moves made so far, then deeper
+    /// ones while `depth` allows; every flip is undone before returning.
+    fn extend(&self, mesh: &mut Mesh, search: &mut Search, around: &[usize], depth: usize) {
+        for &t in around {
+            for r in self.candidates(mesh, t) {
+                let Some(q) = flip_edge(mesh, [r.a, r.b]) else {
+                    continue;
+                };
+                let quad = [q.a, q.b, q.c, q.d];
+                search.moves.push([q.a, q.b]);
+                let mark = search.touched.len();
+                search.touched.extend(quad);
+                if depth == 1 {
+                    search.score(self, mesh);
+                } else {
+                    self.extend(mesh, search, &quad, depth - 1);
+                }
+                search.touched.truncate(mark);
+                search.moves.pop();
+                flip_edge(mesh, [q.c, q.d]);
+            }
+        }
+    }
+}
+
+/// One move search: the flips made so far, the seeds they touched, and the best improvement
+/// found (bad interior panels removed, moves).
+struct Search<'a> {
+    status: &'a [Option<Verdict>],
+    moves: Vec<[usize; 2]>,
+    touched: Vec<usize>,
+    best: Option<(usize, Vec<[usize; 2]>)>,
+}
+
+impl Search<'_> {
+    /// Scores the moves made so far against the status before them: interior panels must
+    /// get better without an open fan getting worse.
+    fn score(&mut self, judge: &Judge, mesh: &Mesh) {
+        let mut set = self.touched.clone();
+        set.sort_unstable();
+        set.dedup();
+        let mut before = [0, 0];
+        for &s in &set {
+            let Some(v) = self.status[s] else { return };
+            before[usize::from(!v.closed)] += usize::from(v.bad);
+        }
+        let Some(after) = judge.bad_among(mesh, &set) else {
+            return;
+        };
+        if after[1] > before[1] || after[0] >= before[0] {
+            return;
+        }
+        let gain = before[0] - after[0];
+        if self.best.as_ref().is_none_or(|(g, _)| gain > *g) {
+            self.best = Some((gain, self.moves.clone()));
+        }
+    }
+}
+
+/// Flips the edge {a, b} if it is interior, returning the quad as it was (its new diagonal
+/// is c–d).
+fn flip_edge(mesh: &mut Mesh, [a, b]: [usize; 2]) -> Option<Quad> {
+    let q = mesh.quad(a.min(b), a.max(b))?;
+    mesh.flip(q);
+    Some(q)
+}
+
+fn is_bad_interior(v: Option<Verdict>) -> bool {
+    v.is_some_and(|v| v.bad && v.closed)
+}
+
+/// Runs the untangle pass over every bad interior panel.
+pub(super) fn run(
+    mesh: &mut Mesh,
+    seeds: &[SeedPoint],
+    orient: f64,
+    max_rounds: usize,
+) -> PhaseStats {
+    let judge = Judge { seeds, orient };
+    let mut stats = PhaseStats {
+        phase: "untangle".to_string(),
+        flips: 0,
+        rounds: 0,
+        round_cap_hit: false,
+        skipped_degenerate: 0,
+    };
+    let mut status: Vec<Option<Verdict>> =
+        (0..seeds.len()).map(|s| judge.verdict(mesh, s)).collect();
+    let mut current: Vec<usize> = (0..seeds.len())
+        .filter(|&s| is_bad_interior(status[s]))
+        .collect();
+    while !current.is_empty() && stats.rounds < max_rounds {
+        stats.rounds += 1;
+        let mut next = Vec::new();
+        for &s in &current {
+            if !is_bad_interior(status[s]) {
+                continue;
+            }
+            let Some(moves) = judge.best_moves(mesh, &status, s) else {
+                continue;
+            };
+            for e in moves {
+                if let Some(q) = flip_edge(mesh, e) {
+                    stats.flips += 1;
+                    for t in [q.a, q.b, q.c, q.d] {
+                        status[t] = judge.verdict(mesh, t);
+                        next.push(t);
+                    }
+                }
+            }
+        }
+        next.sort_unstable();
+        next.dedup();
+        next.retain(|&s| is_bad_interior(status[s]));
+        current = next;
+    }
+    stats.round_cap_hit = !current.is_empty() && stats.rounds == max_rounds;
+    stats
+}
