@@ -56,7 +56,7 @@ struct NestArgs {
     #[arg(short, long, value_name = "DIR")]
     output: Option<PathBuf>,
     /// Wall-clock cap of the search, seconds.
-    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = parse_seconds)]
     time_limit: f64,
     /// Search seed.
     #[arg(long, value_name = "N", default_value_t = 1)]
@@ -112,6 +112,13 @@ fn parse_strategy(s: &str) -> Result<NeighbourStrategy, String> {
         .into_iter()
         .find(|k| k.name() == s)
         .ok_or_else(|| format!("unknown strategy {s:?} (uv, tangent, paper, curvature, exact)"))
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(t) if t >= 0.0 => Ok(t),
+        _ => Err(format!("{s:?} is not a time in seconds ≥ 0")),
+    }
 }
 
 fn main() -> ExitCode {

@@ -833,3 +833,29 @@ fn every_bad_input_is_refused_with_one_line_and_nothing_written() {
         failures.join("\n")
     );
 }
+
+/// Bad command-line values are usage errors (clap's message, exit 2), nothing written.
+#[test]
+fn bad_command_line_values_are_usage_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    fs::write(tmp.path().join("inst.json"), good_instance(|_| {})).unwrap();
+    fs::write(tmp.path().join("job.toml"), SPHERE).unwrap();
+    for a in [
+        &["nest", "inst.json", "-o", "out", "--time-limit", "-1"][..],
+        &["nest", "inst.json", "-o", "out", "--time-limit", "NaN"],
+        &["nest", "inst.json", "-o", "out", "--seed", "-3"],
+        &["run", "job.toml", "-o", "out", "--neighbours", "magic"],
+        &["check", "job.toml", "--compare", "--neighbours", "uv"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_plateshell"))
+            .args(a)
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.starts_with("error: "), "{a:?}: {err}");
+        assert!(!err.contains("panicked"), "{a:?}: {err}");
+        assert!(!tmp.path().join("out").exists(), "{a:?} wrote out/");
+    }
+}

@@ -47,12 +47,53 @@ fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     out
 }
 
-const SAMPLES: [&str; 3] = ["pavilion.toml", "saddle-roof.toml", "ellipsoid-cap.toml"];
+/// Every job in samples/ (so a new sample is covered without editing this list).
+fn samples() -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(repo().join("samples"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 4, "{names:?}");
+    names
+}
+
+/// report.json accounts for every seed and every panel (README: Conservation).
+fn assert_conservation(name: &str, report: &serde_json::Value) {
+    let c = &report["counts"];
+    let n = |k: &str| {
+        c[k].as_u64()
+            .unwrap_or_else(|| panic!("{name}: counts.{k} missing: {c}"))
+    };
+    assert_eq!(
+        n("panels") + n("seeds_in_diagnostics") + n("seeds_unaccounted"),
+        n("seeds"),
+        "{name}: {c}"
+    );
+    assert_eq!(n("seeds_unaccounted"), 0, "{name}: {c}");
+    if report.get("nesting").is_some() {
+        assert_eq!(
+            n("panels_on_sheets") + n("panels_in_diagnostics") + n("panels_unaccounted"),
+            n("panels"),
+            "{name}: {c}"
+        );
+        assert_eq!(n("panels_unaccounted"), 0, "{name}: {c}");
+        let on_sheets: u64 = report["nesting"]["utilization_per_sheet"]
+            .as_array()
+            .map_or(0, |a| a.len() as u64);
+        assert_eq!(
+            on_sheets,
+            report["nesting"]["sheets_used"].as_u64().unwrap()
+        );
+    }
+}
 
 #[test]
 fn every_sample_runs_and_reruns_byte_identically() {
     let tmp = tempfile::tempdir().unwrap();
-    for name in SAMPLES {
+    for name in samples() {
+        let name = name.as_str();
         let a = tmp.path().join(format!("{name}-a"));
         let b = tmp.path().join(format!("{name}-b"));
         for dir in [&a, &b] {
@@ -78,6 +119,23 @@ fn every_sample_runs_and_reruns_byte_identically() {
         assert!(!model["panels"].as_array().unwrap().is_empty());
         assert_eq!(model["panels"][0]["label"], "P-0001");
         assert_eq!(model["edges"][0]["label"], "E-0001");
+        let report: serde_json::Value =
+            serde_json::from_slice(&fs::read(a.join("report.json")).unwrap()).unwrap();
+        assert_conservation(name, &report);
+        // Every panel of model.json is on exactly one sheet of nest.json.
+        if let Ok(nest) = fs::read(a.join("nest.json")) {
+            let nest: serde_json::Value = serde_json::from_slice(&nest).unwrap();
+            let mut placed: Vec<u64> = nest["sheets"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|s| s["panels"].as_array().unwrap().iter())
+                .map(|p| p.as_u64().unwrap())
+                .collect();
+            placed.sort_unstable();
+            let panels = model["panels"].as_array().unwrap().len() as u64;
+            assert_eq!(placed, (0..panels).collect::<Vec<_>>(), "{name}");
+        }
     }
 }
 
