@@ -20,6 +20,7 @@ use crate::job::{Fabrication, Joint};
 use crate::planarize::{PanelMesh, PlaneRef, VertexFlag};
 use crate::surface::Surface;
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// Conditioning floor of the offset solve (|det| of the three unit normals). The same floor as
@@ -117,18 +118,20 @@ pub fn make_plates(mesh: &PanelMesh, surface: &dyn Surface, spec: &Fabrication) 
     let t = spec.thickness();
     let outer_shift = spec.reference.depth() * t;
     let mesh = shift_panels(&scaled(mesh, spec.scale), outer_shift);
+    // Every vertex, edge and plate is independent: parallel, collected in index order.
     let inner: Vec<DVec3> = (0..mesh.vertices.len())
+        .into_par_iter()
         .map(|v| solve_vertex(&mesh, v, -t))
         .collect();
     let edges: Vec<EdgeCut> = mesh
         .edges
-        .iter()
+        .par_iter()
         .map(|e| edge_cut(&mesh, e, t, spec.joint))
         .collect();
     let side_edges = side_edge_ids(&mesh);
     let plates: Vec<Plate> = mesh
         .panels
-        .iter()
+        .par_iter()
         .map(|p| {
             let bevels = side_edges[p.id]
                 .iter()

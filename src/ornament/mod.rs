@@ -33,7 +33,7 @@ use crate::job::ResolvedOrnament;
 use crate::surface::{Surface, UvDomain};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
 /// Symmetry copies closer than this fraction of the cell edge are one seed. Orbit points are a
@@ -314,7 +314,8 @@ fn lattice_seeds(p: &Pattern, ops: &[CellOp], frame: &Frame) -> Vec<Raw> {
 /// Merges points closer than `tol` (lowest id survives). Returns survivors and (id, into) pairs.
 fn merge(raw: Vec<Raw>, tol: f64) -> (Vec<Raw>, Vec<(usize, usize)>) {
     let key = |p: DVec2| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64);
-    let mut grid: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+    // Only looked up, never iterated: the hash order cannot reach the result.
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::with_capacity(raw.len());
     let mut kept: Vec<Raw> = Vec::with_capacity(raw.len());
     let mut merged = Vec::new();
     for r in raw {

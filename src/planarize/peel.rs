@@ -17,29 +17,79 @@
 //! the triangulation stays a disk: the third seed must be interior (else it would become a
 //! pinch point with two gaps) and the two hull seeds must keep another triangle.
 
-use std::collections::HashMap;
+/// Directed edges by their start seed, in flat arrays: the triangle owning each directed
+/// edge a → b (a triangulation has each directed edge once), removable.
+struct Owners {
+    /// `start[a]..start[a + 1]` indexes the edges leaving a.
+    start: Vec<usize>,
+    /// (b, triangle) per directed edge; the triangle is `NONE` once removed.
+    edges: Vec<(usize, usize)>,
+}
+
+const NONE: usize = usize::MAX;
+
+impl Owners {
+    fn new(n: usize, tris: &[[usize; 3]]) -> Owners {
+        let mut start = vec![0usize; n + 1];
+        for tri in tris {
+            for &a in tri {
+                start[a + 1] += 1;
+            }
+        }
+        for a in 0..n {
+            start[a + 1] += start[a];
+        }
+        let mut fill = start.clone();
+        let mut edges = vec![(NONE, NONE); 3 * tris.len()];
+        for (t, tri) in tris.iter().enumerate() {
+            for k in 0..3 {
+                let a = tri[k];
+                edges[fill[a]] = (tri[(k + 1) % 3], t);
+                fill[a] += 1;
+            }
+        }
+        Owners { start, edges }
+    }
+
+    /// The triangle owning a → b, if it is still there.
+    fn get(&self, a: usize, b: usize) -> Option<usize> {
+        self.edges[self.start[a]..self.start[a + 1]]
+            .iter()
+            .find(|&&(to, t)| to == b && t != NONE)
+            .map(|&(_, t)| t)
+    }
+
+    fn remove(&mut self, a: usize, b: usize) {
+        if let Some(e) = self.edges[self.start[a]..self.start[a + 1]]
+            .iter_mut()
+            .find(|(to, t)| *to == b && *t != NONE)
+        {
+            e.1 = NONE;
+        }
+    }
+
+    fn is_hull(&self, a: usize, b: usize) -> bool {
+        self.get(b, a).is_none()
+    }
+}
 
 /// Which triangles to keep after peeling: `bad[t]` says triangle t's TPI vertex is unusable.
 /// Deterministic (triangles are visited in index order, round by round).
 pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool> {
     let mut keep = vec![true; tris.len()];
-    // Directed edge (a, b) → triangle having it (a triangulation has each directed edge once).
-    let mut owner: HashMap<(usize, usize), usize> = HashMap::with_capacity(3 * tris.len());
+    let mut owner = Owners::new(n, tris);
     let mut count = vec![0usize; n];
-    for (t, tri) in tris.iter().enumerate() {
-        for k in 0..3 {
-            owner.insert((tri[k], tri[(k + 1) % 3]), t);
-            count[tri[k]] += 1;
+    for tri in tris {
+        for &a in tri {
+            count[a] += 1;
         }
     }
-    let is_hull =
-        |owner: &HashMap<(usize, usize), usize>, a: usize, b: usize| !owner.contains_key(&(b, a));
     let mut on_hull = vec![false; n];
     let mut queue: Vec<usize> = Vec::new();
     for (t, tri) in tris.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            if is_hull(&owner, a, b) {
+            if owner.is_hull(a, b) {
                 on_hull[a] = true;
                 on_hull[b] = true;
                 queue.push(t);
@@ -56,7 +106,7 @@ pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool
             }
             let tri = tris[t];
             let hull: Vec<usize> = (0..3)
-                .filter(|&k| is_hull(&owner, tri[k], tri[(k + 1) % 3]))
+                .filter(|&k| owner.is_hull(tri[k], tri[(k + 1) % 3]))
                 .collect();
             let [k] = hull[..] else { continue };
             let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
@@ -65,13 +115,13 @@ pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool
             }
             keep[t] = false;
             for j in 0..3 {
-                owner.remove(&(tri[j], tri[(j + 1) % 3]));
+                owner.remove(tri[j], tri[(j + 1) % 3]);
                 count[tri[j]] -= 1;
             }
             on_hull[c] = true;
             // The triangles behind the new hull edges: they own a → c and c → b.
-            for e in [(a, c), (c, b)] {
-                if let Some(&u) = owner.get(&e) {
+            for (x, y) in [(a, c), (c, b)] {
+                if let Some(u) = owner.get(x, y) {
                     next.push(u);
                 }
             }

@@ -2,16 +2,22 @@
 //! class of each panel's seed.
 //!
 //! Distance to the surface: for every vertex, the closest surface point is found by Newton's
-//! method on ½|S(u, v) − x|² in uv, started at the uv of the seed of the first panel holding the
-//! vertex, [`CLOSEST_POINT_STEPS`] steps at most, falling back to a Gauss–Newton step where the
+//! method on ½|S(u, v) − x|² in uv, started at the mean uv of the seeds of the panels holding the
+//! vertex, until a step moves the foot by less than [`CLOSEST_POINT_TOL_REL`] of the spacing or
+//! [`CLOSEST_POINT_STEPS`] steps, falling back to a Gauss–Newton step where the
 //! Hessian is not positive definite, clamped to the domain. The figure is |S(u, v) − x| there.
 
-use super::mesh::{frame, PanelMesh, VertexFlag};
+use super::mesh::{frame, PanelMesh, PlaneRef, VertexFlag};
 use super::TpiStats;
 use crate::surface::{CurvatureClass, Surface, UvDomain};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use serde::Serialize;
+
+/// Newton for the closest surface point stops when a step moves the foot point by less than
+/// this fraction of the seed spacing: 1e-6·h is a micron on a metre-spaced shell, and the
+/// distance itself, stationary at the foot, is then exact to O(step²) (1e-12·h).
+pub const CLOSEST_POINT_TOL_REL: f64 = 1e-6;
 
 /// Newton steps for the closest surface point (quadratic convergence from a start within a
 /// panel's size: 8 steps reach f64 precision with room to spare).
@@ -133,29 +139,28 @@ pub fn measure(
     stats: &TpiStats,
 ) -> Quality {
     let seed_index = |id: usize| mesh.seeds.binary_search_by_key(&id, |s| s.id).ok();
-    // First panel of each vertex (for the Newton start).
-    let mut first = vec![usize::MAX; mesh.vertices.len()];
-    for p in &mesh.panels {
-        for &v in &p.vertices {
-            if first[v] == usize::MAX {
-                first[v] = p.id;
-            }
-        }
-    }
+    let centre = DVec2::new(
+        0.5 * (domain.u[0] + domain.u[1]),
+        0.5 * (domain.v[0] + domain.v[1]),
+    );
+    let tol = CLOSEST_POINT_TOL_REL * mesh.spacing;
     let dist: Vec<f64> = mesh
         .vertices
         .par_iter()
         .map(|v| {
-            let start = mesh
-                .panels
-                .get(first[v.id])
-                .and_then(|p| seed_index(p.seed))
-                .map(|s| mesh.seeds[s].uv)
-                .unwrap_or(DVec2::new(
-                    0.5 * (domain.u[0] + domain.u[1]),
-                    0.5 * (domain.v[0] + domain.v[1]),
-                ));
-            closest_distance(surface, domain, v.point, start)
+            // The mean uv of the vertex's panels' seeds: within a panel's size of the foot.
+            let (sum, k) = v
+                .planes
+                .iter()
+                .filter_map(|r| match r {
+                    PlaneRef::Panel(p) => mesh.panels.get(*p).and_then(|p| seed_index(p.seed)),
+                    PlaneRef::Cut(_) => None,
+                })
+                .fold((DVec2::ZERO, 0.0), |(s, k), i| {
+                    (s + mesh.seeds[i].uv, k + 1.0)
+                });
+            let start = if k > 0.0 { sum / k } else { centre };
+            closest_distance(surface, domain, v.point, start, tol)
         })
         .collect();
     let h = mesh.spacing;
@@ -350,7 +355,13 @@ fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
 }
 
 /// Distance from `x` to the surface by Newton steps in uv from `start`.
-pub fn closest_distance(surface: &dyn Surface, domain: &UvDomain, x: DVec3, start: DVec2) -> f64 {
+pub fn closest_distance(
+    surface: &dyn Surface,
+    domain: &UvDomain,
+    x: DVec3,
+    start: DVec2,
+    tol: f64,
+) -> f64 {
     let clamp = |uv: DVec2| {
         DVec2::new(
             uv.x.clamp(domain.u[0], domain.u[1]),
@@ -387,8 +398,10 @@ pub fn closest_distance(surface: &dyn Surface, domain: &UvDomain, x: DVec3, star
             break;
         }
         let next = clamp(uv - step);
-        if next == uv {
-            break;
+        let moved = d.su * (next.x - uv.x) + d.sv * (next.y - uv.y);
+        if next == uv || moved.length() <= tol {
+            // Converged: the distance changes by O(step²) from here on.
+            return best;
         }
         uv = next;
     }

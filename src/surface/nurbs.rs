@@ -87,8 +87,26 @@ impl Nurbs {
 
 impl Surface for Nurbs {
     fn eval(&self, u: f64, v: f64) -> Derivatives {
-        let (su, bu) = basis_ders(self.degree[0], &self.knots[0], u);
-        let (sv, bv) = basis_ders(self.degree[1], &self.knots[1], v);
+        if self.degree[0] < SMALL_ORDER && self.degree[1] < SMALL_ORDER {
+            self.eval_with::<SMALL_ORDER>(u, v)
+        } else {
+            self.eval_with::<MAX_ORDER>(u, v)
+        }
+    }
+
+    fn natural_domain(&self) -> UvDomain {
+        UvDomain {
+            u: self.range(0),
+            v: self.range(1),
+        }
+    }
+}
+
+impl Nurbs {
+    /// [`Surface::eval`] with basis arrays of order `N` (> both degrees).
+    fn eval_with<const N: usize>(&self, u: f64, v: f64) -> Derivatives {
+        let (su, bu) = basis_ders::<N>(self.degree[0], &self.knots[0], u);
+        let (sv, bv) = basis_ders::<N>(self.degree[1], &self.knots[1], v);
         // Homogeneous derivatives A^(k,l), w^(k,l) for k + l ≤ 2.
         let mut a = [[DVec3::ZERO; 3]; 3];
         let mut w = [[0.0; 3]; 3];
@@ -116,22 +134,18 @@ impl Surface for Nurbs {
             svv: d[0][2],
         }
     }
-
-    fn natural_domain(&self) -> UvDomain {
-        UvDomain {
-            u: self.range(0),
-            v: self.range(1),
-        }
-    }
 }
 
-fn column(b: &[[f64; MAX_ORDER]; 3], r: usize) -> [f64; 3] {
+fn column<const N: usize>(b: &[[f64; N]; 3], r: usize) -> [f64; 3] {
     [b[0][r], b[1][r], b[2][r]]
 }
 
 /// Highest degree supported plus one (Rhino allows up to 11; 15 is generous).
 const MAX_DEGREE: usize = 15;
 const MAX_ORDER: usize = MAX_DEGREE + 1;
+/// Order of the basis arrays for the common cubic-and-below surfaces: the (order²) scratch
+/// table of A2.3 is then 16 values instead of 256, which is most of an evaluation's cost.
+const SMALL_ORDER: usize = 4;
 
 /// S^(k,l) from the homogeneous derivatives (Piegl & Tiller A4.4, d = 2).
 fn rational(a: &[[DVec3; 3]; 3], w: &[[f64; 3]; 3]) -> [[DVec3; 3]; 3] {
@@ -184,11 +198,12 @@ fn find_span(p: usize, knots: &[f64], t: f64) -> usize {
 
 /// The span of `t` and the derivatives 0..=2 of the p + 1 basis functions that are non-zero
 /// there (Piegl & Tiller A2.3); derivatives above the degree are 0.
-fn basis_ders(p: usize, knots: &[f64], t: f64) -> (usize, [[f64; MAX_ORDER]; 3]) {
+/// `N` is the array order, greater than `p`.
+fn basis_ders<const N: usize>(p: usize, knots: &[f64], t: f64) -> (usize, [[f64; N]; 3]) {
     let span = find_span(p, knots, t);
-    let mut ndu = [[0.0; MAX_ORDER]; MAX_ORDER];
-    let mut left = [0.0; MAX_ORDER];
-    let mut right = [0.0; MAX_ORDER];
+    let mut ndu = [[0.0; N]; N];
+    let mut left = [0.0; N];
+    let mut right = [0.0; N];
     ndu[0][0] = 1.0;
     for j in 1..=p {
         left[j] = t - knots[span + 1 - j];
@@ -202,14 +217,14 @@ fn basis_ders(p: usize, knots: &[f64], t: f64) -> (usize, [[f64; MAX_ORDER]; 3])
         }
         ndu[j][j] = saved;
     }
-    let mut ders = [[0.0; MAX_ORDER]; 3];
+    let mut ders = [[0.0; N]; 3];
     for j in 0..=p {
         ders[0][j] = ndu[j][p];
     }
     let n_der = p.min(2);
     let p_i = p as isize;
     for r in 0..=p_i {
-        let mut a = [[0.0; MAX_ORDER]; 2];
+        let mut a = [[0.0; N]; 2];
         let (mut s1, mut s2) = (0, 1);
         a[0][0] = 1.0;
         for k in 1..=n_der as isize {

@@ -25,6 +25,7 @@ use super::PhaseStats;
 use crate::geom::{is_simple, signed_area};
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 
 /// A panel counts as clockwise when its signed area is below this fraction of its seed's
 /// squared distance to the nearest ring neighbour: relative, so a flat-ish but correct panel
@@ -257,8 +258,11 @@ pub(super) fn run(
         round_cap_hit: false,
         skipped_degenerate: 0,
     };
-    let mut status: Vec<Option<Verdict>> =
-        (0..seeds.len()).map(|s| judge.verdict(mesh, s)).collect();
+    let shared: &Mesh = mesh;
+    let mut status: Vec<Option<Verdict>> = (0..seeds.len())
+        .into_par_iter()
+        .map(|s| judge.verdict(shared, s))
+        .collect();
     let mut current: Vec<usize> = (0..seeds.len())
         .filter(|&s| is_bad_interior(status[s]))
         .collect();
