@@ -1,19 +1,30 @@
-//! Nesting bench: construction plus a fixed improvement budget on star-shaped parts, sweeping
-//! the number of parts.
+//! Nesting benches: construction plus a fixed improvement budget on star-shaped parts, sweeping
+//! the number of parts; and CLT panels (hexagon-ish convex plates of 1–3 m) on 2950 × 16000
+//! master panels, 100 and 1,000 of them (issue 11: 1,000 panels within 2 sheets of the area
+//! lower bound in at most 60 s).
+//!
+//! `NEST_ONCE=1000 cargo bench --bench nest` nests that many CLT panels once and prints the
+//! sheets, the lower bound and the time instead of benchmarking (`NEST_ITERATIONS=k` sets the
+//! improvement budget; the bench uses the construction only).
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use criterion::{criterion_group, BenchmarkId, Criterion};
 use glam::DVec2;
 use plateshell::job::{Nesting, Rotation, Sheet};
 use plateshell::nest::nest_parts;
+use std::time::Instant;
 
-fn parts(n: usize) -> Vec<Vec<DVec2>> {
-    let mut state = 12345u64;
-    let mut unit = move || {
+fn lcg(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
         state = state
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    }
+}
+
+fn parts(n: usize) -> Vec<Vec<DVec2>> {
+    let mut unit = lcg(12345);
     (0..n)
         .map(|_| {
             let k = 6;
@@ -27,6 +38,67 @@ fn parts(n: usize) -> Vec<Vec<DVec2>> {
                 .collect()
         })
         .collect()
+}
+
+/// Convex hull, counter-clockwise (monotone chain).
+fn hull(mut p: Vec<DVec2>) -> Vec<DVec2> {
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut h: Vec<DVec2> = Vec::new();
+    for pass in 0..2 {
+        let start = h.len();
+        for i in 0..p.len() {
+            let q = if pass == 0 { p[i] } else { p[p.len() - 1 - i] };
+            while h.len() >= start + 2
+                && (h[h.len() - 1] - h[h.len() - 2]).perp_dot(q - h[h.len() - 2]) <= 0.0
+            {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+    }
+    h
+}
+
+/// CLT panels: hexagons of circumradius 0.5–1.5 m (1–3 m across), corners jittered by ±6° and
+/// up to 10 % inwards, each rotated a little off the grain, convex.
+fn clt_panels(n: usize) -> Vec<Vec<DVec2>> {
+    let mut unit = lcg(2026);
+    (0..n)
+        .map(|_| {
+            let r = 500.0 + 1000.0 * unit();
+            let turn = (unit() - 0.5) * 0.3;
+            hull(
+                (0..6)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / 6.0
+                            + turn
+                            + (unit() - 0.5) * 12f64.to_radians();
+                        let ri = r * (0.9 + 0.1 * unit());
+                        DVec2::new(ri * a.cos(), ri * a.sin())
+                    })
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+fn clt_spec() -> Nesting {
+    Nesting {
+        sheets: vec![Sheet {
+            name: "master-16".into(),
+            width_mm: 2950.0,
+            length_mm: 16000.0,
+            count: None,
+        }],
+        spacing_mm: 25.0,
+        edge_margin_mm: 30.0,
+        rotation: Rotation::Grain,
+        mirror: false,
+        time_limit_s: 60.0,
+        random_seed: 1,
+        max_iterations: 0,
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -54,7 +126,54 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    let spec = clt_spec();
+    let mut group = c.benchmark_group("clt_panels");
+    group.sample_size(10);
+    for n in [100usize, 1000] {
+        let ps = clt_panels(n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &ps, |b, ps| {
+            b.iter(|| nest_parts(ps, &spec, &|_| {}))
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    if let Some(n) = std::env::var("NEST_ONCE").ok().and_then(|v| v.parse().ok()) {
+        let ps = clt_panels(n);
+        let t = Instant::now();
+        let mut spec = clt_spec();
+        if let Some(it) = std::env::var("NEST_ITERATIONS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            spec.max_iterations = it;
+        }
+        let layout = nest_parts(&ps, &spec, &|_| {});
+        let s = &layout.summary;
+        println!(
+            "clt {n} panels: {} sheets, lower bound {}, utilization {:.3}, {} iterations, {:.1} s",
+            s.sheets_used,
+            s.lower_bound,
+            s.utilization,
+            s.iterations,
+            t.elapsed().as_secs_f64()
+        );
+        if let Ok(path) = std::env::var("NEST_DUMP") {
+            let placed: Vec<(usize, Vec<DVec2>)> = layout
+                .placements
+                .iter()
+                .zip(&ps)
+                .filter_map(|(pl, p)| pl.map(|pl| (pl.sheet, pl.pose().apply_polygon(p))))
+                .collect();
+            let json = serde_json::to_string(&placed).expect("plain data");
+            std::fs::write(path, json).expect("writable dump path");
+        }
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

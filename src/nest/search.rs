@@ -81,8 +81,8 @@ const BOTTOM_LEFT_WEIGHT: f64 = 0.1;
 const FULL_WEIGHT: f64 = 0.5;
 /// Bonus of a locked pose (fully touched edges in two directions).
 const LOCK_WEIGHT: f64 = 0.5;
-/// Part types the greedy construction weighs at each step: the largest ones left that may
-/// still fit the sheet. It bounds a step's work on large jobs (1,000 panels) and leaves the
+/// Part types the greedy construction weighs at each step: half of them a spread over all sizes
+/// left, the others the largest ones left, all that may still fit the sheet. It bounds a step's work on large jobs (1,000 panels) and leaves the
 /// choice unchanged on small ones (the jigsaw's 75 pieces: all of them).
 const GREEDY_WINDOW: usize = 96;
 /// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
@@ -931,6 +931,22 @@ impl<'a> Solver<'a> {
         });
         let Some(&first) = order.first() else { return };
         let max_area = self.parts[first].area;
+        // Admission order: a spread of sizes first (every k-th type by area, so that small
+        // parts are at hand to fill the room the large ones leave), then by area.
+        if order.len() > GREEDY_WINDOW {
+            let spread = GREEDY_WINDOW / 2;
+            let mut taken = vec![false; order.len()];
+            let mut admit: Vec<usize> = Vec::with_capacity(order.len());
+            for j in 0..spread {
+                let k = j * order.len() / spread;
+                if !taken[k] {
+                    taken[k] = true;
+                    admit.push(order[k]);
+                }
+            }
+            admit.extend((0..order.len()).filter(|&k| !taken[k]).map(|k| order[k]));
+            order = admit;
+        }
         let base = |s: &Self, p: usize| AREA_WEIGHT * s.parts[p].area / max_area;
         let mut next = 0;
         let mut in_window = 0;
