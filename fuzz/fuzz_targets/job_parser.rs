@@ -3,7 +3,6 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use plateshell::surface::Surface as _;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
