@@ -117,7 +117,7 @@ pub struct Plates {
 pub fn make_plates(mesh: &PanelMesh, surface: &dyn Surface, spec: &Fabrication) -> Plates {
     let t = spec.thickness();
     let outer_shift = spec.reference.depth() * t;
-    let mesh = shift_panels(&scaled(mesh, spec.scale), outer_shift);
+    let mesh = shift_panels(scaled(mesh.clone(), spec.scale), outer_shift);
     // Every vertex, edge and plate is independent: parallel, collected in index order.
     let inner: Vec<DVec3> = (0..mesh.vertices.len())
         .into_par_iter()
@@ -173,8 +173,7 @@ pub fn make_plates(mesh: &PanelMesh, surface: &dyn Surface, spec: &Fabrication) 
 }
 
 /// The mesh with every length multiplied by `s` (curvatures divided by it).
-fn scaled(mesh: &PanelMesh, s: f64) -> PanelMesh {
-    let mut m = mesh.clone();
+fn scaled(mut m: PanelMesh, s: f64) -> PanelMesh {
     if s == 1.0 {
         return m;
     }
@@ -204,13 +203,16 @@ fn scaled(mesh: &PanelMesh, s: f64) -> PanelMesh {
 
 /// The mesh with every panel plane moved `shift` along its normal (the cuts stay), vertices
 /// re-solved: the outer faces when the tangent planes are the mid or inner faces.
-fn shift_panels(mesh: &PanelMesh, shift: f64) -> PanelMesh {
-    let mut m = mesh.clone();
+fn shift_panels(mut m: PanelMesh, shift: f64) -> PanelMesh {
     if shift == 0.0 {
         return m;
     }
-    for v in 0..m.vertices.len() {
-        m.vertices[v].point = solve_vertex(mesh, v, shift);
+    let moved: Vec<DVec3> = (0..m.vertices.len())
+        .into_par_iter()
+        .map(|v| solve_vertex(&m, v, shift))
+        .collect();
+    for (v, point) in m.vertices.iter_mut().zip(moved) {
+        v.point = point;
     }
     for p in &mut m.panels {
         p.plane.offset += shift;

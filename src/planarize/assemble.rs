@@ -36,12 +36,13 @@ pub(crate) fn assemble(
         }
     }
     // Orient every kept polygon ccw seen from the normal: corners and their leaving sides.
-    let oriented: Vec<Vec<Corner>> = kept
-        .par_iter()
-        .map(|&i| {
-            let p = &polys[i];
+    // The polygons are consumed: a large shell's corners are not held twice.
+    let oriented: Vec<Vec<Corner>> = polys
+        .into_par_iter()
+        .filter(|p| p.len() >= 3)
+        .map(|p| {
             if !reverse {
-                return p.clone();
+                return p;
             }
             let m = p.len();
             (0..m)
