@@ -159,11 +159,11 @@ fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let bar = ProgressBar::new(quiet);
     let outcome = pipeline::run(&job, &options, &|p| bar.show(&p))?;
     bar.finish();
-    pipeline::write_outputs(folder, &job, &outcome, &options)?;
+    let write_ms = pipeline::write_outputs(folder, &job, &outcome, &options)?;
     if !quiet {
         print_lines(&pipeline::summary_lines(&outcome));
         if a.timings {
-            print_lines(&pipeline::timing_lines(&outcome));
+            print_lines(&pipeline::timing_lines(&outcome, Some(write_ms)));
         }
         print_lines(&[format!("wrote {}", dir.display())]);
     }

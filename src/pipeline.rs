@@ -228,14 +228,16 @@ pub fn run(
 /// plane of a smooth border does not depend on the sampling (the fit converges like 1/n²).
 pub const REGION_BORDER_SAMPLES: usize = 256;
 
-/// Writes the outputs of `outcome` into `folder` and moves it into place (all or nothing).
+/// Writes the outputs of `outcome` into `folder` and moves it into place (all or nothing);
+/// returns the wall time that took, ms (the `write` row of `--timings`).
 /// Create the folder before running the stages, so a bad output path fails fast.
 pub fn write_outputs(
     folder: OutputFolder,
     job: &Job,
     outcome: &Outcome,
     options: &Options,
-) -> Result<(), PipelineError> {
+) -> Result<f64, PipelineError> {
+    let start = Instant::now();
     let mesh = &outcome.planarized.mesh;
     let meta = model::ModelMeta {
         name: &job.meta.name,
@@ -266,7 +268,7 @@ pub fn write_outputs(
         }
     }
     folder.commit()?;
-    Ok(())
+    Ok(start.elapsed().as_secs_f64() * 1000.0)
 }
 
 /// What `run` adds to `check`'s outputs: the bill of materials, the assembly sheets and, with a
@@ -467,13 +469,19 @@ fn diagnostic_lines(diagnostics: &[Diagnostic]) -> Vec<String> {
         .collect()
 }
 
-/// The wall time per stage as table lines (`--timings`).
-pub fn timing_lines(outcome: &Outcome) -> Vec<String> {
+/// The wall time per stage as table lines (`--timings`), with the output writing's when given.
+pub fn timing_lines(outcome: &Outcome, write_ms: Option<f64>) -> Vec<String> {
     let mut lines = vec![format!("{:<12} {:>10}", "stage", "ms")];
-    for (stage, ms) in &outcome.timings {
+    let rows: Vec<(&str, f64)> = outcome
+        .timings
+        .iter()
+        .copied()
+        .chain(write_ms.map(|ms| ("write", ms)))
+        .collect();
+    for (stage, ms) in &rows {
         lines.push(format!("{stage:<12} {ms:>10.1}"));
     }
-    let total: f64 = outcome.timings.iter().map(|(_, ms)| ms).sum();
+    let total: f64 = rows.iter().map(|(_, ms)| ms).sum();
     lines.push(format!("{:<12} {total:>10.1}", "total"));
     lines
 }

@@ -3,10 +3,13 @@
 //! labels can be centred), and the fit-to-box scales with their standard ratios.
 
 use glam::DVec2;
+use lopdf::content::{Content, Operation};
 use printpdf::{
-    BuiltinFont, Color, Line, LineDashPattern, LinePoint, Mm, Op, PaintMode, PdfFontHandle, Point,
-    Polygon, PolygonRing, Pt, Rgb, TextItem, WindingOrder,
+    BuiltinFont, Color, DictItem, ExternalStream, ExternalXObject, Line, LineDashPattern,
+    LinePoint, Mm, Op, PaintMode, PdfFontHandle, Point, Polygon, PolygonRing, Pt, Rgb, TextItem,
+    WindingOrder, XObjectId, XObjectTransform,
 };
+use std::collections::BTreeMap;
 
 /// An RGB colour, components 0–1.
 pub type Rgb3 = [f32; 3];
@@ -187,6 +190,19 @@ impl Canvas {
         self.polygon(&pts, fill, stroke);
     }
 
+    /// Places the form XObject `name` (see [`stroke_form`]) with its origin at `at`.
+    pub fn place(&mut self, name: &str, at: DVec2) {
+        let at = point(at);
+        self.ops.push(Op::UseXobject {
+            id: XObjectId(name.to_string()),
+            transform: XObjectTransform {
+                translate_x: Some(at.x),
+                translate_y: Some(at.y),
+                ..XObjectTransform::default()
+            },
+        });
+    }
+
     /// Text in Helvetica (`bold` for Helvetica-Bold) with its baseline at `at.y`. Characters
     /// Helvetica cannot show become `?`.
     pub fn text(&mut self, at: DVec2, size_mm: f64, text: &str, align: Align, bold: bool) {
@@ -221,6 +237,64 @@ impl Canvas {
             items: vec![TextItem::Text(shown)],
         });
         self.ops.push(Op::EndTextSection);
+    }
+}
+
+/// A form XObject stroking open `paths` (mm from the form's origin, within `size`) as one
+/// path: drawn once in the document and placed many times with [`Canvas::place`].
+pub fn stroke_form(paths: &[Vec<DVec2>], stroke: Stroke, size: DVec2) -> ExternalXObject {
+    let real = |x: f64| lopdf::Object::Real((x * PT_PER_MM) as f32);
+    let mut ops = vec![
+        Operation::new(
+            "RG",
+            stroke
+                .colour
+                .iter()
+                .map(|&c| lopdf::Object::Real(c))
+                .collect(),
+        ),
+        Operation::new("w", vec![real(stroke.width_mm)]),
+        // A form inherits the graphics state where it is placed: set the dash, not only the
+        // colour and width.
+        Operation::new(
+            "d",
+            vec![
+                lopdf::Object::Array(stroke.dash.iter().flatten().map(|&x| real(x)).collect()),
+                0.into(),
+            ],
+        ),
+        Operation::new("J", vec![1.into()]),
+        Operation::new("j", vec![1.into()]),
+    ];
+    for path in paths.iter().filter(|p| p.len() >= 2) {
+        ops.push(Operation::new("m", vec![real(path[0].x), real(path[0].y)]));
+        for p in &path[1..] {
+            ops.push(Operation::new("l", vec![real(p.x), real(p.y)]));
+        }
+    }
+    ops.push(Operation::new("S", vec![]));
+    // Content::encode only fails on a writer error, which a Vec never gives.
+    let content = Content { operations: ops }.encode().unwrap_or_default();
+    let pad = stroke.width_mm;
+    let bbox = [-pad, -pad, size.x + pad, size.y + pad]
+        .iter()
+        .map(|&x| DictItem::Real((x * PT_PER_MM) as f32))
+        .collect();
+    let name = |n: &str| DictItem::Name(n.as_bytes().to_vec());
+    let dict = BTreeMap::from([
+        ("Type".to_string(), name("XObject")),
+        ("Subtype".to_string(), name("Form")),
+        ("BBox".to_string(), DictItem::Array(bbox)),
+    ]);
+    ExternalXObject {
+        stream: ExternalStream {
+            dict,
+            content,
+            compress: true,
+        },
+        width: None,
+        height: None,
+        dpi: None,
     }
 }
 

@@ -2,8 +2,8 @@
 //! sheet layouts. Each returns [`PageDraft`]s; the title blocks are added by the caller.
 
 use super::canvas::{
-    bounds, fit_scale, scale_text, text_width, Align, Canvas, Fit, Rgb3, Stroke, BLACK, FRONT_FILL,
-    GREY, HIGHLIGHT,
+    bounds, fit_scale, scale_text, stroke_form, text_width, Align, Canvas, Fit, Rgb3, Stroke,
+    BLACK, FRONT_FILL, GREY, HIGHLIGHT,
 };
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
 use super::{AssemblyInput, Frame, PageDraft};
@@ -12,6 +12,8 @@ use crate::fabricate::Plates;
 use crate::nest::{sheet_drawings, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
+use printpdf::ExternalXObject;
+use std::collections::HashMap;
 
 /// Space kept around a panel drawing for the edge texts, paper mm.
 const EDGE_TEXT_ROOM_MM: f64 = 7.0;
@@ -36,21 +38,34 @@ const ORNAMENT_PALETTE: [Rgb3; 8] = [
 ];
 const ORNAMENT_ADDED: Rgb3 = [0.85, 0.85, 0.85];
 
-/// Every page, in order.
-pub fn build(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
+/// The pages and the form XObjects they place.
+#[derive(Debug)]
+pub struct Drawings {
+    /// Every page, in order.
+    pub pages: Vec<PageDraft>,
+    /// The forms by name.
+    pub forms: Vec<(String, ExternalXObject)>,
+}
+
+/// Every page, in order, and the forms they place.
+pub fn build(input: &AssemblyInput, frame: &Frame) -> Drawings {
     let mut pages = vec![cover(input, frame)];
     if let Some(o) = input.ornament {
         pages.push(ornament_page(input.plates, o, frame));
     }
     pages.push(assembly_map(input.plates, frame));
-    pages.extend(panel_pages(input, frame));
+    let (panels, rim) = panel_pages(input, frame);
+    pages.extend(panels);
     if let Some(l) = input.layout {
         let labels: Vec<String> = (0..input.plates.plates.len()).map(panel_label).collect();
         for (i, s) in sheet_drawings(l, input.plates, &labels).iter().enumerate() {
             pages.push(sheet_page(l, i, s, frame));
         }
     }
-    pages
+    Drawings {
+        pages,
+        forms: rim.map(|f| (RIM_FORM.to_string(), f)).into_iter().collect(),
+    }
 }
 
 /// Draws the shell in `view` fitted into the box at a standard scale; returns the scale n.
@@ -259,29 +274,109 @@ fn assembly_map(plates: &Plates, frame: &Frame) -> PageDraft {
     }
 }
 
-/// The locator: the shell's rim (its boundary edges) in the axonometric view with one panel
-/// highlighted. The rim, not every panel, keeps a 1000-panel shell's PDF small.
-fn locator(c: &mut Canvas, plates: &Plates, panel: usize, at: DVec2, room: DVec2) {
+/// The name of the locator's rim form.
+const RIM_FORM: &str = "Rim";
+
+/// The shell's rim (its boundary edges) chained into paths, in real mm of `view`'s screen.
+fn rim_paths(plates: &Plates, view: &View) -> Vec<Vec<DVec2>> {
     let mesh = &plates.mesh;
-    let view = View::axonometric();
-    let (lo, hi) = shell_bounds(mesh, &view);
-    let fit = Fit::exact(lo, hi, at, room);
-    let rim = Stroke::solid(GREY, 0.15);
-    for e in mesh.edges.iter().filter(|e| e.panels.len() == 1) {
-        let [a, b] = e.vertices;
-        let seg = [
-            fit.map(view.project(mesh.vertices[a].point)),
-            fit.map(view.project(mesh.vertices[b].point)),
-        ];
-        c.polyline(&seg, rim);
-    }
-    let p = &mesh.panels[panel];
-    let pts: Vec<DVec2> = p
-        .vertices
+    let rim: Vec<[usize; 2]> = mesh
+        .edges
         .iter()
-        .map(|&v| fit.map(view.project(mesh.vertices[v].point)))
+        .filter(|e| e.panels.len() == 1)
+        .map(|e| e.vertices)
         .collect();
-    c.polygon(&pts, Some(HIGHLIGHT), Some(Stroke::solid(HIGHLIGHT, 0.2)));
+    let mut at: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (i, e) in rim.iter().enumerate() {
+        for v in e {
+            at.entry(*v).or_default().push(i);
+        }
+    }
+    let mut used = vec![false; rim.len()];
+    let mut paths = Vec::new();
+    for start in 0..rim.len() {
+        if used[start] {
+            continue;
+        }
+        used[start] = true;
+        let mut chain = rim[start].to_vec();
+        // Extend from the tail while an unused rim edge continues it.
+        while let Some(&next) = chain
+            .last()
+            .and_then(|v| at.get(v))
+            .and_then(|es| es.iter().find(|&&e| !used[e]))
+        {
+            used[next] = true;
+            let [a, b] = rim[next];
+            let tail = chain.last().copied().unwrap_or(a);
+            chain.push(if a == tail { b } else { a });
+        }
+        paths.push(
+            chain
+                .iter()
+                .map(|&v| view.project(mesh.vertices[v].point))
+                .collect(),
+        );
+    }
+    paths
+}
+
+/// The locator: the shell's rim in the axonometric view with one panel highlighted. The rim,
+/// not every panel, keeps a 1000-panel shell's PDF small; drawn once as the form [`RIM_FORM`]
+/// and placed in every cell, it keeps a 100 000-panel one small.
+struct Locator {
+    view: View,
+    /// The view fitted into the locator box, its lower-left corner at the origin.
+    fit: Fit,
+}
+
+impl Locator {
+    fn new(plates: &Plates, room: DVec2) -> Self {
+        let view = View::axonometric();
+        let (lo, hi) = shell_bounds(&plates.mesh, &view);
+        Locator {
+            view,
+            fit: Fit::exact(lo, hi, DVec2::ZERO, room),
+        }
+    }
+
+    /// The rim, drawn once for every locator.
+    fn form(&self, plates: &Plates, room: DVec2) -> ExternalXObject {
+        let paths: Vec<Vec<DVec2>> = rim_paths(plates, &self.view)
+            .iter()
+            .map(|p| self.fit.map_all(p))
+            .collect();
+        stroke_form(&paths, Stroke::solid(GREY, 0.15), room)
+    }
+
+    /// The locator of `panel` with its box's lower-left corner at `at`.
+    fn draw(&self, c: &mut Canvas, plates: &Plates, panel: usize, at: DVec2) {
+        let mesh = &plates.mesh;
+        c.place(RIM_FORM, at);
+        let pts: Vec<DVec2> = mesh.panels[panel]
+            .vertices
+            .iter()
+            .map(|&v| at + self.fit.map(self.view.project(mesh.vertices[v].point)))
+            .collect();
+        c.polygon(&pts, Some(HIGHLIGHT), Some(Stroke::solid(HIGHLIGHT, 0.2)));
+    }
+}
+
+/// Rows in a panel cell's data column.
+const DATA_ROWS: usize = 6;
+/// Line pitch of the data rows at the largest text size (2.4 mm), mm.
+const DATA_LINE_MM: f64 = 3.0;
+
+/// Text size of the data rows in a cell of `cell`, mm.
+fn data_size(cell: DVec2) -> f64 {
+    (cell.x * 0.3 / 18.0).clamp(1.6, 2.4)
+}
+
+/// The locator box below the data rows of a cell, if it is big enough to read.
+fn locator_room(cell: DVec2) -> Option<DVec2> {
+    let below = cell.y - 6.0 - DATA_ROWS as f64 * DATA_LINE_MM * data_size(cell) / 2.4;
+    let room = DVec2::new(cell.x * 0.30 - 3.0, (below - 3.0).min(cell.x * 0.3));
+    (room.x > 5.0 && room.y > 5.0).then_some(room)
 }
 
 fn panel_grid(input: &AssemblyInput) -> [usize; 2] {
@@ -297,11 +392,13 @@ fn panel_grid(input: &AssemblyInput) -> [usize; 2] {
         .map_or(grids[0].1, |g| g.1)
 }
 
-fn panel_pages(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
+/// The panel pages and, when the cells have room for a locator, the rim form they place.
+fn panel_pages(input: &AssemblyInput, frame: &Frame) -> (Vec<PageDraft>, Option<ExternalXObject>) {
     let plates = input.plates;
     let [cols, rows] = panel_grid(input);
     let per_page = cols * rows;
     let cell = DVec2::new(frame.room.x / cols as f64, frame.room.y / rows as f64);
+    let locator = locator_room(cell).map(|room| (Locator::new(plates, room), room));
     // Drawing box inside a cell: the left 70 %, below the label line.
     let draw_room = DVec2::new(cell.x * 0.70, cell.y - 8.0) - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM);
     // One scale per page, the largest at which its biggest panel fits: a long boundary panel
@@ -319,7 +416,12 @@ fn panel_pages(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
         0.0
     };
     let count = plates.plates.len();
-    (0..count.div_ceil(per_page))
+    let cells = Cells {
+        size: cell,
+        density,
+        locator: locator.as_ref().map(|(l, _)| l),
+    };
+    let pages = (0..count.div_ceil(per_page))
         .map(|page| {
             let mut c = Canvas::default();
             let first = page * per_page;
@@ -329,7 +431,7 @@ fn panel_pages(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
                 let (col, row) = (k % cols, k / cols);
                 let at =
                     frame.at + DVec2::new(col as f64 * cell.x, (rows - 1 - row) as f64 * cell.y);
-                panel_cell(&mut c, input, id, at, cell, n, density);
+                panel_cell(&mut c, input, &cells, id, at, n);
             }
             PageDraft {
                 canvas: c,
@@ -337,20 +439,25 @@ fn panel_pages(input: &AssemblyInput, frame: &Frame) -> Vec<PageDraft> {
                 scale: scale_text(n),
             }
         })
-        .collect()
+        .collect();
+    let form = locator.map(|(l, room)| l.form(plates, room));
+    (pages, form)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn panel_cell(
-    c: &mut Canvas,
-    input: &AssemblyInput,
-    id: usize,
-    at: DVec2,
-    cell: DVec2,
-    n: f64,
+/// What every panel cell shares.
+struct Cells<'a> {
+    /// Cell size, mm.
+    size: DVec2,
+    /// Material density, kg/m³.
     density: f64,
-) {
+    /// The locator, when the cells have room for one.
+    locator: Option<&'a Locator>,
+}
+
+/// One panel's drawing and data in the cell with its lower-left corner at `at`, at scale 1:n.
+fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, at: DVec2, n: f64) {
     let plates = input.plates;
+    let (cell, density) = (cells.size, cells.density);
     let plate = &plates.plates[id];
     let panel = &plates.mesh.panels[id];
     c.rect(at, cell, None, Some(Stroke::solid(GREY, 0.15)));
@@ -419,7 +526,7 @@ fn panel_cell(
         .and_then(|l| l.placements.get(id).copied().flatten())
         .map_or("-".to_string(), |p| sheet_label(p.sheet));
     let max_bevel = plate.bevels.iter().fold(0.0_f64, |m, b| m.max(b.abs()));
-    let rows = [
+    let rows: [(&str, String); DATA_ROWS] = [
         ("Panel", label.clone()),
         ("Sheet", sheet),
         ("Area", format!("{:.3} m²", plate.area_outer * 1e-6)),
@@ -427,9 +534,8 @@ fn panel_cell(
         ("Thickness", format!("{:.0} mm", plates.thickness)),
         ("Max bevel", format!("{max_bevel:.1}°")),
     ];
-    let line = 3.0;
     let mut y = at.y + cell.y - 6.0;
-    let size = (cell.x * 0.3 / 18.0).clamp(1.6, 2.4);
+    let size = data_size(cell);
     for (key, value) in &rows {
         c.text(DVec2::new(col.x, y), size, key, Align::Left, false);
         c.text(
@@ -439,11 +545,10 @@ fn panel_cell(
             Align::Right,
             true,
         );
-        y -= line * size / 2.4;
+        y -= DATA_LINE_MM * size / 2.4;
     }
-    let loc_room = DVec2::new(cell.x * 0.30 - 3.0, (y - at.y - 3.0).min(cell.x * 0.3));
-    if loc_room.x > 5.0 && loc_room.y > 5.0 {
-        locator(c, plates, id, DVec2::new(col.x, at.y + 2.0), loc_room);
+    if let Some(l) = cells.locator {
+        l.draw(c, plates, id, DVec2::new(col.x, at.y + 2.0));
     }
 }
 
