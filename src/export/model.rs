@@ -9,6 +9,7 @@ use crate::pipeline::sheet_file_stem;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
 use crate::surface::CurvatureClass;
 use serde::Serialize;
+use serde_json::ser::Formatter;
 use std::io::{self, Write};
 
 /// The format name written into every model.json.
@@ -250,6 +251,154 @@ pub fn write_model(
             .collect(),
         diagnostics: &mesh.diagnostics,
     };
-    serde_json::to_writer_pretty(&mut *w, &out)?;
+    let mut ser = serde_json::Serializer::with_formatter(&mut *w, LeafArrays::default());
+    out.serialize(&mut ser)?;
     w.write_all(b"\n")
+}
+
+/// Pretty JSON (two-space indent, as `to_writer_pretty`) except that an array of scalars or of
+/// such arrays stays on one line: `"point": [1.5, 2.0, 3.25]`, `"outline": [[0.0, 1.0], …]`.
+/// One number per line made model.json 40 % larger (10k panels: 38.8 -> 27.4 MB); the values
+/// and their digits are the same.
+#[derive(Debug, Default)]
+struct LeafArrays {
+    /// Object and block-array nesting depth.
+    indent: usize,
+    /// Per open array: whether its items are objects (one per line), once known.
+    arrays: Vec<Option<bool>>,
+    /// An array item has begun (first?) but the layout waits for what the item is.
+    pending: Option<bool>,
+    /// Whether the current object has a key yet.
+    has_key: bool,
+}
+
+impl LeafArrays {
+    fn newline<W: ?Sized + Write>(&self, w: &mut W) -> io::Result<()> {
+        w.write_all(b"\n")?;
+        for _ in 0..self.indent {
+            w.write_all(b"  ")?;
+        }
+        Ok(())
+    }
+
+    /// Lays out the pending array item now that it is known to be an object or not.
+    fn resolve<W: ?Sized + Write>(&mut self, w: &mut W, object: bool) -> io::Result<()> {
+        let Some(first) = self.pending.take() else {
+            return Ok(());
+        };
+        let block = match self.arrays.last_mut() {
+            Some(Some(b)) => *b,
+            Some(slot) => {
+                *slot = Some(object);
+                if object {
+                    self.indent += 1;
+                }
+                object
+            }
+            None => object,
+        };
+        if !first {
+            w.write_all(b",")?;
+        }
+        if block {
+            self.newline(w)
+        } else if first {
+            Ok(())
+        } else {
+            w.write_all(b" ")
+        }
+    }
+}
+
+macro_rules! resolved {
+    ($($name:ident($t:ty)),* $(,)?) => {
+        $(
+            fn $name<W: ?Sized + Write>(&mut self, w: &mut W, value: $t) -> io::Result<()> {
+                self.resolve(w, false)?;
+                serde_json::ser::CompactFormatter.$name(w, value)
+            }
+        )*
+    };
+}
+
+impl Formatter for LeafArrays {
+    resolved!(
+        write_bool(bool),
+        write_i8(i8),
+        write_i16(i16),
+        write_i32(i32),
+        write_i64(i64),
+        write_i128(i128),
+        write_u8(u8),
+        write_u16(u16),
+        write_u32(u32),
+        write_u64(u64),
+        write_u128(u128),
+        write_f32(f32),
+        write_f64(f64),
+        write_number_str(&str),
+        write_byte_array(&[u8]),
+        write_raw_fragment(&str),
+    );
+
+    fn write_null<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.resolve(w, false)?;
+        w.write_all(b"null")
+    }
+
+    fn begin_string<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.resolve(w, false)?;
+        w.write_all(b"\"")
+    }
+
+    fn begin_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.resolve(w, false)?;
+        self.arrays.push(None);
+        w.write_all(b"[")
+    }
+
+    fn end_array<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        if let Some(Some(true)) = self.arrays.pop() {
+            self.indent -= 1;
+            self.newline(w)?;
+        }
+        w.write_all(b"]")
+    }
+
+    fn begin_array_value<W: ?Sized + Write>(&mut self, _: &mut W, first: bool) -> io::Result<()> {
+        self.pending = Some(first);
+        Ok(())
+    }
+
+    fn end_array_value<W: ?Sized + Write>(&mut self, _: &mut W) -> io::Result<()> {
+        Ok(())
+    }
+
+    fn begin_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.resolve(w, true)?;
+        self.indent += 1;
+        self.has_key = false;
+        w.write_all(b"{")
+    }
+
+    fn end_object<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        self.indent -= 1;
+        if self.has_key {
+            self.newline(w)?;
+        }
+        self.has_key = true;
+        w.write_all(b"}")
+    }
+
+    fn begin_object_key<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        self.has_key = true;
+        if !first {
+            w.write_all(b",")?;
+        }
+        self.newline(w)
+    }
+
+    fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
+        w.write_all(b": ")
+    }
 }
