@@ -127,20 +127,16 @@ fn quadric() -> impl Strategy<Value = String> {
 }
 
 /// A NURBS JSON: degree 2 or 3, a 4–6 × 4–6 net over a 10 × 8 m grid with random heights
-/// (±0.5 m), xy jitter under 5 % of the grid step, and (sometimes) random weights in
-/// [0.8, 1.25].
-///
-/// Narrowed from heights ±2 m, xy jitter ±30 % and weights in [0.5, 2]; every version gave
-/// meshes with a corner vertex in two panels and no diagnostic — a planarize bug, kept below
-/// as ignored regression tests.
+/// (±2 m), xy jitter under 30 % of the grid step, and (sometimes) random weights in
+/// [0.5, 2].
 fn nurbs_net() -> impl Strategy<Value = String> {
     (2usize..=3, 4usize..=6, 4usize..=6).prop_flat_map(|(degree, nu, nv)| {
         (
             Just(degree),
             Just(nu),
             Just(nv),
-            prop::collection::vec((-0.05..0.05f64, -0.05..0.05f64, -0.5..0.5f64), nu * nv),
-            prop::option::of(prop::collection::vec(0.8..1.25f64, nu * nv)),
+            prop::collection::vec((-0.3..0.3f64, -0.3..0.3f64, -2.0..2.0f64), nu * nv),
+            prop::option::of(prop::collection::vec(0.5..2.0f64, nu * nv)),
         )
             .prop_map(|(degree, nu, nv, net, weights)| {
                 let knots = |n: usize| {
@@ -213,11 +209,7 @@ proptest! {
         check_job(&format!("{surface}{ornament}"), None)?;
     }
 
-    /// Ignored until the planarize bug below is fixed: even gentle random nets (heights
-    /// ±0.5 m over 10 × 8 m) give a corner vertex in two panels without a diagnostic in
-    /// about one case in ten. `cargo test --test model_properties -- --ignored` runs it.
     #[test]
-    #[ignore = "planarize bug: a corner vertex in two panels without a diagnostic"]
     fn nurbs_nets_with_random_seeds_keep_the_model_invariants(
         net in nurbs_net(),
         ornament in ornament(),
@@ -238,9 +230,9 @@ fn the_sample_nurbs_keeps_the_model_invariants() {
 }
 
 /// Found by `nurbs_nets_with_random_seeds_keep_the_model_invariants` before its generator was
-/// narrowed: "Corner vertex 66 is in 2 panels (want 1)", with no diagnostic. A planarize bug.
+/// narrowed: "Corner vertex 66 is in 2 panels (want 1)", with no diagnostic: a panel that
+/// passed exactly through a point on two cuts was clipped there twice (fixed in assembly).
 #[test]
-#[ignore = "planarize bug: a corner vertex in two panels without a diagnostic"]
 fn regression_rational_nurbs_corner_vertex_in_two_panels() {
     let net = r#"{"degree_u": 3, "degree_v": 3, "knots_u": [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0], "knots_v": [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0], "control_points": [[[0.0, 0.0, -0.7151717171111796], [0.0, 2.6666666666666665, -0.43447033848035327], [0.0, 5.333333333333333, -0.10039798187837168], [0.0, 8.0, 0.6050639530818261]], [[3.3333333333333335, 0.0, -0.19109849987414063], [3.1086095570187293, 2.6666666666666665, 0.69594067258168], [3.3333333333333335, 5.333333333333333, 0.3256374963484451], [3.0734032799421063, 8.0, 0.7085561536401952]], [[6.405857235644436, -0.15408218913242044, -0.28788982705179517], [6.666666666666667, 2.6666666666666665, 0.0], [6.666666666666667, 5.333333333333333, 0.8202791389387089], [6.666666666666667, 8.0, 0.0]], [[10.0, 0.0, 0.9474105621503195], [10.0, 2.6666666666666665, 0.0], [10.0, 5.333333333333333, 0.0], [10.0, 8.0, 0.0]]], "weights": [[0.5, 1.3914327965028703, 1.8434228778971629, 0.5], [0.5, 1.9282630143270294, 0.5, 0.5], [1.7857153517640263, 1.17003987033569, 0.5, 1.4965731845784196], [0.5, 0.5, 0.5, 0.5]]}"#;
     let job = "[surface]\ntype = \"nurbs\"\nfile = \"s.json\"\n[ornament]\nlattice = \"rhombic\"\n\
@@ -250,10 +242,21 @@ fn regression_rational_nurbs_corner_vertex_in_two_panels() {
 
 /// The first case found, with heights ±2 m and xy jitter ±30 %.
 #[test]
-#[ignore = "planarize bug: a corner vertex in two panels without a diagnostic"]
 fn regression_nurbs_corner_vertex_in_two_panels() {
     let net = r#"{"degree_u": 3, "degree_v": 3, "knots_u": [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 2.0, 2.0, 2.0], "knots_v": [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 2.0, 2.0, 2.0], "control_points": [[[0.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.6807514296400583, 4.0, 0.29792895554198984], [0.0, 6.0, 0.0], [0.0, 8.0, 0.0]], [[2.5, 0.0, 0.0], [2.5, 2.0, 0.0], [2.5, 4.0, 0.0], [2.5, 6.0, 0.0], [2.5, 8.0, 0.0]], [[5.0, 0.0, 0.0], [5.0, 2.0, 0.0], [5.0, 4.0, -1.5699097779978493], [5.0, 6.0, 0.0], [5.0, 8.0, 0.0]], [[7.5, 0.0, 0.0], [7.456390334239648, 2.0, 0.0], [7.5, 4.0, 1.823259590969823], [7.5, 6.0, -1.186612443066457], [7.5, 8.0, 1.8686392428746776]], [[10.0, 0.0, 1.1873035095938174], [10.225473812974286, 2.0, -0.9489871954479997], [10.0, 4.0, -0.1217025241176427], [10.249682690128646, 6.0, -1.0170911479442142], [10.296746338414067, 8.0, 1.2181573716446588]]]}"#;
     let job = "[surface]\ntype = \"nurbs\"\nfile = \"s.json\"\n[ornament]\nlattice = \"brick\"\n\
                cells = [7, 4]\njitter = 0.0\nrandom_seed = 16368091517308081443\n";
     check_job(job, Some(net)).unwrap();
+}
+
+/// Found by `quadrics_with_random_seeds_keep_the_model_invariants`: the untangle pass made no
+/// flip, but its undone trial flips left triangles at other indices, and the vertices solved
+/// before it were matched to the wrong triangles (vertices 136 mm off their panel planes).
+#[test]
+fn regression_untangle_trial_flips_keep_vertices_on_their_planes() {
+    let job = "[surface]\ntype = \"paraboloid\"\nkx = -0.26074941861770756\nky = 0.005436437884389436\n\
+               [surface.domain]\nu = [-1.0, 1.0]\nv = [-1.0, 1.0]\n\
+               [ornament]\nlattice = \"hex\"\ncells = [5, 3]\njitter = 0.15460225535443442\n\
+               random_seed = 393122012888900\n";
+    check_job(job, None).unwrap();
 }

@@ -18,6 +18,27 @@ pub(crate) struct AssemblyStats {
 
 /// Builds the mesh. `polys[i]` is seed i's clipped polygon (empty: dropped) in uv-ccw order
 /// when `reverse` (then reversed to ccw seen from the normal) or already normal-ccw.
+/// The polygon with each run of corners that share a key (a zero-length side: a polygon that
+/// passes exactly through a point on two cuts is clipped there twice) merged into its first
+/// corner, which takes the last one's leaving side. Keys are exact symbolic plane triples, so
+/// equal keys are one point.
+fn without_repeated_corners(mut p: Vec<Corner>) -> Vec<Corner> {
+    let mut k = 0;
+    while p.len() > 1 && k < p.len() {
+        let next = (k + 1) % p.len();
+        if p[next].key == p[k].key {
+            p[k].side = p[next].side;
+            p.remove(next);
+            if next < k {
+                k -= 1;
+            }
+        } else {
+            k += 1;
+        }
+    }
+    p
+}
+
 pub(crate) fn assemble(
     seeds: Vec<SeedPoint>,
     tangents: &[Plane],
@@ -27,6 +48,10 @@ pub(crate) fn assemble(
     let mut stats = AssemblyStats::default();
     let mut diags = Vec::new();
     let n = seeds.len();
+    let polys: Vec<Vec<Corner>> = polys
+        .into_par_iter()
+        .map(without_repeated_corners)
+        .collect();
     let mut panel_of = vec![usize::MAX; n];
     let mut kept = Vec::new();
     for (i, p) in polys.iter().enumerate() {

@@ -153,17 +153,22 @@ pub fn planarize(
                 spec.neighbours,
                 NeighbourStrategy::Curvature | NeighbourStrategy::Exact
             ) {
+                let usable = |a: usize, b: usize, c: usize| {
+                    let refs =
+                        tpi::sorted([PlaneRef::Panel(a), PlaneRef::Panel(b), PlaneRef::Panel(c)]);
+                    let (p, flags) = ctx.solve(refs);
+                    (flags & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) == 0).then_some(p)
+                };
+                // The pass's trial flips, undone, may leave a triangle at another index or
+                // rotated, so the vertices are solved again unless nothing at all moved.
                 let (untangled, phase) =
-                    neighbours::untangle(&seeds, triangles, spec.max_flip_rounds);
-                let flipped = phase.flips > 0;
+                    neighbours::untangle(&seeds, triangles.clone(), spec.max_flip_rounds, &usable);
                 neighbour_stats.push_phase(phase);
-                (triangles, tri_v) = if flipped {
+                if untangled != triangles {
                     let (tr, tv, again) = solve_and_peel(&ctx, untangled);
                     stats.peeled += again;
-                    (tr, tv)
-                } else {
-                    (untangled, tri_v)
-                };
+                    (triangles, tri_v) = (tr, tv);
+                }
             }
             stats.triangles = triangles.len();
             let fans = tpi::global_fans(n, &triangles)

@@ -24,6 +24,7 @@ mod tests;
 mod untangle;
 
 pub use adjacency::Adjacency;
+pub use untangle::VertexFn;
 
 use crate::job::NeighbourStrategy;
 use crate::planarize::SeedPoint;
@@ -202,14 +203,18 @@ pub fn build(
 /// The `untangle` pass ([`untangle`]) on a finished (possibly peeled) triangulation of
 /// `seeds`: flips that make self-intersecting or clockwise interior panels simple. Returns the
 /// new triangles and what the pass did.
+///
+/// `vertex` gives the TPI vertex of a triangle exactly as the panels will get it, `None` when
+/// it would be flagged; the pass never trades a bad panel for an unusable vertex.
 pub fn untangle(
     seeds: &[SeedPoint],
     triangles: Vec<[usize; 3]>,
     max_flip_rounds: usize,
+    vertex: &VertexFn<'_>,
 ) -> (Vec<[usize; 3]>, PhaseStats) {
     let mut mesh = halfedge::Mesh::from_triangles(triangles, seeds.len());
     let orient = flips::orientation(seeds, &mesh);
-    let phase = untangle::run(&mut mesh, seeds, orient, max_flip_rounds.max(1));
+    let phase = untangle::run(&mut mesh, seeds, orient, vertex, max_flip_rounds.max(1));
     (mesh.tri, phase)
 }
 

@@ -19,7 +19,6 @@
 //! its chain of TPI vertices must be simple and counter-clockwise.
 
 use super::flips::strictly_convex;
-use super::folded::tpi_vertex;
 use super::halfedge::{Mesh, Quad, NONE};
 use super::PhaseStats;
 use crate::geom::{is_simple, signed_area};
@@ -32,6 +31,10 @@ use rayon::prelude::*;
 /// of any size is never flipped for rounding noise, and one of a millionth of its expected
 /// area is.
 const MIN_AREA_REL: f64 = 1e-9;
+
+/// The TPI vertex of the triangle (a, b, c) as the panels will get it, or `None` when the
+/// solver would flag it (degenerate or far): such a vertex makes its panels bad.
+pub type VertexFn<'a> = dyn Fn(usize, usize, usize) -> Option<DVec3> + Sync + 'a;
 
 /// Longest flip sequence searched from one bad panel. One flip repairs most interior panels;
 /// two and three repair those whose neighbour would break in turn (on the jittered saddle
@@ -78,10 +81,18 @@ fn fan(mesh: &Mesh, s: usize) -> Option<(Vec<usize>, bool)> {
 }
 
 /// Whether seed `s`'s panel is simple and counter-clockwise seen from the normal's tip
-/// (`orient` as in [`super::flips::orientation`]). A closed fan is judged by its TPI polygon;
+/// (`orient` as in [`super::flips::orientation`]), `None` when one of its vertices is
+/// unusable. A closed fan is judged by its TPI polygon;
 /// an open one, whose panel the boundary cuts finish later, by the polygon of the seed and its
 /// TPI vertices, which is simple and counter-clockwise when the chain runs round the seed.
-fn panel_is_good(seeds: &[SeedPoint], orient: f64, s: usize, ring: &[usize], closed: bool) -> bool {
+fn panel_is_good(
+    seeds: &[SeedPoint],
+    orient: f64,
+    vertex: &VertexFn<'_>,
+    s: usize,
+    ring: &[usize],
+    closed: bool,
+) -> Option<bool> {
     let n = seeds[s].geo.normal * orient;
     let e1 = n.any_orthonormal_vector();
     let e2 = n.cross(e1);
@@ -90,52 +101,64 @@ fn panel_is_good(seeds: &[SeedPoint], orient: f64, s: usize, ring: &[usize], clo
     let mut pts = Vec::with_capacity(pairs + 1);
     if !closed {
         if pairs < 2 {
-            return true;
+            return Some(true);
         }
         pts.push(DVec2::ZERO);
     }
     for i in 0..pairs {
         let (x, y) = (ring[i], ring[(i + 1) % ring.len()]);
-        let Some(v) = tpi_vertex(seeds, s, x, y) else {
-            return false;
-        };
-        let d: DVec3 = v - origin;
+        let d: DVec3 = vertex(s, x, y)? - origin;
         pts.push(DVec2::new(d.dot(e1), d.dot(e2)));
     }
     let reach = ring
         .iter()
         .map(|&x| (seeds[x].geo.point - origin).length_squared())
         .fold(f64::INFINITY, f64::min);
-    is_simple(&pts) && signed_area(&pts) > MIN_AREA_REL * reach
+    Some(is_simple(&pts) && signed_area(&pts) > MIN_AREA_REL * reach)
 }
 
 /// Judges panels by their TPI polygons.
 struct Judge<'a> {
     seeds: &'a [SeedPoint],
     orient: f64,
+    vertex: &'a VertexFn<'a>,
 }
 
-/// A seed's panel verdict: whether it is bad, and whether its fan is closed.
+/// A seed's panel verdict: whether it is bad, whether that is because a vertex is unusable,
+/// and whether its fan is closed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Verdict {
     bad: bool,
+    unusable: bool,
     closed: bool,
+}
+
+impl Verdict {
+    /// Adds this verdict to [bad closed fans, bad open fans, unusable panels].
+    fn count(&self, n: &mut [usize; 3]) {
+        n[usize::from(!self.closed)] += usize::from(self.bad);
+        n[2] += usize::from(self.unusable);
+    }
 }
 
 impl Judge<'_> {
     /// The verdict on seed `s`'s panel, or `None` when its fan is broken (or it has none).
     fn verdict(&self, mesh: &Mesh, s: usize) -> Option<Verdict> {
         let (ring, closed) = fan(mesh, s)?;
-        let bad = !panel_is_good(self.seeds, self.orient, s, &ring, closed);
-        Some(Verdict { bad, closed })
+        let good = panel_is_good(self.seeds, self.orient, self.vertex, s, &ring, closed);
+        Some(Verdict {
+            bad: good != Some(true),
+            unusable: good.is_none(),
+            closed,
+        })
     }
 
-    /// Bad panels among `set`: [closed fans, open fans], or `None` if a fan is broken.
-    fn bad_among(&self, mesh: &Mesh, set: &[usize]) -> Option<[usize; 2]> {
-        let mut n = [0, 0];
+    /// Bad panels among `set`: [closed fans, open fans, unusable], or `None` if a fan is
+    /// broken.
+    fn bad_among(&self, mesh: &Mesh, set: &[usize]) -> Option<[usize; 3]> {
+        let mut n = [0; 3];
         for &s in set {
-            let v = self.verdict(mesh, s)?;
-            n[usize::from(!v.closed)] += usize::from(v.bad);
+            self.verdict(mesh, s)?.count(&mut n);
         }
         Some(n)
     }
@@ -208,20 +231,21 @@ struct Search<'a> {
 
 impl Search<'_> {
     /// Scores the moves made so far against the status before them: interior panels must
-    /// get better without an open fan getting worse.
+    /// get better without an open fan or a vertex getting worse.
     fn score(&mut self, judge: &Judge, mesh: &Mesh) {
         let mut set = self.touched.clone();
         set.sort_unstable();
         set.dedup();
-        let mut before = [0, 0];
+        let mut before = [0; 3];
         for &s in &set {
             let Some(v) = self.status[s] else { return };
-            before[usize::from(!v.closed)] += usize::from(v.bad);
+            v.count(&mut before);
         }
         let Some(after) = judge.bad_among(mesh, &set) else {
             return;
         };
-        if after[1] > before[1] || after[0] >= before[0] {
+        // No open fan and no vertex may get worse.
+        if after[1] > before[1] || after[2] > before[2] || after[0] >= before[0] {
             return;
         }
         let gain = before[0] - after[0];
@@ -248,9 +272,14 @@ pub(super) fn run(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
     orient: f64,
+    vertex: &VertexFn<'_>,
     max_rounds: usize,
 ) -> PhaseStats {
-    let judge = Judge { seeds, orient };
+    let judge = Judge {
+        seeds,
+        orient,
+        vertex,
+    };
     let mut stats = PhaseStats {
         phase: "untangle".to_string(),
         flips: 0,
