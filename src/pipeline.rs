@@ -245,28 +245,39 @@ pub fn write_outputs(
     };
     let plates = outcome.plates.as_ref();
     let layout = outcome.layout.as_ref();
-    folder.write("model.json", |w| {
-        model::write_model(w, meta, mesh, plates, layout)
-    })?;
-    folder.write("report.json", |w| {
-        report::write_report(w, outcome, options.timings)
-    })?;
     let flat = ornament::flat_ornament(&job.ornament, &outcome.seeds);
-    folder.write("ornament.svg", |mut w| {
-        ornament_svg::write_ornament_svg(&mut w, &flat)
-    })?;
     let shell = plates.map_or(mesh, |p| &p.mesh);
-    folder.write("shell.obj", |w| {
-        obj::write_shell_obj(w, &job.meta.name, shell)
-    })?;
-    if let Some(p) = plates {
-        folder.write("plates.obj", |w| {
-            obj::write_plates_obj(w, &job.meta.name, p)
-        })?;
-        if options.stop == Stop::Everything {
-            write_workshop_files(&folder, job, p, layout, &flat)?;
-        }
-    }
+    // The writers are pure and independent: the model files beside the workshop files.
+    let (model_files, workshop_files) = rayon::join(
+        || -> Result<(), OutputError> {
+            folder.write("model.json", |w| {
+                model::write_model(w, meta, mesh, plates, layout)
+            })?;
+            folder.write("report.json", |w| {
+                report::write_report(w, outcome, options.timings)
+            })?;
+            folder.write("ornament.svg", |mut w| {
+                ornament_svg::write_ornament_svg(&mut w, &flat)
+            })?;
+            folder.write("shell.obj", |w| {
+                obj::write_shell_obj(w, &job.meta.name, shell)
+            })?;
+            if let Some(p) = plates {
+                folder.write("plates.obj", |w| {
+                    obj::write_plates_obj(w, &job.meta.name, p)
+                })?;
+            }
+            Ok(())
+        },
+        || match plates {
+            Some(p) if options.stop == Stop::Everything => {
+                write_workshop_files(&folder, job, p, layout, &flat)
+            }
+            _ => Ok(()),
+        },
+    );
+    model_files?;
+    workshop_files?;
     folder.commit()?;
     Ok(start.elapsed().as_secs_f64() * 1000.0)
 }
