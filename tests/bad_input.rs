@@ -7,6 +7,8 @@
 //! output exactly as it was and no new file anywhere. Problems found only while running (a
 //! panel that fits no sheet) exit 1 with a diagnostic naming them, and every output written.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -679,29 +681,6 @@ fn cases() -> Vec<Case> {
     c
 }
 
-/// Every file under `dir`, relative, sorted, with its bytes.
-fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(entries) = fs::read_dir(&d) else {
-            continue;
-        };
-        for entry in entries {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                out.push((p.strip_prefix(dir).unwrap().to_path_buf(), b"/".to_vec()));
-                stack.push(p);
-            } else {
-                let bytes = fs::read(&p).unwrap();
-                out.push((p.strip_prefix(dir).unwrap().to_path_buf(), bytes));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
 /// Runs one case; `Err` says what was wrong.
 fn check(case: &Case) -> Result<(), String> {
     let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
@@ -711,7 +690,7 @@ fn check(case: &Case) -> Result<(), String> {
     }
     fs::create_dir(dir.join("out")).map_err(|e| e.to_string())?;
     fs::write(dir.join("out/previous.txt"), b"the previous output").map_err(|e| e.to_string())?;
-    let before = tree(dir);
+    let before = common::tree(dir, true);
     let o: Output = Command::new(env!("CARGO_BIN_EXE_plateshell"))
         .args(&case.args)
         .arg("--quiet")
@@ -734,7 +713,7 @@ fn check(case: &Case) -> Result<(), String> {
             if let Some(n) = case.needles.iter().find(|n| !err.contains(*n)) {
                 return Err(format!("{err:?} lacks {n:?}"));
             }
-            let after = tree(dir);
+            let after = common::tree(dir, true);
             if after != before {
                 let names = |t: &[(PathBuf, Vec<u8>)]| {
                     t.iter()

@@ -1,5 +1,7 @@
 //! End-to-end tests of the `plateshell` binary: samples, determinism, init, help and bad input.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -26,25 +28,6 @@ fn stderr(o: &Output) -> String {
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-/// Every file under `dir`, relative, sorted, with its bytes.
-fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in fs::read_dir(&d).unwrap() {
-            let p = entry.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let bytes = fs::read(&p).unwrap();
-                out.push((p.strip_prefix(dir).unwrap().to_path_buf(), bytes));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 /// Every job in samples/ (so a new sample is covered without editing this list).
@@ -103,7 +86,7 @@ fn every_sample_runs_and_reruns_byte_identically() {
             );
             assert!(o.status.success(), "{name}: {}", stderr(&o));
         }
-        let (ta, tb) = (tree(&a), tree(&b));
+        let (ta, tb) = (common::tree(&a, false), common::tree(&b, false));
         let names: Vec<_> = ta.iter().map(|(p, _)| p.display().to_string()).collect();
         for want in ["model.json", "report.json", "ornament.svg", "shell.obj"] {
             assert!(

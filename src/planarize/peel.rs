@@ -30,15 +30,7 @@ const NONE: usize = usize::MAX;
 
 impl Owners {
     fn new(n: usize, tris: &[[usize; 3]]) -> Owners {
-        let mut start = vec![0usize; n + 1];
-        for tri in tris {
-            for &a in tri {
-                start[a + 1] += 1;
-            }
-        }
-        for a in 0..n {
-            start[a + 1] += start[a];
-        }
+        let start = super::tpi::corner_offsets(n, tris);
         let mut fill = start.clone();
         let mut edges = vec![(NONE, NONE); 3 * tris.len()];
         for (t, tri) in tris.iter().enumerate() {

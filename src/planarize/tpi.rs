@@ -201,18 +201,25 @@ pub(crate) struct Fan {
     pub closed: bool,
 }
 
-/// Fans of every seed of a triangulation (ccw in uv). A seed in no triangle gets an empty fan.
-pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usize> {
-    // CSR of (b, c, t) per corner a: in a's fan, triangle t runs from neighbour b to c (ccw).
-    let mut count = vec![0usize; n + 1];
+/// Offsets of a per-seed table of triangle corners: the corners of seed a are at
+/// `offsets[a]..offsets[a + 1]` (compressed sparse rows over `n` seeds).
+pub(crate) fn corner_offsets(n: usize, tris: &[[usize; 3]]) -> Vec<usize> {
+    let mut offsets = vec![0usize; n + 1];
     for t in tris {
         for &a in t {
-            count[a + 1] += 1;
+            offsets[a + 1] += 1;
         }
     }
     for i in 0..n {
-        count[i + 1] += count[i];
+        offsets[i + 1] += offsets[i];
     }
+    offsets
+}
+
+/// Fans of every seed of a triangulation (ccw in uv). A seed in no triangle gets an empty fan.
+pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usize> {
+    // CSR of (b, c, t) per corner a: in a's fan, triangle t runs from neighbour b to c (ccw).
+    let count = corner_offsets(n, tris);
     let mut fill = count.clone();
     let mut entries = vec![(0usize, 0usize, 0usize); tris.len() * 3];
     for (ti, t) in tris.iter().enumerate() {
