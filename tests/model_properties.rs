@@ -254,7 +254,8 @@ fn regression_nurbs_corner_vertex_in_two_panels() {
 /// before it were matched to the wrong triangles (vertices 136 mm off their panel planes).
 #[test]
 fn regression_untangle_trial_flips_keep_vertices_on_their_planes() {
-    let job = "[surface]\ntype = \"paraboloid\"\nkx = -0.26074941861770756\nky = 0.005436437884389436\n\
+    let job =
+        "[surface]\ntype = \"paraboloid\"\nkx = -0.26074941861770756\nky = 0.005436437884389436\n\
                [surface.domain]\nu = [-1.0, 1.0]\nv = [-1.0, 1.0]\n\
                [ornament]\nlattice = \"hex\"\ncells = [5, 3]\njitter = 0.15460225535443442\n\
                random_seed = 393122012888900\n";
