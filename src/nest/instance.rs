@@ -213,6 +213,18 @@ pub fn nest_instance(
     seed: u64,
     progress: &dyn Fn(Progress),
 ) -> Result<InstanceResult, NestError> {
+    nest_instance_within(json, INSTANCE_MAX_ITERATIONS, time_limit_s, seed, progress)
+}
+
+/// [`nest_instance`] with at most `max_iterations` improvement rounds: with a time limit
+/// that is never reached, the result is the same on every machine.
+pub fn nest_instance_within(
+    json: &str,
+    max_iterations: usize,
+    time_limit_s: f64,
+    seed: u64,
+    progress: &dyn Fn(Progress),
+) -> Result<InstanceResult, NestError> {
     let instance = parse_instance(json)?;
     let spacing = f64::from(instance.min_item_separation);
     if !(spacing >= 0.0 && spacing.is_finite()) {
@@ -302,7 +314,7 @@ pub fn nest_instance(
     let solved = search::solve(
         &problem,
         Budget {
-            max_iterations: INSTANCE_MAX_ITERATIONS,
+            max_iterations,
             time_limit_s,
             seed,
         },

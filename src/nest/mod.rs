@@ -20,7 +20,8 @@ pub mod search;
 
 pub use geometry::{footprint, inflated_area, Pose};
 pub use instance::{
-    nest_instance, parse_instance, InstanceResult, NestError, INSTANCE_MAX_ITERATIONS,
+    nest_instance, nest_instance_within, parse_instance, InstanceResult, NestError,
+    INSTANCE_MAX_ITERATIONS,
 };
 pub use search::Progress;
 
