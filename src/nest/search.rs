@@ -82,8 +82,9 @@ const FULL_WEIGHT: f64 = 0.5;
 /// Bonus of a locked pose (fully touched edges in two directions).
 const LOCK_WEIGHT: f64 = 0.5;
 /// Part types the greedy construction weighs at each step: half of them a spread over all sizes
-/// left, the others the largest ones left, all that may still fit the sheet. It bounds a step's work on large jobs (1,000 panels) and leaves the
-/// choice unchanged on small ones (the jigsaw's 75 pieces: all of them).
+/// left, the others the largest ones left, all that may still fit the sheet. It bounds a
+/// step's work on large jobs (1,000 panels) and leaves the choice unchanged on small ones (the
+/// jigsaw's 75 pieces: all of them).
 const GREEDY_WINDOW: usize = 96;
 /// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
 /// factor in [1 − BIAS, 1 + BIAS] drawn per iteration.

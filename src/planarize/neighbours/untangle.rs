@@ -13,7 +13,7 @@
 //! the sequences of up to [`MAX_MOVES`] flips that start on an edge around it, each next flip
 //! on an edge around a seed the previous one changed, shortest first. It makes the sequence
 //! that removes the most bad panels among the seeds it touches (ties: the first found) without
-//! making an open fan worse. The count of bad panels falls with every sequence made, so the
+//! making an open fan worse or leaving a vertex the solver would flag. The count of bad panels falls with every sequence made, so the
 //! pass ends; a round cap bounds it anyway. A hull seed's panel is finished later by the
 //! boundary cuts, not by its TPI ring, so it is judged by a proxy: the polygon of the seed and
 //! its chain of TPI vertices must be simple and counter-clockwise.
