@@ -14,6 +14,7 @@ use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError, SeedSet};
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
 use crate::surface::{self, SurfaceSummary};
+use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -247,69 +248,85 @@ pub fn write_outputs(
     let layout = outcome.layout.as_ref();
     let flat = ornament::flat_ornament(&job.ornament, &outcome.seeds);
     let shell = plates.map_or(mesh, |p| &p.mesh);
-    // The writers are pure and independent: the model files beside the workshop files.
-    let (model_files, workshop_files) = rayon::join(
-        || -> Result<(), OutputError> {
-            folder.write("model.json", |w| {
-                model::write_model(w, meta, mesh, plates, layout)
-            })?;
-            folder.write("report.json", |w| {
-                report::write_report(w, outcome, options.timings)
-            })?;
-            folder.write("ornament.svg", |mut w| {
-                ornament_svg::write_ornament_svg(&mut w, &flat)
-            })?;
-            folder.write("shell.obj", |w| {
-                obj::write_shell_obj(w, &job.meta.name, shell)
-            })?;
-            if let Some(p) = plates {
-                folder.write("plates.obj", |w| {
-                    obj::write_plates_obj(w, &job.meta.name, p)
-                })?;
-            }
-            Ok(())
-        },
-        || match plates {
-            Some(p) if options.stop == Stop::Everything => {
-                write_workshop_files(&folder, job, p, layout, &flat)
-            }
-            _ => Ok(()),
-        },
-    );
-    model_files?;
-    workshop_files?;
+    // The writers are pure and independent, each file its own: all run in parallel, the
+    // longest first.
+    let dir = &folder;
+    let mut files: Vec<FileWriter> = Vec::new();
+    if let Some(p) = plates.filter(|_| options.stop == Stop::Everything) {
+        let title = pdf::TitleBlock::resolve(&job.output.pdf, &job.meta.name);
+        let flat = &flat;
+        files.push(Box::new(move || {
+            let input = pdf::AssemblyInput {
+                title: &title,
+                plates: p,
+                layout,
+                ornament: Some(flat),
+            };
+            dir.write("assembly.pdf", |mut w| {
+                pdf::write_assembly_pdf(&mut w, &input)
+            })
+        }));
+    }
+    files.push(Box::new(|| {
+        dir.write("model.json", |w| {
+            model::write_model(w, meta, mesh, plates, layout)
+        })
+    }));
+    if let Some(p) = plates {
+        files.push(Box::new(|| {
+            dir.write("plates.obj", |w| {
+                obj::write_plates_obj(w, &job.meta.name, p)
+            })
+        }));
+    }
+    files.push(Box::new(|| {
+        dir.write("ornament.svg", |mut w| {
+            ornament_svg::write_ornament_svg(&mut w, &flat)
+        })
+    }));
+    if let Some(p) = plates.filter(|_| options.stop == Stop::Everything) {
+        files.push(Box::new(|| write_bom(dir, job, p, layout)));
+        if let Some(l) = layout {
+            files.push(Box::new(|| write_layout(dir, p, l, &job.output)));
+        }
+    }
+    files.push(Box::new(|| {
+        dir.write("shell.obj", |w| {
+            obj::write_shell_obj(w, &job.meta.name, shell)
+        })
+    }));
+    files.push(Box::new(|| {
+        dir.write("report.json", |w| {
+            report::write_report(w, outcome, options.timings)
+        })
+    }));
+    let results: Vec<Result<(), OutputError>> =
+        files.into_par_iter().map(|write| write()).collect();
+    // The first failure in the order above, whichever thread met it first.
+    results.into_iter().collect::<Result<Vec<()>, _>>()?;
     folder.commit()?;
     Ok(start.elapsed().as_secs_f64() * 1000.0)
 }
 
-/// What `run` adds to `check`'s outputs: the bill of materials, the assembly sheets and, with a
-/// layout, nest.json and the cut files.
-fn write_workshop_files(
+/// Writes one or more output files.
+type FileWriter<'a> = Box<dyn FnOnce() -> Result<(), OutputError> + Send + 'a>;
+
+/// The bill of materials, `bom/*.csv`.
+fn write_bom(
     folder: &OutputFolder,
     job: &Job,
     plates: &Plates,
     layout: Option<&Layout>,
-    flat: &ornament::FlatOrnament,
 ) -> Result<(), OutputError> {
     let bom = bom::Bom::new(plates, layout, job.output.gross_area_step_mm);
-    folder.write("bom/panels.csv", |w| bom::write_panels_csv(w, &bom))?;
-    folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom))?;
+    let (panels, edges) = rayon::join(
+        || folder.write("bom/panels.csv", |w| bom::write_panels_csv(w, &bom)),
+        || folder.write("bom/edges.csv", |w| bom::write_edges_csv(w, &bom)),
+    );
+    panels?;
+    edges?;
     folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
-    folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
-    let title = pdf::TitleBlock::resolve(&job.output.pdf, &job.meta.name);
-    let input = pdf::AssemblyInput {
-        title: &title,
-        plates,
-        layout,
-        ornament: Some(flat),
-    };
-    folder.write("assembly.pdf", |mut w| {
-        pdf::write_assembly_pdf(&mut w, &input)
-    })?;
-    if let Some(l) = layout {
-        write_layout(folder, plates, l, &job.output)?;
-    }
-    Ok(())
+    folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))
 }
 
 /// nest.json and the cut files: per used sheet `cut/sheet-001.dxf` and `cut/sheet-001.svg` …,

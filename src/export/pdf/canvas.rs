@@ -1,15 +1,12 @@
-//! A page as a list of printpdf operations, drawn in millimetres from the page's bottom-left
-//! corner: polygons, lines, text in the builtin Helvetica (with an approximate width table so
-//! labels can be centred), and the fit-to-box scales with their standard ratios.
+//! A page as a PDF content stream, drawn in millimetres from the page's bottom-left corner:
+//! polygons, lines, text in the builtin Helvetica (with an approximate width table so labels
+//! can be centred), and the fit-to-box scales with their standard ratios.
+//!
+//! The operators are written straight into the stream's bytes, one per line, with every number
+//! an `f32` in its shortest round-trip decimal form (what lopdf writes for a real).
 
 use glam::DVec2;
-use lopdf::content::{Content, Operation};
-use printpdf::{
-    BuiltinFont, Color, DictItem, ExternalStream, ExternalXObject, Line, LineDashPattern,
-    LinePoint, Mm, Op, PaintMode, PdfFontHandle, Point, Polygon, PolygonRing, Pt, Rgb, TextItem,
-    WindingOrder, XObjectId, XObjectTransform,
-};
-use std::collections::BTreeMap;
+use std::fmt;
 
 /// An RGB colour, components 0–1.
 pub type Rgb3 = [f32; 3];
@@ -27,6 +24,13 @@ pub const HIGHLIGHT: Rgb3 = [0.84, 0.15, 0.16];
 
 /// Points per millimetre (72 pt per inch).
 const PT_PER_MM: f64 = 72.0 / 25.4;
+/// Points per millimetre in `f32`, for text positions and the page size.
+pub const PT_PER_MM_F32: f32 = 2.834_646;
+
+/// The resource name of Helvetica in the page resources.
+pub const FONT_REGULAR: &str = "F1";
+/// The resource name of Helvetica-Bold.
+pub const FONT_BOLD: &str = "F2";
 
 /// Helvetica advance widths in 1/1000 em for the characters the drawings use (AFM metrics,
 /// grouped); anything else counts as a digit's width. Only used to centre and fit text.
@@ -62,34 +66,82 @@ pub enum Align {
     Right,
 }
 
-/// One page's operations.
+/// `fmt::Write` into a byte buffer (never fails).
+struct Bytes<'a>(&'a mut Vec<u8>);
+
+impl fmt::Write for Bytes<'_> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        self.0.extend_from_slice(s.as_bytes());
+        Ok(())
+    }
+}
+
+/// Appends `x`: the shortest decimal that reads back as the same `f32`, never in exponent
+/// form (`0`, `0.45`, `1190.5513`).
+pub fn write_real(out: &mut Vec<u8>, x: f32) {
+    // Writing into a Vec cannot fail.
+    let _ = fmt::Write::write_fmt(&mut Bytes(out), format_args!("{x}"));
+}
+
+/// Appends a line with the operands `xs` and then `operator`.
+fn op(out: &mut Vec<u8>, xs: &[f32], operator: &str) {
+    for &x in xs {
+        write_real(out, x);
+        out.push(b' ');
+    }
+    out.extend_from_slice(operator.as_bytes());
+    out.push(b'\n');
+}
+
+/// A point in PDF points.
+fn point(p: DVec2) -> [f32; 2] {
+    [(p.x * PT_PER_MM) as f32, (p.y * PT_PER_MM) as f32]
+}
+
+/// Appends a path through `points` (`m`, then `l` per further point).
+fn path(out: &mut Vec<u8>, points: &[DVec2]) {
+    for (i, &p) in points.iter().enumerate() {
+        op(out, &point(p), if i == 0 { "m" } else { "l" });
+    }
+}
+
+/// The bytes of `text` in WinAnsiEncoding (the builtin fonts' encoding); a character outside
+/// it becomes `?`. [`Canvas::text`] only passes characters that have one byte there.
+fn win_ansi(text: &str) -> Vec<u8> {
+    text.chars()
+        .map(|c| match c as u32 {
+            cp @ (0x20..=0x7E | 0xA0..=0xFF) => cp as u8,
+            _ => b'?',
+        })
+        .collect()
+}
+
+/// Appends `bytes` as a PDF string: literal `(…)` when plain printable ASCII without
+/// delimiters, else hexadecimal `<…>`.
+fn string(out: &mut Vec<u8>, bytes: &[u8]) {
+    let plain = bytes
+        .iter()
+        .all(|&b| (32..=126).contains(&b) && !b"()\\%".contains(&b));
+    if plain {
+        out.push(b'(');
+        out.extend_from_slice(bytes);
+        out.push(b')');
+    } else {
+        const HEX: &[u8; 16] = b"0123456789ABCDEF";
+        out.push(b'<');
+        for &b in bytes {
+            out.push(HEX[usize::from(b >> 4)]);
+            out.push(HEX[usize::from(b & 15)]);
+        }
+        out.push(b'>');
+    }
+}
+
+/// One page's content stream.
 #[derive(Debug, Default)]
 pub struct Canvas {
-    /// The operations so far.
-    pub ops: Vec<Op>,
-}
-
-fn point(p: DVec2) -> Point {
-    Point {
-        x: Pt((p.x * PT_PER_MM) as f32),
-        y: Pt((p.y * PT_PER_MM) as f32),
-    }
-}
-
-fn colour(c: Rgb3) -> Color {
-    Color::Rgb(Rgb::new(c[0], c[1], c[2], None))
-}
-
-fn ring(points: &[DVec2]) -> PolygonRing {
-    PolygonRing {
-        points: points
-            .iter()
-            .map(|&p| LinePoint {
-                p: point(p),
-                bezier: false,
-            })
-            .collect(),
-    }
+    /// The stream's bytes so far, one operator per line.
+    pub content: Vec<u8>,
 }
 
 /// How a shape's outline is stroked.
@@ -121,47 +173,40 @@ impl Stroke {
             dash: Some([dash, gap]),
         }
     }
+
+    /// Appends the colour (`RG`), width (`w`) and dash (`d`) operators of this stroke.
+    fn set(&self, out: &mut Vec<u8>) {
+        op(out, &self.colour, "RG");
+        op(out, &[(self.width_mm * PT_PER_MM) as f32], "w");
+        out.push(b'[');
+        if let Some([d, g]) = self.dash {
+            write_real(out, (d * PT_PER_MM) as f32);
+            out.push(b' ');
+            write_real(out, (g * PT_PER_MM) as f32);
+        }
+        out.extend_from_slice(b"] 0 d\n");
+    }
 }
 
 impl Canvas {
-    fn set_stroke(&mut self, s: &Stroke) {
-        self.ops.push(Op::SetOutlineColor {
-            col: colour(s.colour),
-        });
-        self.ops.push(Op::SetOutlineThickness {
-            pt: Pt((s.width_mm * PT_PER_MM) as f32),
-        });
-        let dash = match s.dash {
-            Some([d, g]) => {
-                LineDashPattern::new(0.0, &[(d * PT_PER_MM) as f32, (g * PT_PER_MM) as f32])
-            }
-            None => LineDashPattern::solid(),
-        };
-        self.ops.push(Op::SetLineDashPattern { dash });
-    }
-
     /// A closed polygon, filled and/or stroked. Fewer than three points draw nothing.
     pub fn polygon(&mut self, points: &[DVec2], fill: Option<Rgb3>, stroke: Option<Stroke>) {
         if points.len() < 3 || (fill.is_none() && stroke.is_none()) {
             return;
         }
+        let out = &mut self.content;
         if let Some(f) = fill {
-            self.ops.push(Op::SetFillColor { col: colour(f) });
+            op(out, &f, "rg");
         }
         if let Some(s) = &stroke {
-            self.set_stroke(s);
+            s.set(out);
         }
-        let mode = match (fill.is_some(), stroke.is_some()) {
-            (true, true) => PaintMode::FillStroke,
-            (true, false) => PaintMode::Fill,
-            _ => PaintMode::Stroke,
-        };
-        self.ops.push(Op::DrawPolygon {
-            polygon: Polygon {
-                rings: vec![ring(points)],
-                mode,
-                winding_order: WindingOrder::NonZero,
-            },
+        path(out, points);
+        out.extend_from_slice(b"h\n");
+        out.extend_from_slice(match (fill.is_some(), stroke.is_some()) {
+            (true, true) => b"b\n",
+            (true, false) => b"f\n",
+            _ => b"S\n",
         });
     }
 
@@ -170,13 +215,9 @@ impl Canvas {
         if points.len() < 2 {
             return;
         }
-        self.set_stroke(&stroke);
-        self.ops.push(Op::DrawLine {
-            line: Line {
-                points: ring(points).points,
-                is_closed: false,
-            },
-        });
+        stroke.set(&mut self.content);
+        path(&mut self.content, points);
+        self.content.extend_from_slice(b"S\n");
     }
 
     /// An axis-aligned rectangle outline from its lower-left corner.
@@ -192,15 +233,13 @@ impl Canvas {
 
     /// Places the form XObject `name` (see [`stroke_form`]) with its origin at `at`.
     pub fn place(&mut self, name: &str, at: DVec2) {
-        let at = point(at);
-        self.ops.push(Op::UseXobject {
-            id: XObjectId(name.to_string()),
-            transform: XObjectTransform {
-                translate_x: Some(at.x),
-                translate_y: Some(at.y),
-                ..XObjectTransform::default()
-            },
-        });
+        let [x, y] = point(at);
+        let out = &mut self.content;
+        out.extend_from_slice(b"q\n");
+        op(out, &[1.0, 0.0, 0.0, 1.0, x, y], "cm");
+        out.push(b'/');
+        out.extend_from_slice(name.as_bytes());
+        out.extend_from_slice(b" Do\nQ\n");
     }
 
     /// Text in Helvetica (`bold` for Helvetica-Bold) with its baseline at `at.y`. Characters
@@ -219,83 +258,47 @@ impl Canvas {
             Align::Centre => at.x - w / 2.0,
             Align::Right => at.x - w,
         };
-        let font = if bold {
-            BuiltinFont::HelveticaBold
-        } else {
-            BuiltinFont::Helvetica
-        };
-        self.ops.push(Op::SetFillColor { col: colour(BLACK) });
-        self.ops.push(Op::StartTextSection);
-        self.ops.push(Op::SetFont {
-            font: PdfFontHandle::Builtin(font),
-            size: Pt((size_mm * PT_PER_MM) as f32),
-        });
-        self.ops.push(Op::SetTextCursor {
-            pos: Point::new(Mm(x as f32), Mm(at.y as f32)),
-        });
-        self.ops.push(Op::ShowText {
-            items: vec![TextItem::Text(shown)],
-        });
-        self.ops.push(Op::EndTextSection);
+        let font = if bold { FONT_BOLD } else { FONT_REGULAR };
+        let out = &mut self.content;
+        op(out, &BLACK, "rg");
+        out.extend_from_slice(b"BT\n/");
+        out.extend_from_slice(font.as_bytes());
+        out.push(b' ');
+        op(out, &[(size_mm * PT_PER_MM) as f32], "Tf");
+        op(
+            out,
+            &[x as f32 * PT_PER_MM_F32, at.y as f32 * PT_PER_MM_F32],
+            "Td",
+        );
+        string(out, &win_ansi(&shown));
+        out.extend_from_slice(b" Tj\nET\n");
     }
+}
+
+/// A form XObject: a content stream drawn once in the document and placed many times.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Form {
+    /// The bounding box, points: lower-left x, y, upper-right x, y.
+    pub bbox: [f32; 4],
+    /// The content stream.
+    pub content: Vec<u8>,
 }
 
 /// A form XObject stroking open `paths` (mm from the form's origin, within `size`) as one
 /// path: drawn once in the document and placed many times with [`Canvas::place`].
-pub fn stroke_form(paths: &[Vec<DVec2>], stroke: Stroke, size: DVec2) -> ExternalXObject {
-    let real = |x: f64| lopdf::Object::Real((x * PT_PER_MM) as f32);
-    let mut ops = vec![
-        Operation::new(
-            "RG",
-            stroke
-                .colour
-                .iter()
-                .map(|&c| lopdf::Object::Real(c))
-                .collect(),
-        ),
-        Operation::new("w", vec![real(stroke.width_mm)]),
-        // A form inherits the graphics state where it is placed: set the dash, not only the
-        // colour and width.
-        Operation::new(
-            "d",
-            vec![
-                lopdf::Object::Array(stroke.dash.iter().flatten().map(|&x| real(x)).collect()),
-                0.into(),
-            ],
-        ),
-        Operation::new("J", vec![1.into()]),
-        Operation::new("j", vec![1.into()]),
-    ];
-    for path in paths.iter().filter(|p| p.len() >= 2) {
-        ops.push(Operation::new("m", vec![real(path[0].x), real(path[0].y)]));
-        for p in &path[1..] {
-            ops.push(Operation::new("l", vec![real(p.x), real(p.y)]));
-        }
+pub fn stroke_form(paths: &[Vec<DVec2>], stroke: Stroke, size: DVec2) -> Form {
+    let mut out = Vec::new();
+    // A form inherits the graphics state where it is placed: set the dash, not only the
+    // colour and width; round caps and joins.
+    stroke.set(&mut out);
+    out.extend_from_slice(b"1 J\n1 j\n");
+    for p in paths.iter().filter(|p| p.len() >= 2) {
+        path(&mut out, p);
     }
-    ops.push(Operation::new("S", vec![]));
-    // Content::encode only fails on a writer error, which a Vec never gives.
-    let content = Content { operations: ops }.encode().unwrap_or_default();
+    out.extend_from_slice(b"S\n");
     let pad = stroke.width_mm;
-    let bbox = [-pad, -pad, size.x + pad, size.y + pad]
-        .iter()
-        .map(|&x| DictItem::Real((x * PT_PER_MM) as f32))
-        .collect();
-    let name = |n: &str| DictItem::Name(n.as_bytes().to_vec());
-    let dict = BTreeMap::from([
-        ("Type".to_string(), name("XObject")),
-        ("Subtype".to_string(), name("Form")),
-        ("BBox".to_string(), DictItem::Array(bbox)),
-    ]);
-    ExternalXObject {
-        stream: ExternalStream {
-            dict,
-            content,
-            compress: true,
-        },
-        width: None,
-        height: None,
-        dpi: None,
-    }
+    let bbox = [-pad, -pad, size.x + pad, size.y + pad].map(|x| (x * PT_PER_MM) as f32);
+    Form { bbox, content: out }
 }
 
 /// Standard drawing scales 1:n, largest drawing first.

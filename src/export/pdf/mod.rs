@@ -6,10 +6,11 @@
 //! when the plates were nested, one page per sheet layout. Every page carries a title block
 //! from `templates/sheet.toml` overridden by the job's `[output.pdf]`.
 //!
-//! The document is built in memory with printpdf's builtin Helvetica (no font files) and
-//! written in one go. Output is deterministic: the info dates are the Unix epoch, the producer
-//! is fixed, and the trailer `/ID` (which printpdf fills from a process-wide counter) is
-//! replaced by a hash of the document's own bytes.
+//! The document uses the builtin Helvetica (no font files). Its pages are drawn, given their
+//! title blocks and compressed in parallel, each straight into its PDF objects' bytes, and
+//! written in order with the cross-reference table. Output is deterministic: the info dates
+//! are the Unix epoch, the producer is fixed, and the trailer `/ID` is a hash of the
+//! document's own bytes.
 
 mod canvas;
 mod pages;
@@ -19,9 +20,9 @@ use crate::fabricate::Plates;
 use crate::job::{PageSize, PdfSpec};
 use crate::nest::Layout;
 use crate::ornament::FlatOrnament;
-use canvas::{Align, Canvas, Stroke, BLACK};
+use canvas::{Align, Canvas, Form, Stroke, BLACK, FONT_BOLD, FONT_REGULAR};
 use glam::DVec2;
-use printpdf::{Mm, PdfDocument, PdfPage, PdfSaveOptions, XObject, XObjectId};
+use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// The title block defaults, `templates/sheet.toml`.
@@ -119,16 +120,16 @@ impl Frame {
 
 /// The number of pages [`write_assembly_pdf`] writes for `input`.
 pub fn page_count(input: &AssemblyInput) -> usize {
-    pages::build(input, &Frame::new(input.title.page))
-        .pages
-        .len()
+    pages::Plan::new(input, &Frame::new(input.title.page)).page_count()
 }
 
+/// Draws the title block of page `n` of `of`, which shows `title` at `scale`, onto `c`.
 fn title_block(
     c: &mut Canvas,
     frame: &Frame,
     t: &TitleBlock,
-    draft: &PageDraft,
+    title: &str,
+    scale: &str,
     n: usize,
     of: usize,
 ) {
@@ -143,11 +144,11 @@ fn title_block(
     let at = DVec2::splat(MARGIN_MM);
     let w = frame.size.x - 2.0 * MARGIN_MM;
     c.rect(at, DVec2::new(w, TITLE_BLOCK_MM), None, Some(line));
-    let scale = format!("{} (mm)", draft.scale);
+    let scale = format!("{scale} (mm)");
     let page = format!("{n} / {of}");
     let fields: [(&str, &str, f64); 8] = [
         ("Project", &t.project, 0.22),
-        ("Drawing", &draft.title, 0.26),
+        ("Drawing", title, 0.26),
         ("Client", &t.client, 0.12),
         ("Drawn by", &t.drawn_by, 0.1),
         ("Date", &t.date, 0.08),
@@ -185,108 +186,282 @@ fn title_block(
     }
 }
 
+/// Object numbers of the document's fixed objects; the forms follow, then each page's
+/// object and its content stream.
+const CATALOG: usize = 1;
+/// The page tree.
+const PAGE_TREE: usize = 2;
+/// The document information.
+const INFO: usize = 3;
+/// The resources every page shares: the two fonts and the forms.
+const RESOURCES: usize = 4;
+/// Helvetica, then Helvetica-Bold.
+const FONTS: usize = 5;
+/// The first form XObject.
+const FIRST_FORM: usize = 7;
+
 /// Writes the assembly sheets of `input` as one PDF document.
 pub fn write_assembly_pdf(w: &mut dyn Write, input: &AssemblyInput) -> io::Result<()> {
     let frame = Frame::new(input.title.page);
-    let pages::Drawings {
-        pages: drafts,
-        forms,
-    } = pages::build(input, &frame);
-    let of = drafts.len();
-    let width = Mm(frame.size.x as f32);
-    let height = Mm(frame.size.y as f32);
-    let pdf_pages: Vec<PdfPage> = drafts
-        .into_iter()
-        .enumerate()
-        .map(|(i, mut d)| {
-            let mut tb = Canvas::default();
-            title_block(&mut tb, &frame, input.title, &d, i + 1, of);
-            d.canvas.ops.extend(tb.ops);
-            PdfPage::new(width, height, d.canvas.ops)
+    let plan = pages::Plan::new(input, &frame);
+    let of = plan.page_count();
+    let first_page = FIRST_FORM + plan.forms.len();
+    let page_object = |i: usize| first_page + 2 * i;
+    let media_box = {
+        let mut b = Vec::new();
+        b.extend_from_slice(b"[0 0 ");
+        canvas::write_real(&mut b, frame.size.x as f32 * canvas::PT_PER_MM_F32);
+        b.push(b' ');
+        canvas::write_real(&mut b, frame.size.y as f32 * canvas::PT_PER_MM_F32);
+        b.push(b']');
+        b
+    };
+    // Every page drawn, titled and compressed on its own; only the compressed bytes are kept.
+    let chunks: Vec<Chunk> = (0..of)
+        .into_par_iter()
+        .map(|i| {
+            let mut draft = plan.draw(i).unwrap_or_default();
+            let (title, scale) = (std::mem::take(&mut draft.title), draft.scale.clone());
+            title_block(
+                &mut draft.canvas,
+                &frame,
+                input.title,
+                &title,
+                &scale,
+                i + 1,
+                of,
+            );
+            let id = page_object(i);
+            let mut page = Chunk::default();
+            let mut dict = format!("<</Type/Page/Parent {PAGE_TREE} 0 R/MediaBox").into_bytes();
+            dict.extend_from_slice(&media_box);
+            dict.extend_from_slice(
+                format!("/Resources {RESOURCES} 0 R/Contents {} 0 R>>", id + 1).as_bytes(),
+            );
+            page.object(id, &dict);
+            page.stream(id + 1, "", draft.canvas.content);
+            page.seal();
+            page
         })
         .collect();
-    let mut doc = PdfDocument::new(&input.title.project);
-    doc.metadata.info.producer = "plateshell".to_string();
-    doc.metadata.info.creator = "plateshell".to_string();
-    doc.metadata.info.author = input.title.drawn_by.clone();
-    doc.metadata.info.subject = "assembly sheets".to_string();
-    doc.with_pages(pdf_pages);
-    for (name, form) in forms {
-        doc.resources
-            .xobjects
-            .map
-            .insert(XObjectId(name), XObject::External(form));
+
+    let mut out = PdfWriter::new(w);
+    out.raw(b"%PDF-1.3\n%\xbb\xad\xc0\xde\n")?;
+    let mut head = Chunk::default();
+    head.object(
+        CATALOG,
+        format!("<</Type/Catalog/Pages {PAGE_TREE} 0 R/PageLayout/OneColumn/PageMode/UseNone>>")
+            .as_bytes(),
+    );
+    let kids: Vec<String> = (0..of).map(|i| format!("{} 0 R", page_object(i))).collect();
+    head.object(
+        PAGE_TREE,
+        format!("<</Type/Pages/Count {of}/Kids[{}]>>", kids.join(" ")).as_bytes(),
+    );
+    let text = |s: &str| {
+        let hex: String = std::iter::once(0xFEFF)
+            .chain(s.encode_utf16())
+            .map(|u| format!("{u:04X}"))
+            .collect();
+        format!("<{hex}>")
+    };
+    let t = input.title;
+    head.object(
+        INFO,
+        format!(
+            "<</Title{}/Author{}/Subject{}/Creator{}/Producer{}\
+             /CreationDate(D:19700101000000+00'00')/ModDate(D:19700101000000+00'00')\
+             /Trapped/False>>",
+            text(&t.project),
+            text(&t.drawn_by),
+            text("assembly sheets"),
+            text("plateshell"),
+            text("plateshell"),
+        )
+        .as_bytes(),
+    );
+    let forms: String = plan
+        .forms
+        .iter()
+        .enumerate()
+        .map(|(k, (name, _))| format!("/{name} {} 0 R", FIRST_FORM + k))
+        .collect();
+    head.object(
+        RESOURCES,
+        format!(
+            "<</Font<</{FONT_REGULAR} {FONTS} 0 R/{FONT_BOLD} {} 0 R>>/XObject<<{forms}>>>>",
+            FONTS + 1
+        )
+        .as_bytes(),
+    );
+    for (k, font) in ["Helvetica", "Helvetica-Bold"].iter().enumerate() {
+        head.object(
+            FONTS + k,
+            format!("<</Type/Font/Subtype/Type1/BaseFont/{font}/Encoding/WinAnsiEncoding>>")
+                .as_bytes(),
+        );
     }
-    let mut warnings = Vec::new();
-    let mut lo = doc.to_lopdf_document(&PdfSaveOptions::default(), &mut warnings);
-    compress_streams(&mut lo);
-    // The trailer /ID is a hash of the document written with a zero /ID, patched in place
-    // (same length, so the cross-reference offsets stay right).
-    let id = |bytes: &[u8]| lopdf::Object::String(bytes.to_vec(), lopdf::StringFormat::Hexadecimal);
-    lo.trailer
-        .set("ID", lopdf::Object::Array(vec![id(&[0; 16]), id(&[0; 16])]));
-    let mut bytes = Vec::new();
-    lo.save_to(&mut bytes).map_err(io::Error::other)?;
-    drop(lo);
-    let digest = fnv128(&bytes);
-    let zero = format!("<{}>", "00".repeat(16));
-    let hex: String = digest.iter().map(|b| format!("{b:02X}")).collect();
-    let hex = format!("<{hex}>");
-    let mut end = bytes.len();
-    for _ in 0..2 {
-        let at = find_last(&bytes[..end], zero.as_bytes())
-            .ok_or_else(|| io::Error::other("assembly.pdf: the trailer /ID was not written"))?;
-        bytes[at..at + hex.len()].copy_from_slice(hex.as_bytes());
-        end = at;
+    for (k, (_, form)) in plan.forms.iter().enumerate() {
+        head.stream(FIRST_FORM + k, &form_dict(form), form.content.clone());
     }
-    w.write_all(&bytes)
+    head.seal();
+    out.chunk(&head)?;
+    for c in &chunks {
+        out.chunk(c)?;
+    }
+    out.finish(CATALOG, INFO)
 }
 
-/// Flate level for the page streams. Measured on a 10 000-panel document (37 MB of streams):
-/// level 3 takes a third of the time of level 6 for a file 13 % larger, a fifth of level 9's
-/// (lopdf's `compress`, the level before) for 15 % larger.
+/// The dictionary entries of a form XObject besides its length and filter.
+fn form_dict(form: &Form) -> String {
+    let mut bbox = Vec::new();
+    for (i, &x) in form.bbox.iter().enumerate() {
+        if i > 0 {
+            bbox.push(b' ');
+        }
+        canvas::write_real(&mut bbox, x);
+    }
+    format!(
+        "/Type/XObject/Subtype/Form/BBox[{}]",
+        String::from_utf8_lossy(&bbox)
+    )
+}
+
+/// Flate level for the content streams. Measured on a 10 000-panel document (37 MB of
+/// streams): level 3 takes a third of the time of level 6 for a file 13 % larger, a fifth of
+/// level 9's for 15 % larger.
 const FLATE_LEVEL: u32 = 3;
 
-/// Compresses every stream that allows it (as lopdf's `Document::compress`, at
-/// [`FLATE_LEVEL`]), in parallel. Deterministic: each stream's bytes depend only on its content.
-fn compress_streams(doc: &mut lopdf::Document) {
+/// `content` deflated at [`FLATE_LEVEL`], when that makes it smaller.
+fn deflate(content: &[u8]) -> Option<Vec<u8>> {
     use flate2::{write::ZlibEncoder, Compression};
-    use rayon::prelude::*;
-    let mut streams: Vec<&mut lopdf::Stream> = doc
-        .objects
-        .values_mut()
-        .filter_map(|o| match o {
-            lopdf::Object::Stream(s) if s.allows_compression && s.dict.get(b"Filter").is_err() => {
-                Some(s)
-            }
-            _ => None,
-        })
-        .collect();
-    streams.par_iter_mut().for_each(|s| {
-        let mut e = ZlibEncoder::new(Vec::new(), Compression::new(FLATE_LEVEL));
-        let packed = e.write_all(&s.content).and_then(|()| e.finish());
-        if let Ok(packed) = packed {
-            if packed.len() + 19 < s.content.len() {
-                s.dict.set("Filter", "FlateDecode");
-                s.set_content(packed);
-            }
+    let mut e = ZlibEncoder::new(
+        Vec::with_capacity(content.len() / 3),
+        Compression::new(FLATE_LEVEL),
+    );
+    let packed = e.write_all(content).and_then(|()| e.finish()).ok()?;
+    (packed.len() + 19 < content.len()).then_some(packed)
+}
+
+/// Consecutive PDF objects as bytes: where each begins, and a hash of them all.
+#[derive(Debug, Default)]
+struct Chunk {
+    bytes: Vec<u8>,
+    /// (object number, offset in `bytes`).
+    starts: Vec<(usize, usize)>,
+    /// FNV-1a of `bytes`, once sealed.
+    digest: [u8; 16],
+}
+
+impl Chunk {
+    /// Appends object `id` with the body `body` (a dictionary).
+    fn object(&mut self, id: usize, body: &[u8]) {
+        self.starts.push((id, self.bytes.len()));
+        self.bytes
+            .extend_from_slice(format!("{id} 0 obj\n").as_bytes());
+        self.bytes.extend_from_slice(body);
+        self.bytes.extend_from_slice(b"\nendobj\n");
+    }
+
+    /// Appends stream object `id` holding `content` (compressed when that helps), `dict`
+    /// being its dictionary's other entries.
+    fn stream(&mut self, id: usize, dict: &str, content: Vec<u8>) {
+        let (data, filter) = match deflate(&content) {
+            Some(packed) => (packed, "/Filter/FlateDecode"),
+            None => (content, ""),
+        };
+        self.starts.push((id, self.bytes.len()));
+        self.bytes.extend_from_slice(
+            format!(
+                "{id} 0 obj\n<<{dict}/Length {}{filter}>>stream\n",
+                data.len()
+            )
+            .as_bytes(),
+        );
+        self.bytes.extend_from_slice(&data);
+        self.bytes.extend_from_slice(b"\nendstream\nendobj\n");
+    }
+
+    /// Computes the digest (once every object is in).
+    fn seal(&mut self) {
+        self.digest = fnv128(FNV_OFFSET, &self.bytes).to_be_bytes();
+    }
+}
+
+/// Writes chunks in order and then the cross-reference table and the trailer.
+struct PdfWriter<'a> {
+    w: &'a mut dyn Write,
+    /// Bytes written so far.
+    at: usize,
+    /// Offset of every object, by number (index 0 unused).
+    offsets: Vec<usize>,
+    /// FNV-1a over the header and the chunks' digests: the trailer `/ID`.
+    hash: u128,
+}
+
+impl<'a> PdfWriter<'a> {
+    fn new(w: &'a mut dyn Write) -> Self {
+        PdfWriter {
+            w,
+            at: 0,
+            offsets: vec![0],
+            hash: FNV_OFFSET,
         }
-    });
+    }
+
+    fn raw(&mut self, bytes: &[u8]) -> io::Result<()> {
+        self.hash = fnv128(self.hash, bytes);
+        self.at += bytes.len();
+        self.w.write_all(bytes)
+    }
+
+    fn chunk(&mut self, c: &Chunk) -> io::Result<()> {
+        for &(id, start) in &c.starts {
+            if self.offsets.len() <= id {
+                self.offsets.resize(id + 1, 0);
+            }
+            self.offsets[id] = self.at + start;
+        }
+        self.hash = fnv128(self.hash, &c.digest);
+        self.at += c.bytes.len();
+        self.w.write_all(&c.bytes)
+    }
+
+    /// The cross-reference table and the trailer naming `root` and `info`.
+    fn finish(self, root: usize, info: usize) -> io::Result<()> {
+        let size = self.offsets.len();
+        let mut xref = format!("xref\n0 {size}\n0000000000 65535 f \n").into_bytes();
+        for &o in &self.offsets[1..] {
+            xref.extend_from_slice(format!("{o:010} 00000 n \n").as_bytes());
+        }
+        let id: String = self
+            .hash
+            .to_be_bytes()
+            .iter()
+            .map(|b| format!("{b:02X}"))
+            .collect();
+        let start = self.at;
+        xref.extend_from_slice(
+            format!(
+                "trailer\n<</Size {size}/Root {root} 0 R/Info {info} 0 R/ID[<{id}><{id}>]>>\n\
+                 startxref\n{start}\n%%EOF"
+            )
+            .as_bytes(),
+        );
+        self.w.write_all(&xref)
+    }
 }
 
-/// Start of the last occurrence of `needle` in `hay`.
-fn find_last(hay: &[u8], needle: &[u8]) -> Option<usize> {
-    hay.windows(needle.len()).rposition(|w| w == needle)
-}
+/// FNV-1a's 128-bit offset basis.
+const FNV_OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
 
-/// FNV-1a, 128 bits: a content hash for the trailer `/ID` (not cryptographic, only unique).
-fn fnv128(bytes: &[u8]) -> [u8; 16] {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+/// FNV-1a, 128 bits, continued from `h` over `bytes`: a content hash for the trailer `/ID`
+/// (not cryptographic, only unique).
+fn fnv128(h: u128, bytes: &[u8]) -> u128 {
     const PRIME: u128 = 0x0000000001000000000000000000013b;
-    let h = bytes
+    bytes
         .iter()
-        .fold(OFFSET, |h, &b| (h ^ u128::from(b)).wrapping_mul(PRIME));
-    h.to_be_bytes()
+        .fold(h, |h, &b| (h ^ u128::from(b)).wrapping_mul(PRIME))
 }
 
 #[cfg(test)]
@@ -311,10 +486,11 @@ mod tests {
 
     #[test]
     fn content_hash_differs_for_different_bytes() {
-        assert_ne!(fnv128(b"a"), fnv128(b"b"));
+        assert_ne!(fnv128(FNV_OFFSET, b"a"), fnv128(FNV_OFFSET, b"b"));
+        assert_eq!(fnv128(FNV_OFFSET, b""), FNV_OFFSET);
         assert_eq!(
-            fnv128(b""),
-            0x6c62272e07bb014262b821756295c58du128.to_be_bytes()
+            fnv128(fnv128(FNV_OFFSET, b"ab"), b"c"),
+            fnv128(FNV_OFFSET, b"abc")
         );
     }
 }

@@ -1,8 +1,10 @@
 //! The page drawings of `assembly.pdf`: cover, ornament, assembly map, panel drawings and
-//! sheet layouts. Each returns [`PageDraft`]s; the title blocks are added by the caller.
+//! sheet layouts. A [`Plan`] lists the pages and draws any one of them on demand (so the
+//! pages can be drawn in parallel and never all be held at once); the title blocks are added
+//! by the caller.
 
 use super::canvas::{
-    bounds, fit_scale, scale_text, stroke_form, text_width, Align, Canvas, Fit, Rgb3, Stroke,
+    bounds, fit_scale, scale_text, stroke_form, text_width, Align, Canvas, Fit, Form, Rgb3, Stroke,
     BLACK, FRONT_FILL, GREY, HIGHLIGHT,
 };
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
@@ -12,7 +14,6 @@ use crate::fabricate::Plates;
 use crate::nest::{sheet_drawings, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
-use printpdf::ExternalXObject;
 use std::collections::HashMap;
 
 /// Space kept around a panel drawing for the edge texts, paper mm.
@@ -38,33 +39,83 @@ const ORNAMENT_PALETTE: [Rgb3; 8] = [
 ];
 const ORNAMENT_ADDED: Rgb3 = [0.85, 0.85, 0.85];
 
-/// The pages and the form XObjects they place.
-#[derive(Debug)]
-pub struct Drawings {
-    /// Every page, in order.
-    pub pages: Vec<PageDraft>,
-    /// The forms by name.
-    pub forms: Vec<(String, ExternalXObject)>,
+/// One page of the document.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Page {
+    /// Project, totals and the axonometric view.
+    Cover,
+    /// The flat ornament beside a small view of the shell.
+    Ornament,
+    /// Top view and two elevations, every panel labelled.
+    Map,
+    /// The `n`-th page of panel drawings.
+    Panels(usize),
+    /// The layout of the `n`-th used sheet.
+    Sheet(usize),
 }
 
-/// Every page, in order, and the forms they place.
-pub fn build(input: &AssemblyInput, frame: &Frame) -> Drawings {
-    let mut pages = vec![cover(input, frame)];
-    if let Some(o) = input.ornament {
-        pages.push(ornament_page(input.plates, o, frame));
-    }
-    pages.push(assembly_map(input.plates, frame));
-    let (panels, rim) = panel_pages(input, frame);
-    pages.extend(panels);
-    if let Some(l) = input.layout {
-        let labels: Vec<String> = (0..input.plates.plates.len()).map(panel_label).collect();
-        for (i, s) in sheet_drawings(l, input.plates, &labels).iter().enumerate() {
-            pages.push(sheet_page(l, i, s, frame));
+/// Every page of the document, in order, drawn on demand, and the form XObjects they place.
+#[derive(Debug)]
+pub struct Plan<'a> {
+    input: AssemblyInput<'a>,
+    frame: Frame,
+    pages: Vec<Page>,
+    cells: Cells,
+    sheets: Vec<SheetDrawing>,
+    /// The forms by name.
+    pub forms: Vec<(String, Form)>,
+}
+
+impl<'a> Plan<'a> {
+    /// The pages of `input` on pages of `frame`.
+    pub fn new(input: &AssemblyInput<'a>, frame: &Frame) -> Self {
+        let mut pages = vec![Page::Cover];
+        if input.ornament.is_some() {
+            pages.push(Page::Ornament);
+        }
+        pages.push(Page::Map);
+        let cells = Cells::new(input, frame);
+        let count = input.plates.plates.len();
+        pages.extend((0..count.div_ceil(cells.per_page())).map(Page::Panels));
+        let sheets = match input.layout {
+            Some(l) => {
+                let labels: Vec<String> = (0..count).map(panel_label).collect();
+                sheet_drawings(l, input.plates, &labels)
+            }
+            None => Vec::new(),
+        };
+        pages.extend((0..sheets.len()).map(Page::Sheet));
+        let forms = cells
+            .locator
+            .as_ref()
+            .map(|l| (RIM_FORM.to_string(), l.form(input.plates)))
+            .into_iter()
+            .collect();
+        Plan {
+            input: *input,
+            frame: *frame,
+            pages,
+            cells,
+            sheets,
+            forms,
         }
     }
-    Drawings {
-        pages,
-        forms: rim.map(|f| (RIM_FORM.to_string(), f)).into_iter().collect(),
+
+    /// The number of pages.
+    pub fn page_count(&self) -> usize {
+        self.pages.len()
+    }
+
+    /// Draws the `i`-th page (from 0); `None` past the last.
+    pub fn draw(&self, i: usize) -> Option<PageDraft> {
+        let (input, frame) = (&self.input, &self.frame);
+        Some(match *self.pages.get(i)? {
+            Page::Cover => cover(input, frame),
+            Page::Ornament => ornament_page(input.plates, input.ornament?, frame),
+            Page::Map => assembly_map(input.plates, frame),
+            Page::Panels(n) => panel_page(input, frame, &self.cells, n),
+            Page::Sheet(n) => sheet_page(input.layout?, n, self.sheets.get(n)?, frame),
+        })
     }
 }
 
@@ -324,10 +375,13 @@ fn rim_paths(plates: &Plates, view: &View) -> Vec<Vec<DVec2>> {
 /// The locator: the shell's rim in the axonometric view with one panel highlighted. The rim,
 /// not every panel, keeps a 1000-panel shell's PDF small; drawn once as the form [`RIM_FORM`]
 /// and placed in every cell, it keeps a 100 000-panel one small.
+#[derive(Debug)]
 struct Locator {
     view: View,
     /// The view fitted into the locator box, its lower-left corner at the origin.
     fit: Fit,
+    /// The locator box, mm.
+    room: DVec2,
 }
 
 impl Locator {
@@ -337,16 +391,17 @@ impl Locator {
         Locator {
             view,
             fit: Fit::exact(lo, hi, DVec2::ZERO, room),
+            room,
         }
     }
 
     /// The rim, drawn once for every locator.
-    fn form(&self, plates: &Plates, room: DVec2) -> ExternalXObject {
+    fn form(&self, plates: &Plates) -> Form {
         let paths: Vec<Vec<DVec2>> = rim_paths(plates, &self.view)
             .iter()
             .map(|p| self.fit.map_all(p))
             .collect();
-        stroke_form(&paths, Stroke::solid(GREY, 0.15), room)
+        stroke_form(&paths, Stroke::solid(GREY, 0.15), self.room)
     }
 
     /// The locator of `panel` with its box's lower-left corner at `at`.
@@ -392,66 +447,81 @@ fn panel_grid(input: &AssemblyInput) -> [usize; 2] {
         .map_or(grids[0].1, |g| g.1)
 }
 
-/// The panel pages and, when the cells have room for a locator, the rim form they place.
-fn panel_pages(input: &AssemblyInput, frame: &Frame) -> (Vec<PageDraft>, Option<ExternalXObject>) {
-    let plates = input.plates;
-    let [cols, rows] = panel_grid(input);
-    let per_page = cols * rows;
-    let cell = DVec2::new(frame.room.x / cols as f64, frame.room.y / rows as f64);
-    let locator = locator_room(cell).map(|room| (Locator::new(plates, room), room));
-    // Drawing box inside a cell: the left 70 %, below the label line.
-    let draw_room = DVec2::new(cell.x * 0.70, cell.y - 8.0) - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM);
-    // One scale per page, the largest at which its biggest panel fits: a long boundary panel
-    // does not shrink every other drawing.
-    let extent = |ids: std::ops::Range<usize>| {
-        plates.plates[ids]
-            .iter()
-            .filter_map(|p| bounds(p.outline.iter().chain(&p.inner_outline).copied()))
-            .map(|(lo, hi)| hi - lo)
-            .fold(DVec2::ZERO, DVec2::max)
-    };
-    let density = if plates.summary.volume_m3 > 0.0 {
-        plates.summary.mass_kg / plates.summary.volume_m3
-    } else {
-        0.0
-    };
-    let count = plates.plates.len();
-    let cells = Cells {
-        size: cell,
-        density,
-        locator: locator.as_ref().map(|(l, _)| l),
-    };
-    let pages = (0..count.div_ceil(per_page))
-        .map(|page| {
-            let mut c = Canvas::default();
-            let first = page * per_page;
-            let last = (first + per_page).min(count);
-            let n = fit_scale(extent(first..last), draw_room.max(DVec2::ONE));
-            for (k, id) in (first..last).enumerate() {
-                let (col, row) = (k % cols, k / cols);
-                let at =
-                    frame.at + DVec2::new(col as f64 * cell.x, (rows - 1 - row) as f64 * cell.y);
-                panel_cell(&mut c, input, &cells, id, at, n);
-            }
-            PageDraft {
-                canvas: c,
-                title: format!("Panels {} to {}", panel_label(first), panel_label(last - 1)),
-                scale: scale_text(n),
-            }
-        })
-        .collect();
-    let form = locator.map(|(l, room)| l.form(plates, room));
-    (pages, form)
-}
-
-/// What every panel cell shares.
-struct Cells<'a> {
+/// What every panel cell shares: the grid of a panel page and the locator.
+#[derive(Debug)]
+struct Cells {
+    /// Cells across and down a page.
+    cols: usize,
+    rows: usize,
     /// Cell size, mm.
     size: DVec2,
+    /// The drawing box inside a cell: the left 70 %, below the label line.
+    draw_room: DVec2,
     /// Material density, kg/m³.
     density: f64,
     /// The locator, when the cells have room for one.
-    locator: Option<&'a Locator>,
+    locator: Option<Locator>,
+}
+
+impl Cells {
+    fn new(input: &AssemblyInput, frame: &Frame) -> Self {
+        let plates = input.plates;
+        let [cols, rows] = panel_grid(input);
+        let size = DVec2::new(frame.room.x / cols as f64, frame.room.y / rows as f64);
+        let density = if plates.summary.volume_m3 > 0.0 {
+            plates.summary.mass_kg / plates.summary.volume_m3
+        } else {
+            0.0
+        };
+        Cells {
+            cols,
+            rows,
+            size,
+            draw_room: DVec2::new(size.x * 0.70, size.y - 8.0)
+                - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM),
+            density,
+            locator: locator_room(size).map(|room| Locator::new(plates, room)),
+        }
+    }
+
+    fn per_page(&self) -> usize {
+        self.cols * self.rows
+    }
+}
+
+/// The `page`-th page of panel drawings.
+fn panel_page(input: &AssemblyInput, frame: &Frame, cells: &Cells, page: usize) -> PageDraft {
+    let plates = input.plates;
+    let count = plates.plates.len();
+    let first = (page * cells.per_page()).min(count);
+    let last = (first + cells.per_page()).min(count);
+    // One scale per page, the largest at which its biggest panel fits: a long boundary panel
+    // does not shrink every other drawing.
+    let extent = plates.plates[first..last]
+        .iter()
+        .filter_map(|p| bounds(p.outline.iter().chain(&p.inner_outline).copied()))
+        .map(|(lo, hi)| hi - lo)
+        .fold(DVec2::ZERO, DVec2::max);
+    let n = fit_scale(extent, cells.draw_room.max(DVec2::ONE));
+    let mut c = Canvas::default();
+    for (k, id) in (first..last).enumerate() {
+        let (col, row) = (k % cells.cols, k / cells.cols);
+        let at = frame.at
+            + DVec2::new(
+                col as f64 * cells.size.x,
+                (cells.rows - 1 - row) as f64 * cells.size.y,
+            );
+        panel_cell(&mut c, input, cells, id, at, n);
+    }
+    PageDraft {
+        canvas: c,
+        title: format!(
+            "Panels {} to {}",
+            panel_label(first),
+            panel_label(last.saturating_sub(1))
+        ),
+        scale: scale_text(n),
+    }
 }
 
 /// One panel's drawing and data in the cell with its lower-left corner at `at`, at scale 1:n.
@@ -471,10 +541,9 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
     );
     // The drawing, outer face seen from outside, centred in the left 70 %.
     let draw_at = at + DVec2::splat(EDGE_TEXT_ROOM_MM);
-    let draw_room = DVec2::new(cell.x * 0.70, cell.y - 8.0) - DVec2::splat(2.0 * EDGE_TEXT_ROOM_MM);
     let (lo, hi) = bounds(plate.outline.iter().chain(&plate.inner_outline).copied())
         .unwrap_or((DVec2::ZERO, DVec2::ONE));
-    let fit = Fit::centred(lo, hi, draw_at, draw_room, n);
+    let fit = Fit::centred(lo, hi, draw_at, cells.draw_room, n);
     let outer = fit.map_all(&plate.outline);
     c.polygon(&outer, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.35)));
     if plate.inner_outline != plate.outline {
@@ -547,7 +616,7 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
         );
         y -= DATA_LINE_MM * size / 2.4;
     }
-    if let Some(l) = cells.locator {
+    if let Some(l) = &cells.locator {
         l.draw(c, plates, id, DVec2::new(col.x, at.y + 2.0));
     }
 }
