@@ -9,6 +9,7 @@ use plateshell::planarize::{planarize, PlanarizeInput};
 use plateshell::{fabricate, ornament, surface};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::path::Path;
+use std::sync::Arc;
 
 fn job(cells: [usize; 2]) -> Job {
     let text = format!(
@@ -71,7 +72,7 @@ fn bench(c: &mut Criterion) {
             .clone()
             .expect("the bench job has [fabricate]");
         g.bench_with_input(BenchmarkId::new("plates", n), &mesh, |b, mesh| {
-            b.iter(|| fabricate::make_plates(mesh, surf.as_ref(), &fab))
+            b.iter(|| fabricate::make_plates(Arc::clone(mesh), surf.as_ref(), &fab))
         });
     }
     g.finish();

@@ -17,6 +17,7 @@ use crate::surface::{self, SurfaceSummary};
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Samples per side of the uv grid the surface summary is measured on.
@@ -202,7 +203,7 @@ pub fn run(
     let plates = job
         .fabricate
         .as_ref()
-        .map(|spec| fabricate::make_plates(&planarized.mesh, surface.as_ref(), spec));
+        .map(|spec| fabricate::make_plates(Arc::clone(&planarized.mesh), surface.as_ref(), spec));
     if plates.is_some() {
         clock.lap("plates");
     }

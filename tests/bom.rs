@@ -125,7 +125,7 @@ fn frustum_plates() -> Plates {
         .expect("parses")
         .resolve()
         .expect("valid");
-    make_plates(&frustum_mesh(), &Flat, &spec)
+    make_plates(frustum_mesh().into(), &Flat, &spec)
 }
 
 /// A written table as (header, rows) of strings.
@@ -234,7 +234,7 @@ fn square_joints_are_priced_as_square_cuts() {
         .expect("parses")
         .resolve()
         .expect("valid");
-    let plates = make_plates(&frustum_mesh(), &Flat, &spec);
+    let plates = make_plates(frustum_mesh().into(), &Flat, &spec);
     let bom = Bom::new(&plates, None, 50.0);
     let panels = table(|w| bom::write_panels_csv(w, &bom));
     // A prism A × A × T.

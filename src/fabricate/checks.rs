@@ -25,6 +25,7 @@ pub fn check(
     let short = short_edges(mesh, plates, spec.min_edge_mm);
     let sharp = sharp_corners(plates, spec.min_angle_deg);
     let tangled = tangled_inner_faces(plates, spec.joint);
+    let counts = [steep.count, short.count, sharp.count, tangled.count];
     push(
         &mut diagnostics,
         Level::Error,
@@ -33,14 +34,14 @@ pub fn check(
             "bevels steeper than max_bevel_deg = {}°",
             spec.max_bevel_deg
         ),
-        &steep,
+        steep,
     );
     push(
         &mut diagnostics,
         Level::Warning,
         "short-edge",
         &format!("edges shorter than min_edge_mm = {} mm", spec.min_edge_mm),
-        &short,
+        short,
     );
     push(
         &mut diagnostics,
@@ -50,76 +51,85 @@ pub fn check(
             "corners sharper than min_angle_deg = {}°",
             spec.min_angle_deg
         ),
-        &sharp,
+        sharp,
     );
     push(
         &mut diagnostics,
         Level::Error,
         "plate-self-intersects",
         "plates whose inner face self-intersects through the thickness",
-        &tangled,
+        tangled,
     );
-    let summary = summarize(
-        mesh,
-        plates,
-        edges,
-        spec,
-        [&steep, &short, &sharp, &tangled],
-    );
+    let summary = summarize(mesh, plates, edges, spec, counts);
     (summary, diagnostics)
 }
 
-/// One offender: the panels it concerns and what to say about it.
-struct Finding {
+/// The offenders of one check: how many, the first few quoted, and every panel they concern.
+/// A small shell at a fine spacing can have an offender on every edge, so the texts of the
+/// others are never made.
+#[derive(Debug, Default)]
+struct Findings {
+    count: usize,
+    quoted: Vec<String>,
     panels: Vec<usize>,
-    text: String,
 }
 
-fn push(out: &mut Vec<Diagnostic>, level: Level, code: &str, what: &str, found: &[Finding]) {
-    if found.is_empty() {
+impl Findings {
+    /// Records one offender concerning `panels`; `text` is called only for the quoted few.
+    fn add(&mut self, panels: &[usize], text: impl FnOnce() -> String) {
+        self.count += 1;
+        if self.quoted.len() < MAX_QUOTED {
+            self.quoted.push(text());
+        }
+        for &p in panels {
+            // Offenders come panel by panel: skip the repeats here, dedup the rest later.
+            if self.panels.last() != Some(&p) {
+                self.panels.push(p);
+            }
+        }
+    }
+}
+
+fn push(out: &mut Vec<Diagnostic>, level: Level, code: &str, what: &str, found: Findings) {
+    if found.count == 0 {
         return;
     }
-    let mut quoted: Vec<&str> = found
-        .iter()
-        .take(MAX_QUOTED)
-        .map(|f| f.text.as_str())
-        .collect();
-    let more = found.len().saturating_sub(MAX_QUOTED);
+    let Findings {
+        count,
+        mut quoted,
+        panels,
+    } = found;
+    let more = count.saturating_sub(MAX_QUOTED);
     let tail = if more > 0 {
         format!(" …and {more} more")
     } else {
         String::new()
     };
     quoted.sort_unstable();
-    let message = format!("{} {what}: {}{tail}", found.len(), quoted.join(", "));
-    let panels = found
-        .iter()
-        .flat_map(|f| f.panels.iter().copied())
-        .collect();
+    let message = format!("{count} {what}: {}{tail}", quoted.join(", "));
     out.push(Diagnostic::new(level, code, message).with_panels(panels));
 }
 
-fn steep_bevels(mesh: &PanelMesh, edges: &[EdgeCut], limit: f64) -> Vec<Finding> {
-    mesh.edges
-        .iter()
-        .zip(edges)
-        .filter(|(_, c)| c.bevel_deg.abs() > limit)
-        .map(|(e, c)| Finding {
-            panels: e.panels.clone(),
-            text: format!("{} {:+.2}°", edge_label(e.id), c.bevel_deg),
-        })
-        .collect()
+fn steep_bevels(mesh: &PanelMesh, edges: &[EdgeCut], limit: f64) -> Findings {
+    let mut found = Findings::default();
+    for (e, c) in mesh.edges.iter().zip(edges) {
+        if c.bevel_deg.abs() > limit {
+            found.add(&e.panels, || {
+                format!("{} {:+.2}°", edge_label(e.id), c.bevel_deg)
+            });
+        }
+    }
+    found
 }
 
-fn short_edges(mesh: &PanelMesh, plates: &[Plate], limit: f64) -> Vec<Finding> {
-    let mut found = Vec::new();
+fn short_edges(mesh: &PanelMesh, plates: &[Plate], limit: f64) -> Findings {
+    let mut found = Findings::default();
     for (p, plate) in mesh.panels.iter().zip(plates) {
         for (face, ring) in [("outer", &plate.outline), ("inner", &plate.inner_outline)] {
             for (i, len) in side_lengths(ring).enumerate() {
                 if len < limit {
-                    found.push(Finding {
-                        panels: vec![p.id],
-                        text: format!("{} side {i} ({face}) {len:.2} mm", panel_label(p.id)),
+                    found.add(&[p.id], || {
+                        format!("{} side {i} ({face}) {len:.2} mm", panel_label(p.id))
                     });
                 }
             }
@@ -150,15 +160,12 @@ pub fn corner_angles(ring: &[DVec2]) -> Vec<f64> {
         .collect()
 }
 
-fn sharp_corners(plates: &[Plate], limit: f64) -> Vec<Finding> {
-    let mut found = Vec::new();
+fn sharp_corners(plates: &[Plate], limit: f64) -> Findings {
+    let mut found = Findings::default();
     for (id, plate) in plates.iter().enumerate() {
         for (i, a) in corner_angles(&plate.outline).into_iter().enumerate() {
             if a < limit && !degenerate_corner(&plate.outline, i) {
-                found.push(Finding {
-                    panels: vec![id],
-                    text: format!("{} corner {i} {a:.1}°", panel_label(id)),
-                });
+                found.add(&[id], || format!("{} corner {i} {a:.1}°", panel_label(id)));
             }
         }
     }
@@ -172,19 +179,17 @@ fn degenerate_corner(ring: &[DVec2], i: usize) -> bool {
     tiny(ring[i], ring[(i + 1) % n]) || tiny(ring[i], ring[(i + n - 1) % n])
 }
 
-fn tangled_inner_faces(plates: &[Plate], joint: Joint) -> Vec<Finding> {
+fn tangled_inner_faces(plates: &[Plate], joint: Joint) -> Findings {
+    let mut found = Findings::default();
     if joint == Joint::Square {
-        return Vec::new();
+        return found;
     }
-    plates
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| is_simple(&p.outline) && !is_simple(&p.inner_outline))
-        .map(|(id, _)| Finding {
-            panels: vec![id],
-            text: panel_label(id),
-        })
-        .collect()
+    for (id, p) in plates.iter().enumerate() {
+        if is_simple(&p.outline) && !is_simple(&p.inner_outline) {
+            found.add(&[id], || panel_label(id));
+        }
+    }
+    found
 }
 
 fn summarize(
@@ -192,7 +197,7 @@ fn summarize(
     plates: &[Plate],
     edges: &[EdgeCut],
     spec: &Fabrication,
-    [steep, short, sharp, tangled]: [&[Finding]; 4],
+    [steep, short, sharp, tangled]: [usize; 4],
 ) -> PlateSummary {
     let mut bevels: Vec<f64> = mesh
         .edges
@@ -218,10 +223,10 @@ fn summarize(
         joint: spec.joint.name(),
         scale: spec.scale,
         bevel_deg: [pick(0.0), pick(0.5), pick(1.0)],
-        bevels_over_limit: steep.len(),
-        short_edges: short.len(),
-        sharp_corners: sharp.len(),
-        nonsimple_inner: tangled.len(),
+        bevels_over_limit: steep,
+        short_edges: short,
+        sharp_corners: sharp,
+        nonsimple_inner: tangled,
         max_square_gap_mm: edges
             .iter()
             .filter_map(|c| c.square_gap_mm)

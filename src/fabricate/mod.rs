@@ -22,6 +22,7 @@ use crate::surface::Surface;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// Conditioning floor of the offset solve (|det| of the three unit normals). The same floor as
 /// the TPI vertices': an offset vertex is as well conditioned as the vertex it comes from, and a
@@ -94,8 +95,9 @@ pub struct PlateSummary {
 /// The plated shell.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Plates {
-    /// The panel mesh scaled and with every vertex on the outer face.
-    pub mesh: PanelMesh,
+    /// The panel mesh scaled and with every vertex on the outer face (the planarized mesh
+    /// itself, shared, at scale 1 with the outer face as reference).
+    pub mesh: Arc<PanelMesh>,
     /// Inner point per vertex (the exact mitre point), mm.
     pub inner: Vec<DVec3>,
     /// One plate per panel, by panel id.
@@ -114,10 +116,18 @@ pub struct Plates {
 
 /// Makes the plates of `mesh` (pure). `surface` gives the u/v iso-line directions for
 /// `grain = "u" | "v"`.
-pub fn make_plates(mesh: &PanelMesh, surface: &dyn Surface, spec: &Fabrication) -> Plates {
+///
+/// At scale 1 with the outer face as reference the plates' mesh is `mesh` itself, shared rather
+/// than copied (at a million seeds the copy would be a third of the peak memory).
+pub fn make_plates(mesh: Arc<PanelMesh>, surface: &dyn Surface, spec: &Fabrication) -> Plates {
     let t = spec.thickness();
     let outer_shift = spec.reference.depth() * t;
-    let mesh = shift_panels(scaled(mesh.clone(), spec.scale), outer_shift);
+    let mesh = if spec.scale == 1.0 && outer_shift == 0.0 {
+        mesh
+    } else {
+        let owned = Arc::unwrap_or_clone(mesh);
+        Arc::new(shift_panels(scaled(owned, spec.scale), outer_shift))
+    };
     // Every vertex, edge and plate is independent: parallel, collected in index order.
     let inner: Vec<DVec3> = (0..mesh.vertices.len())
         .into_par_iter()

@@ -171,7 +171,7 @@ const TOL: f64 = 1e-9 * R;
 
 #[test]
 fn cube_plates_have_the_exact_inner_cube_and_45_degree_mitres() {
-    let plates = make_plates(&cube(R), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
     for (v, inner) in plates.mesh.vertices.iter().zip(&plates.inner) {
         let want = v.point * ((R - T) / R);
         assert!((*inner - want).length() < TOL, "{inner} vs {want}");
@@ -194,7 +194,7 @@ fn cube_plates_have_the_exact_inner_cube_and_45_degree_mitres() {
 
 #[test]
 fn side_quads_are_planar_in_the_bisector_plane_and_shared() {
-    let plates = make_plates(&cube(R), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
     let m = &plates.mesh;
     for e in &m.edges {
         let [a, b] = e.vertices;
@@ -217,7 +217,7 @@ fn side_quads_are_planar_in_the_bisector_plane_and_shared() {
 
 #[test]
 fn plate_volumes_sum_to_the_hollow_cube() {
-    let plates = make_plates(&cube(R), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
     let frustum = T / 3.0 * (4.0 * R * R + 4.0 * (R - T) * (R - T) + 4.0 * R * (R - T));
     for p in &plates.plates {
         assert!(
@@ -236,7 +236,7 @@ fn plate_volumes_sum_to_the_hollow_cube() {
 
 #[test]
 fn outlines_are_congruent_with_the_faces_and_counter_clockwise() {
-    let plates = make_plates(&cube(R), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
     let m = &plates.mesh;
     for (p, plate) in m.panels.iter().zip(&plates.plates) {
         assert!(crate::geom::signed_area(&plate.outline) > 0.0);
@@ -271,7 +271,7 @@ fn outlines_are_congruent_with_the_faces_and_counter_clockwise() {
 fn mid_and_inner_references_keep_the_tangent_planes_inside_the_plate() {
     for (reference, depth) in [(Reference::Mid, 0.5), (Reference::Inner, 1.0)] {
         let text = format!("thickness_mm = 100.0\nreference = \"{}\"", reference.name());
-        let plates = make_plates(&cube(R), &Unused, &spec(&text));
+        let plates = make_plates(cube(R).into(), &Unused, &spec(&text));
         for (p, s) in plates.mesh.panels.iter().zip(&plates.mesh.seeds) {
             // The seed lies on the reference face, depth·t below the outer face.
             let d = p.plane.signed_distance(s.geo.point) + depth * T;
@@ -290,7 +290,7 @@ fn mid_and_inner_references_keep_the_tangent_planes_inside_the_plate() {
 #[test]
 fn square_joints_make_prisms_and_report_the_inner_overlap() {
     let plates = make_plates(
-        &cube(R),
+        cube(R).into(),
         &Unused,
         &spec("thickness_mm = 100.0\njoint = \"square\""),
     );
@@ -308,7 +308,11 @@ fn square_joints_make_prisms_and_report_the_inner_overlap() {
 
 #[test]
 fn scale_multiplies_the_geometry_but_not_the_thickness() {
-    let plates = make_plates(&cube(R), &Unused, &spec("thickness_mm = 3.0\nscale = 0.05"));
+    let plates = make_plates(
+        cube(R).into(),
+        &Unused,
+        &spec("thickness_mm = 3.0\nscale = 0.05"),
+    );
     let r = R * 0.05;
     for (v, inner) in plates.mesh.vertices.iter().zip(&plates.inner) {
         assert!((v.point.abs() - DVec3::splat(r)).length() < 1e-9 * r);
@@ -319,7 +323,7 @@ fn scale_multiplies_the_geometry_but_not_the_thickness() {
 #[test]
 fn bevels_over_the_limit_are_errors_naming_the_panels() {
     let plates = make_plates(
-        &cube(R),
+        cube(R).into(),
         &Unused,
         &spec("thickness_mm = 100.0\nmax_bevel_deg = 30.0"),
     );

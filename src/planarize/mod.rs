@@ -36,6 +36,7 @@ use crate::surface::{Surface, UvDomain};
 use glam::{DVec2, DVec3};
 
 use rayon::prelude::*;
+use std::sync::Arc;
 use tpi::{Corner, Ctx, VKey};
 
 /// What the planarization stage needs besides the surface and the `[planarize]` spec.
@@ -54,8 +55,9 @@ pub struct PlanarizeInput {
 /// The stage's result: the panel mesh and its quality figures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Planarized {
-    /// The watertight (except for `paper`) mesh of planar panels.
-    pub mesh: PanelMesh,
+    /// The watertight (except for `paper`) mesh of planar panels; shared with the plates when
+    /// they use it unchanged.
+    pub mesh: Arc<PanelMesh>,
     /// Quality figures (report.json `quality`).
     pub quality: Quality,
     /// What the neighbour strategy did (flips, one-sided pairs).
@@ -145,9 +147,9 @@ pub fn planarize(
     };
 
     let mut stats = TpiStats::default();
-    let (polys, reverse) = match &hood {
+    let (polys, reverse) = match hood {
         Neighbourhood::Global(t) => {
-            let (mut triangles, mut tri_v, peeled) = solve_and_peel(&ctx, t.triangles.clone());
+            let (mut triangles, mut tri_v, peeled) = solve_and_peel(&ctx, t.triangles);
             stats.peeled = peeled;
             if matches!(
                 spec.neighbours,
@@ -299,7 +301,7 @@ pub fn planarize(
     mesh.diagnostics = diags;
     let quality = quality::measure(surface, &input.domain, &mesh, &stats);
     Ok(Planarized {
-        mesh,
+        mesh: Arc::new(mesh),
         quality,
         neighbour_stats,
         tpi_stats: stats,

@@ -227,7 +227,10 @@ fn sphere_like(strategy: crate::job::NeighbourStrategy, ellipsoid: bool) -> (usi
     }
     .expect("planarize");
     assert_sane(&r.mesh);
-    (assert_inside_all_planes(&r.mesh), r.mesh)
+    (
+        assert_inside_all_planes(&r.mesh),
+        Arc::unwrap_or_clone(r.mesh),
+    )
 }
 
 #[test]
