@@ -8,6 +8,7 @@ pub mod labels;
 pub mod model;
 pub mod nest_json;
 pub mod nest_svg;
+pub mod num;
 pub mod obj;
 pub mod ornament_svg;
 pub mod pdf;

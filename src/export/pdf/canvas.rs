@@ -6,7 +6,6 @@
 //! an `f32` in its shortest round-trip decimal form (what lopdf writes for a real).
 
 use glam::DVec2;
-use std::fmt;
 
 /// An RGB colour, components 0–1.
 pub type Rgb3 = [f32; 3];
@@ -66,21 +65,10 @@ pub enum Align {
     Right,
 }
 
-/// `fmt::Write` into a byte buffer (never fails).
-struct Bytes<'a>(&'a mut Vec<u8>);
-
-impl fmt::Write for Bytes<'_> {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        self.0.extend_from_slice(s.as_bytes());
-        Ok(())
-    }
-}
-
 /// Appends `x`: the shortest decimal that reads back as the same `f32`, never in exponent
 /// form (`0`, `0.45`, `1190.5513`).
 pub fn write_real(out: &mut Vec<u8>, x: f32) {
-    // Writing into a Vec cannot fail.
-    let _ = fmt::Write::write_fmt(&mut Bytes(out), format_args!("{x}"));
+    crate::export::num::push(out, x);
 }
 
 /// Appends a line with the operands `xs` and then `operator`.
