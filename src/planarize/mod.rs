@@ -7,9 +7,9 @@
 //!
 //! Conventions:
 //! - Panel cycles are counter-clockwise seen from the normal's tip. A global triangulation is
-//!   counter-clockwise in uv; whether that is counter-clockwise on the surface is computed per
-//!   seed from the sign of (S_u × S_v)·n (negative with `flip_normal` or a left-handed
-//!   parametrisation), never assumed.
+//!   counter-clockwise in uv, and so counter-clockwise seen from the normal unless
+//!   `flip_normal` is set: the normal is always S_u × S_v normalised (a left-handed
+//!   parametrisation turns the normal, not the order), negated by `flip_normal`.
 //! - Cut planes have their normal pointing out of the shell: the inside is
 //!   `signed_distance ≤ 0`, the side holding the surface point over the domain (or region)
 //!   centre.
@@ -100,23 +100,9 @@ pub fn planarize(
         spec.max_flip_rounds,
     )?;
 
-    // Orientation: uv-ccw is ccw seen from the normal where (S_u × S_v)·n > 0.
-    let handed: Vec<f64> = seeds
-        .par_iter()
-        .map(|s| {
-            let d = surface.eval(s.uv.x, s.uv.y);
-            d.su.cross(d.sv).dot(s.geo.normal)
-        })
-        .collect();
-    let negative = handed.iter().filter(|&&x| x < 0.0).count();
-    let reverse = negative * 2 > n;
-    if negative != 0 && negative != n {
-        diags.push(Diagnostic::new(
-            Level::Warning,
-            "mixed-orientation",
-            format!("the parametrisation's handedness changes over the seeds ({negative} of {n} left-handed); panels follow the majority"),
-        ));
-    }
+    // Orientation: every seed's normal is S_u × S_v normalised, negated with `flip_normal`
+    // (`Surface::geometry`), so uv-ccw is ccw seen from the normal exactly when not flipped.
+    let reverse = input.flip_normal;
 
     let h = spacing(&seeds, &hood);
     let mut lo = DVec3::splat(f64::INFINITY);
@@ -196,7 +182,7 @@ pub fn planarize(
                         .map(|&t_idx| (tri_key(t_idx), tri_v[t_idx].0, tri_v[t_idx].1))
                         .collect();
                     let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
-                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, handed[i] > 0.0, far)
+                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, !reverse, far)
                         .map_err(|_| tpi::unclosed(&seeds[i]))
                 })
                 .collect();
