@@ -1,16 +1,25 @@
 //! Nesting benches: construction plus a fixed improvement budget on star-shaped parts, sweeping
-//! the number of parts; and CLT panels (hexagon-ish convex plates of 1–3 m) on 2950 × 16000
-//! master panels, 100 and 1,000 of them (issue 11: 1,000 panels within 2 sheets of the area
-//! lower bound in at most 60 s).
+//! the number of parts; and CLT panels on 2950 × 16000 master panels (issue 11: 1,000 panels
+//! within 2 sheets of the area lower bound in at most 60 s), in two sets:
 //!
-//! `NEST_ONCE=1000 cargo bench --bench nest` nests that many CLT panels once and prints the
-//! sheets, the lower bound and the time instead of benchmarking (`NEST_ITERATIONS=k` sets the
-//! improvement budget; the bench uses the construction only).
+//! - `hex`: random hexagons of 1–3 m across, 100 and 1,000 of them — a stress case: most are
+//!   wider than half the sheet and their sizes vary threefold;
+//! - `dome`: the 960 plates of an actual plateshell shell at CLT scale (an ellipsoid dome of
+//!   100 m × 72 m × 18 m, a hex ornament of 40 × 24 cells, clt-3, grain along the longest
+//!   edge): similar-sized convex panels of about 2.2 × 1.4 m, as real plate shells have.
+//!
+//! `NEST_ONCE=1000 cargo bench --bench nest` nests that many hexagons once and prints the
+//! sheets, the lower bound and the time instead of benchmarking; `NEST_SET=dome` nests the
+//! dome's plates instead (`NEST_ONCE` then only switches to the single run). `NEST_ITERATIONS=k`
+//! sets the improvement budget (the bench uses the construction only); `NEST_DUMP=path` writes
+//! the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
 use glam::DVec2;
 use plateshell::job::{Nesting, Rotation, Sheet};
 use plateshell::nest::nest_parts;
+use plateshell::pipeline::{Options, Stop};
+use std::path::Path;
 use std::time::Instant;
 
 fn lcg(seed: u64) -> impl FnMut() -> f64 {
@@ -83,6 +92,46 @@ fn clt_panels(n: usize) -> Vec<Vec<DVec2>> {
         .collect()
 }
 
+/// The `dome` set's job: an ellipsoid dome at CLT scale, cut into about 1,000 plates.
+const DOME_JOB: &str = r#"
+[job]
+name = "CLT dome (nest bench)"
+units = "m"
+
+[surface]
+type = "ellipsoid"
+radii = [50.0, 36.0, 18.0]
+[surface.domain]
+u = [-70.0, 70.0]
+v = [15.0, 78.0]
+
+[ornament]
+lattice = "hex"
+cells = [40, 24]
+symmetry = "p1"
+
+[planarize]
+neighbours = "exact"
+
+[fabricate]
+material = "clt-3"
+reference = "outer"
+joint = "mitre"
+grain = "longest-edge"
+"#;
+
+/// The footprints of the dome's plates, in their frames (grain along x).
+fn dome_panels() -> Vec<Vec<DVec2>> {
+    let job = plateshell::job::parse(DOME_JOB, Path::new("dome.toml")).expect("a valid job");
+    let options = Options {
+        stop: Stop::AfterPlates,
+        ..Options::default()
+    };
+    let outcome = plateshell::pipeline::run(&job, &options, &|_| {}).expect("the dome runs");
+    let plates = outcome.plates.expect("the job has [fabricate]");
+    plateshell::nest::footprints(&plates)
+}
+
 fn clt_spec() -> Nesting {
     Nesting {
         sheets: vec![Sheet {
@@ -137,13 +186,26 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    let ps = dome_panels();
+    let mut group = c.benchmark_group("clt_dome");
+    group.sample_size(10);
+    group.bench_with_input(BenchmarkId::from_parameter(ps.len()), &ps, |b, ps| {
+        b.iter(|| nest_parts(ps, &spec, &|_| {}))
+    });
+    group.finish();
 }
 
 criterion_group!(benches, bench);
 
 fn main() {
     if let Some(n) = std::env::var("NEST_ONCE").ok().and_then(|v| v.parse().ok()) {
-        let ps = clt_panels(n);
+        let dome = std::env::var("NEST_SET").is_ok_and(|v| v == "dome");
+        let (set, ps) = if dome {
+            ("dome", dome_panels())
+        } else {
+            ("hex", clt_panels(n))
+        };
         let t = Instant::now();
         let mut spec = clt_spec();
         if let Some(it) = std::env::var("NEST_ITERATIONS")
@@ -155,7 +217,9 @@ fn main() {
         let layout = nest_parts(&ps, &spec, &|_| {});
         let s = &layout.summary;
         println!(
-            "clt {n} panels: {} sheets, lower bound {}, utilization {:.3}, {} iterations, {:.1} s",
+            "clt {set} {} panels: {} sheets, lower bound {}, utilization {:.3}, {} iterations, \
+             {:.1} s",
+            ps.len(),
             s.sheets_used,
             s.lower_bound,
             s.utilization,

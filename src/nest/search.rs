@@ -3,9 +3,11 @@
 //! Construction fills one sheet at a time, greedily: at each step the free pose of highest
 //! value over all part types left. Candidates dock a part (one of its edges along an
 //! anti-parallel obstacle edge — a placed part's or the bin's border — at the docking distance,
-//! one end at either end of it, slid along it when a third part is in the way), lock it (both
-//! edges at one of its vertices along two obstacle edges), or are its bottom-left pose (the
-//! sheet's corner, the neighbours' corners and a few seeded samples, pushed down and left).
+//! one end at either end of it, slid along it when a third part is in the way), lock it (two
+//! of its edges along two obstacle edges at once), or are its bottom-left pose (the sheet's
+//! corner, the neighbours' corners and a few seeded samples, pushed down and left). Edges that
+//! are only nearly anti-parallel *lean*: the nearer end of the part's edge docks, the wedge
+//! stays open, and the touching value counts it less the wider the wedge.
 //! Values (touching fraction, whole-edge touches, lock bonus, area, bottom-left) are computed
 //! before the collision test and candidates are tested best first, lazily. Improvement then
 //! repeats, for a fixed seeded number of iterations and at most until the time limit: take the
@@ -71,6 +73,16 @@ const SLIDE_REFINE: usize = 6;
 const FULL_TOUCH: f64 = 1e-3;
 /// Two fully touched edges lock a pose when their directions differ by more than ~6°.
 const LOCK_SINE: f64 = 0.1;
+/// A part edge *leans* on an obstacle edge when their directions are anti-parallel within this
+/// sine (≈ 11.5°). Real plate outlines are seldom exactly parallel to a neighbour's (grain
+/// rotation allows only 0° and 180°), so a part docks against a leaning edge at the nearer
+/// end's contact, the wedge between them left open; beyond ~12° the wedge of a 1 m edge is
+/// wider than 200 mm and a bottom-left push does as well.
+const LEAN_SINE: f64 = 0.2;
+/// A leaning edge counts as touching with a weight falling linearly from 1 at the separation to
+/// 0 at the separation plus this fraction of the part's size (100 mm for a 2 m panel): the
+/// narrower the wedge it leaves, the better the pose.
+const LEAN_GAP_REL: f64 = 0.05;
 /// Weight of the part's area (relative to the largest part left) against its touching fraction
 /// in the greedy choice of the next part and pose (tuned on the jigsaw test: 0.1–0.6 tried).
 const AREA_WEIGHT: f64 = 0.6;
@@ -257,6 +269,9 @@ struct PartData {
     oriented: Vec<(DVec2, DVec2)>,
     /// The oriented shape (pose without translation), counter-clockwise.
     polys: Vec<Vec<DVec2>>,
+    /// Per orientation and edge (vertex i to i + 1): the direction bucket of the reversed edge,
+    /// where its anti-parallel obstacle edges are indexed (an atan2 saved per lookup).
+    reversed_buckets: Vec<Vec<usize>>,
 }
 
 struct BinData {
@@ -300,6 +315,11 @@ fn n_buckets() -> usize {
     (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize
 }
 
+/// Direction buckets either side of a direction's own that may hold a leaning edge.
+fn lean_buckets() -> usize {
+    (LEAN_SINE.asin() / ANGLE_BUCKET).ceil() as usize + 1
+}
+
 fn bucket_of(t: DVec2) -> usize {
     let a = t.y.atan2(t.x) + std::f64::consts::PI;
     ((a / ANGLE_BUCKET).floor() as usize).min(n_buckets() - 1)
@@ -325,12 +345,18 @@ impl SheetState {
         self.edges.push(e);
     }
 
-    /// Obstacle edges roughly anti-parallel to the unit direction `t`.
+    /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` (and some
+    /// more: every edge of the direction buckets that may hold one).
     fn antiparallel(&self, t: DVec2) -> impl Iterator<Item = (usize, &Edge)> + '_ {
+        self.antiparallel_at(bucket_of(-t), t)
+    }
+
+    /// [`SheetState::antiparallel`] given `k`, the direction bucket of −`t`.
+    fn antiparallel_at(&self, k: usize, t: DVec2) -> impl Iterator<Item = (usize, &Edge)> + '_ {
         let n = n_buckets();
-        let k = bucket_of(-t);
-        [(k + n - 1) % n, k, (k + 1) % n]
-            .into_iter()
+        let span = lean_buckets();
+        (0..=2 * span)
+            .map(move |j| (k + n + j - span) % n)
             .flat_map(move |b| self.index[b].iter().map(|&i| (i, &self.edges[i])))
             .filter(move |(_, f)| f.t.dot(t) < 0.0)
     }
@@ -359,8 +385,15 @@ struct Cand {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum CandKind {
-    /// Docked to an obstacle edge with direction `slide`; not collision-checked yet.
-    Dock { slide: DVec2, max_slide: f64 },
+    /// Docked to an obstacle edge with direction `slide`; not collision-checked yet. Only an
+    /// `exact` dock (every edge along a parallel obstacle edge) is slid or jiggled free when it
+    /// collides: a leaning one that collides has a third part in its wedge and is dropped, which
+    /// keeps the collision tests few where leaning docks are many.
+    Dock {
+        slide: DVec2,
+        max_slide: f64,
+        exact: bool,
+    },
     /// The bottom-left search of the part, not run yet.
     Fallback,
     /// Checked: free at `translation`.
@@ -451,6 +484,16 @@ impl<'a> Solver<'a> {
                 area: super::geometry::signed_area(&p.shape).abs(),
                 perimeter: super::geometry::perimeter(&p.shape),
                 oriented: polys.iter().map(|q| bbox(q)).collect(),
+                reversed_buckets: polys
+                    .iter()
+                    .map(|q| {
+                        (0..q.len())
+                            .map(|i| {
+                                Edge::new(q[i], q[(i + 1) % q.len()]).map_or(0, |e| bucket_of(-e.t))
+                            })
+                            .collect()
+                    })
+                    .collect(),
                 polys,
             });
         }
@@ -657,9 +700,15 @@ impl<'a> Solver<'a> {
         (TOUCH_BAND * self.problem.clearance).max(TOUCH_REL * lo.distance(hi))
     }
 
-    /// Whether obstacle edge `f` and part edge `e` are anti-parallel enough to dock.
+    /// Whether obstacle edge `f` and part edge `e` are anti-parallel enough to touch along
+    /// their length.
     fn parallel(&self, e: &Edge, f: &Edge) -> bool {
         e.t.perp_dot(f.t).abs() * e.len.min(f.len) <= DOCK_DRIFT * self.problem.clearance
+    }
+
+    /// Whether part edge `e` leans on the anti-parallel obstacle edge `f` (see LEAN_SINE).
+    fn leans(e: &Edge, f: &Edge) -> bool {
+        e.t.perp_dot(f.t).abs() <= LEAN_SINE
     }
 
     /// How the part (oriented `oi`, at `t`) runs along the obstacle edges within the touching
@@ -672,30 +721,45 @@ impl<'a> Solver<'a> {
             self.problem.separation - c,
             self.problem.separation + self.band(part),
         );
+        let (blo, bhi) = self.parts[part].oriented[oi];
+        let lean_gap = LEAN_GAP_REL * blo.distance(bhi);
         let poly = &self.parts[part].polys[oi];
         let mut out = Touch::default();
         let mut first_full: Option<DVec2> = None;
         for i in 0..poly.len() {
             let (p, q) = (poly[i] + t, poly[(i + 1) % poly.len()] + t);
             let Some(e) = Edge::new(p, q) else { continue };
-            let mut along = 0.0;
-            for (_, f) in sheet.antiparallel(e.t) {
-                if !self.parallel(&e, f) {
+            let (mut along, mut leaning) = (0.0, 0.0);
+            let k = self.parts[part].reversed_buckets[oi][i];
+            for (_, f) in sheet.antiparallel_at(k, e.t) {
+                if !Self::leans(&e, f) {
                     continue;
                 }
                 let n = f.normal();
                 let (d1, d2) = ((p - f.a).dot(n), (q - f.a).dot(n));
-                if d1.min(d2) < dmin || d1.max(d2) > dmax {
+                let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
+                if self.parallel(&e, f) && d1.min(d2) >= dmin && d1.max(d2) <= dmax {
+                    let lo = s1.min(s2).max(0.0);
+                    let hi = s1.max(s2).min(f.len);
+                    if hi > lo {
+                        along += hi - lo;
+                    }
                     continue;
                 }
-                let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
-                let lo = s1.min(s2).max(0.0);
-                let hi = s1.max(s2).min(f.len);
-                if hi > lo {
-                    along += hi - lo;
+                // Leaning: the part of e beside f, at gaps from ga to gb.
+                if s1 == s2 {
+                    continue;
                 }
+                let u = |s: f64| ((s - s1) / (s2 - s1)).clamp(0.0, 1.0);
+                let (u1, u2) = (u(0.0), u(f.len));
+                let (u1, u2) = (u1.min(u2), u1.max(u2));
+                if u2 <= u1 {
+                    continue;
+                }
+                let (ga, gb) = (d1 + u1 * (d2 - d1), d1 + u2 * (d2 - d1));
+                leaning += (u2 - u1) * e.len * lean_weight(ga, gb, dmin, lean_gap);
             }
-            out.length += along.min(e.len);
+            out.length += (along + leaning).min(e.len);
             if along >= e.len * (1.0 - FULL_TOUCH) {
                 out.full += e.len;
                 match first_full {
@@ -743,12 +807,22 @@ impl<'a> Solver<'a> {
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
-            for (k, f) in sheet.antiparallel(e.t) {
-                if k < new_from || !self.parallel(&e, f) {
+            let kb = self.parts[part].reversed_buckets[oi][i];
+            for (k, f) in sheet.antiparallel_at(kb, e.t) {
+                if k < new_from || !Self::leans(&e, f) {
                     continue;
                 }
-                let off = f.normal() * d;
-                for (t, slide) in [(f.a + off - q, f.t), (f.b() + off - p, -f.t)] {
+                let n = f.normal();
+                // One end of e at the docking distance from f's end; a leaning e moved out so
+                // that its nearer end keeps the docking distance from f's line.
+                let out_of = |t: DVec2| {
+                    let near = (p + t - f.a).dot(n).min((q + t - f.a).dot(n));
+                    t + n * (d - near).max(0.0)
+                };
+                for (t, slide) in [
+                    (out_of(f.a + n * d - q), f.t),
+                    (out_of(f.b() + n * d - p), -f.t),
+                ] {
                     if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
                         continue;
                     }
@@ -760,77 +834,78 @@ impl<'a> Solver<'a> {
                         kind: CandKind::Dock {
                             slide,
                             max_slide: e.len.min(f.len),
+                            exact: self.parallel(&e, f),
                         },
                         from_fallback: false,
                     });
                 }
             }
         }
-        // Locked docks: both edges at a vertex of the part laid along two non-parallel
-        // obstacle edges (a corner of the bin, or the notch between placed parts).
-        let n = poly.len();
-        let mut m_in: Vec<(usize, Edge)> = Vec::new();
-        let mut m_out: Vec<(usize, Edge)> = Vec::new();
-        for i in 0..n {
-            let v = poly[i];
-            let (Some(e_in), Some(e_out)) = (
-                Edge::new(poly[(i + n - 1) % n], v),
-                Edge::new(v, poly[(i + 1) % n]),
-            ) else {
-                continue;
-            };
-            m_in.clear();
-            m_out.clear();
-            m_in.extend(
+        // Locked docks: two non-parallel edges of the part laid along two obstacle edges at
+        // once — at a vertex (a corner of the bin, the notch between placed parts) or apart (a
+        // panel between a neighbour's slanted edge and the far wall, as in a zigzag of panels
+        // wider than half the sheet).
+        let edges: Vec<Edge> = (0..poly.len())
+            .filter_map(|i| Edge::new(poly[i], poly[(i + 1) % poly.len()]))
+            .collect();
+        let matches: Vec<Vec<(usize, Edge)>> = edges
+            .iter()
+            .map(|e| {
                 sheet
-                    .antiparallel(e_in.t)
-                    .filter(|(_, f)| self.parallel(&e_in, f))
-                    .map(|(k, f)| (k, *f)),
-            );
-            if m_in.is_empty() {
-                continue;
-            }
-            m_out.extend(
-                sheet
-                    .antiparallel(e_out.t)
-                    .filter(|(_, f)| self.parallel(&e_out, f))
-                    .map(|(k, f)| (k, *f)),
-            );
-            for (k1, f1) in &m_in {
-                for (k2, f2) in &m_out {
-                    if *k1 < new_from && *k2 < new_from {
-                        continue;
+                    .antiparallel(e.t)
+                    .filter(|(_, f)| Self::leans(e, f))
+                    .map(|(k, f)| (k, *f))
+                    .collect()
+            })
+            .collect();
+        for i in 0..edges.len() {
+            for j in i + 1..edges.len() {
+                let (e1, e2) = (&edges[i], &edges[j]);
+                if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
+                    continue;
+                }
+                for (k1, f1) in &matches[i] {
+                    for (k2, f2) in &matches[j] {
+                        if *k1 < new_from && *k2 < new_from {
+                            continue;
+                        }
+                        let (n1, n2) = (f1.normal(), f2.normal());
+                        let det = n1.perp_dot(n2);
+                        if det.abs() <= LOCK_SINE {
+                            continue;
+                        }
+                        // The nearer end of each edge at the docking distance from its obstacle
+                        // edge's line: n1 · (x1 + t) = n1 · f1.a + d, and so for n2.
+                        let near = |e: &Edge, n: DVec2| n.dot(e.a).min(n.dot(e.b()));
+                        let (r1, r2) = (
+                            n1.dot(f1.a) + d - near(e1, n1),
+                            n2.dot(f2.a) + d - near(e2, n2),
+                        );
+                        let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
+                        if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
+                            continue;
+                        }
+                        // Both edges must actually run along their obstacle edges.
+                        let overlap = |e: &Edge, f: &Edge| {
+                            let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
+                            s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
+                        };
+                        if !overlap(e1, f1) || !overlap(e2, f2) {
+                            continue;
+                        }
+                        out.push(Cand {
+                            value: 0.0,
+                            part,
+                            orient: oi,
+                            translation: t,
+                            kind: CandKind::Dock {
+                                slide: DVec2::ZERO,
+                                max_slide: 0.0,
+                                exact: self.parallel(e1, f1) && self.parallel(e2, f2),
+                            },
+                            from_fallback: false,
+                        });
                     }
-                    let (n1, n2) = (f1.normal(), f2.normal());
-                    let det = n1.perp_dot(n2);
-                    if det.abs() <= LOCK_SINE {
-                        continue;
-                    }
-                    // n1 · (v + t) = n1 · f1.a + d, n2 · (v + t) = n2 · f2.a + d.
-                    let (r1, r2) = (n1.dot(f1.a - v) + d, n2.dot(f2.a - v) + d);
-                    let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
-                    if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
-                        continue;
-                    }
-                    // Both edges must actually run along their obstacle edges.
-                    let overlap = |e: &Edge, f: &Edge| {
-                        let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
-                        s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
-                    };
-                    if !overlap(&e_in, f1) || !overlap(&e_out, f2) {
-                        continue;
-                    }
-                    out.push(Cand {
-                        value: 0.0,
-                        part,
-                        orient: oi,
-                        translation: t,
-                        kind: CandKind::Dock {
-                            slide: DVec2::ZERO,
-                            max_slide: 0.0,
-                        },
-                        from_fallback: false,
-                    });
                 }
             }
         }
@@ -1037,9 +1112,21 @@ impl<'a> Solver<'a> {
                         }
                         None
                     }
-                    CandKind::Dock { slide, max_slide } => self
-                        .settle(sheet, c.part, c.orient, c.translation, slide, max_slide)
-                        .map(|t| (c.orient, t)),
+                    CandKind::Dock {
+                        slide,
+                        max_slide,
+                        exact,
+                    } => if exact {
+                        self.settle(sheet, c.part, c.orient, c.translation, slide, max_slide)
+                    } else {
+                        self.is_free(
+                            sheet,
+                            c.part,
+                            &self.pose_of(c.part, c.orient, c.translation),
+                        )
+                        .then_some(c.translation)
+                    }
+                    .map(|t| (c.orient, t)),
                     CandKind::Fallback => match self.best_pose(sheet, c.part) {
                         Some((_, oi, pose)) => Some((oi, pose.translation)),
                         None => {
@@ -1202,6 +1289,31 @@ impl<'a> Solver<'a> {
         let sq: f64 = sheets.iter().map(|s| self.utilization(s).powi(2)).sum();
         (unplaced, cost, sheets.len(), area, -sq)
     }
+}
+
+/// The mean touching weight of a leaning edge whose gap runs linearly from `ga` to `gb`: 1 at
+/// the separation `dmin`, falling linearly to 0 at `dmin + width`, 0 below `dmin` (the pose
+/// collides there).
+fn lean_weight(ga: f64, gb: f64, dmin: f64, width: f64) -> f64 {
+    // ∫ of the weight over the gap, from dmin: x − x²/(2·width) up to width, then width/2.
+    let integral = |g: f64| {
+        let x = (g - dmin).clamp(0.0, width);
+        x - x * x / (2.0 * width)
+    };
+    let w = |g: f64| {
+        if g < dmin {
+            0.0
+        } else {
+            (1.0 - (g - dmin) / width).max(0.0)
+        }
+    };
+    if ga.min(gb) < dmin || width <= 0.0 {
+        return 0.0;
+    }
+    if (gb - ga).abs() <= f64::EPSILON * width {
+        return w(ga);
+    }
+    (integral(gb) - integral(ga)) / (gb - ga)
 }
 
 /// Bottom-left score along the sheet's length: the part's right edge, then its top edge.
