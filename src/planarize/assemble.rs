@@ -162,15 +162,17 @@ fn number_vertices(
     panel_of: &[usize],
     stats: &mut AssemblyStats,
 ) -> (Vec<Vertex>, Vec<Vec<u32>>) {
-    let mut occ: Vec<(VKey, u32, u32)> = oriented
-        .iter()
-        .enumerate()
-        .flat_map(|(p, poly)| {
+    // Reserved up front: grown by doubling, the table's copies and fresh pages cost more than
+    // the sort.
+    let corners: usize = oriented.iter().map(Vec::len).sum();
+    let mut occ: Vec<(VKey, u32, u32)> = Vec::with_capacity(corners);
+    for (p, poly) in oriented.iter().enumerate() {
+        occ.extend(
             poly.iter()
                 .enumerate()
-                .map(move |(k, c)| (c.key, p as u32, k as u32))
-        })
-        .collect();
+                .map(|(k, c)| (c.key, p as u32, k as u32)),
+        );
+    }
     occ.par_sort_unstable();
     let mut vid_of: Vec<Vec<u32>> = oriented.iter().map(|p| vec![0; p.len()]).collect();
     // Interior vertices are shared by three corners: a third of the corners, plus the border.
@@ -249,7 +251,8 @@ type EdgeRow = (u32, u32, Option<(u32, u32)>);
 /// Sides → edge rows, sorted: side a→b of p paired with b→a of q; a side with no such partner
 /// (on a cut, or a gap) is a row of its own.
 fn edge_rows(vid_of: &[Vec<u32>]) -> Vec<EdgeRow> {
-    let mut sides: Vec<(u32, u32, u32, u32)> = Vec::new(); // (lo, hi, panel, side)
+    let corners: usize = vid_of.iter().map(Vec::len).sum();
+    let mut sides: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(corners); // (lo, hi, panel, side)
     for (p, ids) in vid_of.iter().enumerate() {
         let m = ids.len();
         for s in 0..m {
