@@ -133,12 +133,12 @@ fn run(squares: usize, iterations: usize, limit: f64) -> (usize, f64, f32) {
 }
 
 /// The target: at most 6 bins for 5 squares within 10 s. The search reaches 6 bins at
-/// iteration 373 (3.4 s in a release build, about 5 s in the test profile). The test bounds
-/// the search by 400 iterations, not by time, so its result is the same on every machine; the
+/// iteration 113 (0.9 s in the test profile; 400 iterations take 7.4 s). The test bounds the
+/// search by 200 iterations, not by time, so its result is the same on every machine; the
 /// time is printed, never asserted (a time cap of 10 s would make a slow machine fail).
 #[test]
 fn five_squares_fit_in_at_most_six_bins_within_ten_seconds() {
-    let (bins, _, _) = run(5, 400, 600.0);
+    let (bins, _, _) = run(5, 200, 600.0);
     assert!(bins <= 6, "{bins} bins");
 }
 
