@@ -11,6 +11,10 @@ use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::path::Path;
 use std::sync::Arc;
 
+/// The command's allocator, so the stages are timed as `plateshell` runs them.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn job(cells: [usize; 2]) -> Job {
     let text = format!(
         "[job]\nname = \"bench\"\nunits = \"m\"\n\
