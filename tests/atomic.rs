@@ -118,10 +118,18 @@ fn a_killed_run_leaves_the_previous_output_or_none() {
         "only {killed} runs were killed before they finished"
     );
 
-    // A run to the end replaces the output with the same complete files.
+    // A run to the end replaces the output with the same complete files, and clears the
+    // staging folders the killed runs left.
     let status = spawn(&job, &out).wait().unwrap();
     assert!(status.success());
     assert_eq!(tree(&out), previous);
+    let left: Vec<String> = fs::read_dir(tmp.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".out."))
+        .collect();
+    assert!(left.is_empty(), "left beside the output: {left:?}");
 }
 
 #[test]
