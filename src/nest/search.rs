@@ -383,6 +383,31 @@ struct Cand {
     from_fallback: bool,
 }
 
+impl Cand {
+    /// An unscored, unchecked dock of `part` in orientation `orient` at `translation`.
+    fn dock(
+        part: usize,
+        orient: usize,
+        translation: DVec2,
+        slide: DVec2,
+        max_slide: f64,
+        exact: bool,
+    ) -> Self {
+        Cand {
+            value: 0.0,
+            part,
+            orient,
+            translation,
+            kind: CandKind::Dock {
+                slide,
+                max_slide,
+                exact,
+            },
+            from_fallback: false,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum CandKind {
     /// Docked to an obstacle edge with direction `slide`; not collision-checked yet. Only an
@@ -826,18 +851,14 @@ impl<'a> Solver<'a> {
                     if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
                         continue;
                     }
-                    out.push(Cand {
-                        value: 0.0,
+                    out.push(Cand::dock(
                         part,
-                        orient: oi,
-                        translation: t,
-                        kind: CandKind::Dock {
-                            slide,
-                            max_slide: e.len.min(f.len),
-                            exact: self.parallel(&e, f),
-                        },
-                        from_fallback: false,
-                    });
+                        oi,
+                        t,
+                        slide,
+                        e.len.min(f.len),
+                        self.parallel(&e, f),
+                    ));
                 }
             }
         }
@@ -893,18 +914,14 @@ impl<'a> Solver<'a> {
                         if !overlap(e1, f1) || !overlap(e2, f2) {
                             continue;
                         }
-                        out.push(Cand {
-                            value: 0.0,
+                        out.push(Cand::dock(
                             part,
-                            orient: oi,
-                            translation: t,
-                            kind: CandKind::Dock {
-                                slide: DVec2::ZERO,
-                                max_slide: 0.0,
-                                exact: self.parallel(e1, f1) && self.parallel(e2, f2),
-                            },
-                            from_fallback: false,
-                        });
+                            oi,
+                            t,
+                            DVec2::ZERO,
+                            0.0,
+                            self.parallel(e1, f1) && self.parallel(e2, f2),
+                        ));
                     }
                 }
             }
