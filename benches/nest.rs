@@ -166,33 +166,30 @@ fn bench(c: &mut Criterion) {
         random_seed: 1,
         max_iterations: 10,
     };
-    let mut group = c.benchmark_group("nest_parts");
-    group.sample_size(10);
-    for n in [10usize, 30, 60] {
-        let ps = parts(n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &ps, |b, ps| {
-            b.iter(|| nest_parts(ps, &spec, &|_| {}))
-        });
-    }
-    group.finish();
-
+    let sets: Vec<_> = [10usize, 30, 60]
+        .into_iter()
+        .map(|n| (n, parts(n)))
+        .collect();
+    nest_group(c, "nest_parts", &spec, &sets);
     let spec = clt_spec();
-    let mut group = c.benchmark_group("clt_panels");
+    let sets: Vec<_> = [100usize, 1000]
+        .into_iter()
+        .map(|n| (n, clt_panels(n)))
+        .collect();
+    nest_group(c, "clt_panels", &spec, &sets);
+    let ps = dome_panels();
+    nest_group(c, "clt_dome", &spec, &[(ps.len(), ps)]);
+}
+
+/// One criterion group nesting each part set (named by its size) with `spec`.
+fn nest_group(c: &mut Criterion, name: &str, spec: &Nesting, sets: &[(usize, Vec<Vec<DVec2>>)]) {
+    let mut group = c.benchmark_group(name);
     group.sample_size(10);
-    for n in [100usize, 1000] {
-        let ps = clt_panels(n);
-        group.bench_with_input(BenchmarkId::from_parameter(n), &ps, |b, ps| {
-            b.iter(|| nest_parts(ps, &spec, &|_| {}))
+    for (n, ps) in sets {
+        group.bench_with_input(BenchmarkId::from_parameter(n), ps, |b, ps| {
+            b.iter(|| nest_parts(ps, spec, &|_| {}))
         });
     }
-    group.finish();
-
-    let ps = dome_panels();
-    let mut group = c.benchmark_group("clt_dome");
-    group.sample_size(10);
-    group.bench_with_input(BenchmarkId::from_parameter(ps.len()), &ps, |b, ps| {
-        b.iter(|| nest_parts(ps, &spec, &|_| {}))
-    });
     group.finish();
 }
 
