@@ -578,10 +578,24 @@ fn empty_groups(columns: &[Vec<(String, String)>]) -> Vec<String> {
         .collect()
 }
 
-/// The figures `check` prints: the quality block and, with plates, the plate summary.
+/// The figures `check` prints: the quality block, what the neighbour passes did and, with
+/// plates, the plate summary. Every strategy gets the same keys, so `--compare` lines up.
 fn quality_value(outcome: &Outcome) -> Value {
-    let mut value = serde_json::to_value(&outcome.planarized.quality).unwrap_or(Value::Null);
-    if let (Value::Object(map), Some(plates)) = (&mut value, &outcome.plates) {
+    let p = &outcome.planarized;
+    let mut value = serde_json::to_value(&p.quality).unwrap_or(Value::Null);
+    let Value::Object(map) = &mut value else {
+        return value;
+    };
+    let untangle_peels: usize = p.neighbour_stats.phases.iter().map(|ph| ph.peeled).sum();
+    map.insert(
+        "neighbours".to_string(),
+        serde_json::json!({
+            "flips": p.neighbour_stats.flips,
+            "hull_peels": untangle_peels + p.tpi_stats.peeled,
+            "round_cap_hit": p.neighbour_stats.round_cap_hit,
+        }),
+    );
+    if let Some(plates) = &outcome.plates {
         let summary = serde_json::to_value(&plates.summary).unwrap_or(Value::Null);
         map.insert("plates".to_string(), summary);
     }

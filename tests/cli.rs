@@ -143,6 +143,19 @@ fn check_prints_quality_and_compare_prints_five_strategies() {
     for s in ["uv", "tangent", "paper", "curvature", "exact"] {
         assert!(header.contains(s), "{header}");
     }
+    // Every figure, the neighbour passes' counts included, has a value for each strategy.
+    let out = stdout(&o);
+    for key in [
+        "all.non_simple",
+        "neighbours.flips",
+        "neighbours.hull_peels",
+    ] {
+        let line = out.lines().find(|l| l.starts_with(key));
+        assert!(
+            line.is_some_and(|l| l.split_whitespace().count() == 6),
+            "{key}: {line:?}"
+        );
+    }
 }
 
 #[test]

@@ -72,6 +72,8 @@ pub struct PhaseStats {
     /// Edges whose test was skipped because it is ill-conditioned (three nearly dependent
     /// tangent planes, a degenerate metric).
     pub skipped_degenerate: usize,
+    /// Hull triangles taken out (`untangle` only): their third seed joins the hull.
+    pub peeled: usize,
 }
 
 /// What [`build`] did: per-phase flip counts and, for `paper`, the one-sided neighbour pairs.
@@ -215,7 +217,7 @@ pub fn untangle(
     let mut mesh = halfedge::Mesh::from_triangles(triangles, seeds.len());
     let orient = flips::orientation(seeds, &mesh);
     let phase = untangle::run(&mut mesh, seeds, orient, vertex, max_flip_rounds.max(1));
-    (mesh.tri, phase)
+    (mesh.into_triangles(), phase)
 }
 
 impl NeighbourStats {

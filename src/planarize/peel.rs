@@ -7,7 +7,9 @@
 //! elliptic surface it lies outside the border and is cut away; on a saddle the indefinite
 //! second fundamental form puts it on the *inner* side, often across the whole domain, and the
 //! panels of a, b and c run out to it and come back clockwise or self-intersecting. The flip
-//! passes cannot help: they only flip interior edges.
+//! passes cannot help: they only flip interior edges. (The `untangle` pass peels too, where
+//! taking a hull triangle out makes a bad panel good; here it is the flagged vertex that
+//! decides.)
 //!
 //! Such a triangle is not needed to close the shell: without it, c becomes a hull seed, its
 //! fan opens and is closed by the rays of the new hull edges a–c and c–b, which run along the

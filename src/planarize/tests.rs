@@ -341,10 +341,6 @@ fn saddle_non_simple(strategy: crate::job::NeighbourStrategy) -> (usize, usize, 
     let surf = Paraboloid::new(1.0 / 1000.0, -0.2 / 1000.0, DVec3::ZERO);
     let seeds = hex_seeds(&d, 60.0, 0.3, 21);
     let r = planarize(&surf, &input(d, seeds), &spec(strategy)).expect("planarize");
-    // Known gap: boundary-row panels next to hull slivers can come out clockwise on a saddle
-    // (the slivers' TPI vertices run far across the domain); counted, not asserted yet.
-    let problems = r.mesh.sanity_check().err().map_or(0, |e| e.len());
-    eprintln!("{strategy:?}: {problems} sanity problems");
     (r.quality.all.non_simple, r.quality.all.panels, r)
 }
 
@@ -377,19 +373,27 @@ fn anisotropic_saddle_exact_panels_are_simple_where_uv_are_not() {
     assert!(uv * 2 >= n, "uv {uv}/{n}");
     let (uc, total) = centre_non_simple(&ru);
     assert!(uc * 2 >= total, "uv centre {uc}/{total}");
-    // curvature/exact: the untangle pass leaves at most 1 in 1000 away from the border.
-    // Target ≤ 1 % overall is not met: 18 (1.4 %), all in the two outer rows next to the
-    // hull, where no sequence of up to three flips helps.
+    // curvature/exact: the untangle pass leaves at most 1 in 1000 away from the border and
+    // at most 1 % overall (3 of 1254: boundary panels whose cut finishes them crossed), and
+    // no panel clockwise. Its peels of hull triangles are what repairs the outer rows (18
+    // self-intersecting and 7 clockwise panels with flips alone).
     for (st, r, k) in [(S::Exact, &re, ex), (S::Curvature, &rc, cu)] {
         let (c, total) = centre_non_simple(r);
         assert!(c * 1000 <= total, "{st:?} centre {c}/{total}");
-        assert!(k * 1000 <= 15 * n, "{st:?} {k}/{n}");
+        assert!(k * 100 <= n, "{st:?} {k}/{n}");
+        assert!(
+            simple_areas(&r.mesh).iter().all(|&(_, a)| a > 0.0),
+            "{st:?}"
+        );
         let untangle = r
             .neighbour_stats
             .phases
             .iter()
             .find(|p| p.phase == "untangle");
-        assert!(untangle.is_some_and(|p| p.flips > 0), "{st:?}");
+        assert!(
+            untangle.is_some_and(|p| p.flips > 0 && p.peeled > 0),
+            "{st:?} {untangle:?}"
+        );
     }
 }
 

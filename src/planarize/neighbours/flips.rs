@@ -84,6 +84,7 @@ pub(super) fn run_from(
         rounds: 0,
         round_cap_hit: false,
         skipped_degenerate: 0,
+        peeled: 0,
     };
     let mut next = Vec::new();
     while !current.is_empty() && stats.rounds < max_rounds {

@@ -10,6 +10,16 @@ use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
 /// No half-edge (the outside of the hull).
 pub(super) const NONE: usize = usize::MAX;
 
+/// The vertices of a triangle slot taken out by [`Mesh::remove`].
+pub(super) const REMOVED: [usize; 3] = [NONE; 3];
+
+/// A triangle taken out by [`Mesh::remove`]: its slot and seeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Removed {
+    t: usize,
+    tri: [usize; 3],
+}
+
 /// A triangulation as half-edge arrays.
 #[derive(Debug, Clone)]
 pub(super) struct Mesh {
@@ -249,6 +259,131 @@ impl Mesh {
             d: self.tri[g / 3][(g % 3 + 2) % 3],
             h,
         })
+    }
+
+    /// Whether seed `s` lies inside the triangulation: its triangles close around it.
+    pub fn is_interior(&self, s: usize) -> bool {
+        let Some(&start) = self.out.get(s) else {
+            return false;
+        };
+        if start == NONE {
+            return false;
+        }
+        let mut h = start;
+        for _ in 0..self.tri.len() {
+            let g = self.twin[Mesh::prev(h)];
+            if g == NONE {
+                return false;
+            }
+            if g == start {
+                return true;
+            }
+            h = g;
+        }
+        false
+    }
+
+    /// The hull triangles at seed `s` that can be taken out with the triangulation staying a
+    /// disk ([`Mesh::remove`]): one side a → b on the hull, the other two shared, so a and b
+    /// keep a triangle each, and the third seed c interior, so it becomes a hull seed rather
+    /// than a pinch point. As (triangle, [a, b, c]).
+    pub fn peelable_at(&self, s: usize) -> Vec<(usize, [usize; 3])> {
+        let Some(&start) = self.out.get(s) else {
+            return Vec::new();
+        };
+        if start == NONE {
+            return Vec::new();
+        }
+        let mut found = Vec::new();
+        let mut h = start;
+        // Counter-clockwise round s (triangle by triangle), then clockwise from the start if
+        // the hull stops the first walk.
+        let visit = |h: usize, found: &mut Vec<(usize, [usize; 3])>| {
+            let t = h / 3;
+            let hull: Vec<usize> = (0..3).filter(|&k| self.twin[3 * t + k] == NONE).collect();
+            if let [k] = hull[..] {
+                let tri = self.tri[t];
+                let abc = [tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]];
+                if self.is_interior(abc[2]) {
+                    found.push((t, abc));
+                }
+            }
+        };
+        loop {
+            visit(h, &mut found);
+            let g = self.twin[Mesh::prev(h)];
+            if g == NONE {
+                break;
+            }
+            if g == start {
+                return found;
+            }
+            h = g;
+        }
+        let mut h = start;
+        loop {
+            let t = self.twin[h];
+            if t == NONE {
+                return found;
+            }
+            h = Mesh::next(t);
+            visit(h, &mut found);
+        }
+    }
+
+    /// Takes triangle `t` out: its three sides lose their twins and its seeds their outgoing
+    /// half-edge in it. The slot stays, marked [`REMOVED`]; [`Mesh::restore`] puts it back.
+    pub fn remove(&mut self, t: usize) -> Removed {
+        let tri = self.tri[t];
+        for (k, &s) in tri.iter().enumerate() {
+            let h = 3 * t + k;
+            if self.out[s] / 3 == t {
+                // Another half-edge leaving s: the twin of the side coming in, or the one
+                // after the twin of the side going out.
+                let incoming = self.twin[Mesh::prev(h)];
+                let outgoing = self.twin[h];
+                self.out[s] = if incoming != NONE {
+                    incoming
+                } else if outgoing != NONE {
+                    Mesh::next(outgoing)
+                } else {
+                    NONE
+                };
+            }
+        }
+        for h in 3 * t..3 * t + 3 {
+            let g = self.twin[h];
+            if g != NONE {
+                self.twin[g] = NONE;
+            }
+            self.twin[h] = NONE;
+        }
+        self.tri[t] = REMOVED;
+        Removed { t, tri }
+    }
+
+    /// Puts a removed triangle back. Its neighbours are found by their seeds, so flips made
+    /// and undone in between (which may renumber half-edges) do no harm.
+    pub fn restore(&mut self, r: Removed) {
+        let t = r.t;
+        for k in 0..3 {
+            let (a, b) = (r.tri[k], r.tri[(k + 1) % 3]);
+            if let Some(g) = self.find(b, a) {
+                self.twin[3 * t + k] = g;
+                self.twin[g] = 3 * t + k;
+            }
+        }
+        self.tri[t] = r.tri;
+        for k in 0..3 {
+            if self.out[r.tri[k]] == NONE {
+                self.out[r.tri[k]] = 3 * t + k;
+            }
+        }
+    }
+
+    /// The triangles still in place.
+    pub fn into_triangles(self) -> Vec<[usize; 3]> {
+        self.tri.into_iter().filter(|t| *t != REMOVED).collect()
     }
 
     /// Replaces the diagonal a–b of the quad by c–d. The caller checks convexity.

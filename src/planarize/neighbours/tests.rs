@@ -453,3 +453,47 @@ fn timing() {
         }
     }
 }
+
+/// Peeling a hull triangle keeps a disk and can be taken back exactly, even across flips made
+/// and undone in between.
+#[test]
+fn a_hull_triangle_peels_and_restores() {
+    // Seeds 0 (0,0), 1 (2,0), 2 (1,0.2) just above the hull edge 0–1, 3 (1,2), 4 (3,1),
+    // 5 (−1,1): 2 is the only interior seed, and the three triangles it shares with a hull
+    // edge (0–1, 3–5, 5–0) can peel.
+    let tri = vec![[0, 1, 2], [1, 3, 2], [2, 3, 5], [0, 2, 5], [1, 4, 3]];
+    let mut m = Mesh::from_triangles(tri.clone(), 6);
+    let before = m.clone();
+    assert!(m.is_interior(2));
+    assert!(!m.is_interior(0));
+    let peel = m.peelable_at(2);
+    assert_eq!(peel, vec![(0, [0, 1, 2]), (2, [3, 5, 2]), (3, [5, 0, 2])]);
+    // (1, 4, 3) has two hull sides: taking it out would strand 4.
+    assert!(m.peelable_at(4).is_empty());
+    let r = m.remove(0);
+    assert!(!m.is_interior(2));
+    assert!(m.quad(0, 1).is_none() && m.find(0, 1).is_none());
+    assert!(m.find(0, 2).is_some() && m.find(2, 1).is_some());
+    // A flip elsewhere, undone, renumbers half-edges; the restore finds its twins anyway.
+    let q = m.quad(2, 3).expect("interior edge 2–3");
+    m.flip(q);
+    let back = m.quad(q.c.min(q.d), q.c.max(q.d)).expect("new diagonal");
+    m.flip(back);
+    m.restore(r);
+    assert!(m.is_interior(2));
+    let edges = |m: &Mesh| {
+        let mut e = m.interior_edges();
+        e.sort_unstable();
+        e
+    };
+    assert_eq!(edges(&m), edges(&before));
+    for h in 0..m.twin.len() {
+        if m.twin[h] != super::halfedge::NONE {
+            assert_eq!(m.twin[m.twin[h]], h);
+            assert_eq!(m.from(h), m.to(m.twin[h]));
+        }
+    }
+    let mut removed = Mesh::from_triangles(tri, 6);
+    removed.remove(0);
+    assert_eq!(removed.into_triangles().len(), 4);
+}

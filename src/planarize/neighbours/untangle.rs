@@ -10,16 +10,20 @@
 //! a, d, b, c changes exactly the four panels of a, b, c and d.
 //!
 //! The pass visits every bad panel of a seed with a closed fan (in seed order) and searches
-//! the sequences of up to [`MAX_MOVES`] flips that start on an edge around it, each next flip
-//! on an edge around a seed the previous one changed, shortest first. It makes the sequence
-//! that removes the most bad panels among the seeds it touches (ties: the first found) without
-//! making an open fan worse or leaving a vertex the solver would flag. The count of bad panels falls with every sequence made, so the
-//! pass ends; a round cap bounds it anyway. A hull seed's panel is finished later by the
-//! boundary cuts, not by its TPI ring, so it is judged by a proxy: the polygon of the seed and
-//! its chain of TPI vertices must be simple and counter-clockwise.
+//! the sequences of up to [`MAX_MOVES`] moves that start around it, each next move around a
+//! seed the previous one changed, shortest first. A move is a flip of a strictly convex quad or
+//! a *peel*: taking out a hull triangle (a, b, c) whose third seed c is interior, so c joins the
+//! hull and the boundary cuts finish its panel (the triangulation stays a disk, as in
+//! [`crate::planarize::peel`]). Peels reach the outer rows, where a bad vertex belongs to a
+//! hull triangle and no flip can move it. The pass makes the sequence that removes the most bad
+//! panels among the seeds it touches (ties: the first found) without making an open fan worse
+//! or leaving a vertex the solver would flag. The count of bad panels falls with every sequence
+//! made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is finished later
+//! by the boundary cuts, not by its TPI ring, so it is judged by a proxy: the polygon of the
+//! seed and its chain of TPI vertices must be simple and counter-clockwise.
 
 use super::flips::strictly_convex;
-use super::halfedge::{Mesh, Quad, NONE};
+use super::halfedge::{Mesh, Quad, Removed, NONE};
 use super::PhaseStats;
 use crate::geom::{is_simple, signed_area};
 use crate::planarize::SeedPoint;
@@ -36,11 +40,11 @@ const MIN_AREA_REL: f64 = 1e-9;
 /// solver would flag it (degenerate or far): such a vertex makes its panels bad.
 pub type VertexFn<'a> = dyn Fn(usize, usize, usize) -> Option<DVec3> + Sync + 'a;
 
-/// Longest flip sequence searched from one bad panel. One flip repairs most interior panels;
+/// Longest move sequence searched from one bad panel. One move repairs most interior panels;
 /// two and three repair those whose neighbour would break in turn (on the jittered saddle
-/// z = ½(x² − 0.2y²) they take the self-intersecting panels from 2.6 % to the figure in the
-/// tests). The search grows about 24-fold per extra flip, and runs only where the shorter
-/// ones found nothing.
+/// z = ½(x² − 0.2y²) they take the self-intersecting panels from 2.6 % to 1.4 % with flips
+/// alone, to 0.24 % with peels). The search grows about 24-fold per extra move, and runs only
+/// where the shorter ones found nothing.
 const MAX_MOVES: usize = 3;
 
 /// The seeds counter-clockwise around `s` (in uv) and whether they close around it; an open
@@ -163,16 +167,23 @@ impl Judge<'_> {
         Some(n)
     }
 
-    /// The flippable quads of the edges around `s`.
-    fn candidates(&self, mesh: &Mesh, s: usize) -> Vec<Quad> {
+    /// The moves around `s`: the flips of its strictly convex quads, then the peels of its
+    /// hull triangles.
+    fn candidates(&self, mesh: &Mesh, s: usize) -> Vec<Move> {
         let Some((ring, _)) = fan(mesh, s) else {
             return Vec::new();
         };
         let uv = |i: usize| self.seeds[i].uv;
-        ring.iter()
+        let flips = ring
+            .iter()
             .filter_map(|&x| mesh.quad(s.min(x), s.max(x)))
             .filter(|q| strictly_convex(uv(q.a), uv(q.b), uv(q.c), uv(q.d)))
-            .collect()
+            .map(|q| Move::Flip([q.a, q.b]));
+        let peels = mesh
+            .peelable_at(s)
+            .into_iter()
+            .map(|(_, abc)| Move::Peel(abc));
+        flips.chain(peels).collect()
     }
 
     /// The best improving flip sequence from seed `s`, shortest first, as the seed pairs of
@@ -182,7 +193,7 @@ impl Judge<'_> {
         mesh: &mut Mesh,
         status: &[Option<Verdict>],
         s: usize,
-    ) -> Option<Vec<[usize; 2]>> {
+    ) -> Option<Vec<Move>> {
         (1..=MAX_MOVES).find_map(|depth| {
             let mut search = Search {
                 status,
@@ -195,27 +206,71 @@ impl Judge<'_> {
         })
     }
 
-    /// Tries every flip around the seeds `around` after the moves made so far, then deeper
-    /// ones while `depth` allows; every flip is undone before returning.
+    /// Tries every move around the seeds `around` after the moves made so far, then deeper
+    /// ones while `depth` allows; every move is undone before returning.
     fn extend(&self, mesh: &mut Mesh, search: &mut Search, around: &[usize], depth: usize) {
         for &t in around {
-            for r in self.candidates(mesh, t) {
-                let Some(q) = flip_edge(mesh, [r.a, r.b]) else {
+            for m in self.candidates(mesh, t) {
+                let Some((undo, seeds)) = make(mesh, m) else {
                     continue;
                 };
-                let quad = [q.a, q.b, q.c, q.d];
-                search.moves.push([q.a, q.b]);
+                search.moves.push(m);
                 let mark = search.touched.len();
-                search.touched.extend(quad);
+                search.touched.extend_from_slice(&seeds);
                 if depth == 1 {
                     search.score(self, mesh);
                 } else {
-                    self.extend(mesh, search, &quad, depth - 1);
+                    self.extend(mesh, search, &seeds, depth - 1);
                 }
                 search.touched.truncate(mark);
                 search.moves.pop();
+                undo.apply(mesh);
+            }
+        }
+    }
+}
+
+/// One step of a repair: flip the interior edge {a, b}, or peel the hull triangle (a, b, c)
+/// whose side a → b is on the hull, so that c joins the hull and the boundary cuts finish its
+/// panel. A peel repairs what no flip can: a panel next to the hull whose bad vertex belongs
+/// to a hull triangle (flips only reach interior edges).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Move {
+    Flip([usize; 2]),
+    Peel([usize; 3]),
+}
+
+/// How to take a move back.
+enum Undo {
+    Flip(Quad),
+    Peel(Removed),
+}
+
+impl Undo {
+    fn apply(self, mesh: &mut Mesh) {
+        match self {
+            Undo::Flip(q) => {
                 flip_edge(mesh, [q.c, q.d]);
             }
+            Undo::Peel(r) => mesh.restore(r),
+        }
+    }
+}
+
+/// Makes a move if it is still possible, returning its undo and the seeds whose panels it
+/// changes.
+fn make(mesh: &mut Mesh, m: Move) -> Option<(Undo, [usize; 4])> {
+    match m {
+        Move::Flip(e) => {
+            let q = flip_edge(mesh, e)?;
+            Some((Undo::Flip(q), [q.a, q.b, q.c, q.d]))
+        }
+        Move::Peel([a, b, c]) => {
+            let (t, _) = mesh
+                .peelable_at(c)
+                .into_iter()
+                .find(|&(_, abc)| abc == [a, b, c])?;
+            Some((Undo::Peel(mesh.remove(t)), [a, b, c, c]))
         }
     }
 }
@@ -224,9 +279,9 @@ impl Judge<'_> {
 /// found (bad interior panels removed, moves).
 struct Search<'a> {
     status: &'a [Option<Verdict>],
-    moves: Vec<[usize; 2]>,
+    moves: Vec<Move>,
     touched: Vec<usize>,
-    best: Option<(usize, Vec<[usize; 2]>)>,
+    best: Option<(usize, Vec<Move>)>,
 }
 
 impl Search<'_> {
@@ -286,6 +341,7 @@ pub(super) fn run(
         rounds: 0,
         round_cap_hit: false,
         skipped_degenerate: 0,
+        peeled: 0,
     };
     let shared: &Mesh = mesh;
     let mut status: Vec<Option<Verdict>> = (0..seeds.len())
@@ -305,10 +361,13 @@ pub(super) fn run(
             let Some(moves) = judge.best_moves(mesh, &status, s) else {
                 continue;
             };
-            for e in moves {
-                if let Some(q) = flip_edge(mesh, e) {
-                    stats.flips += 1;
-                    for t in [q.a, q.b, q.c, q.d] {
+            for m in moves {
+                if let Some((_, changed)) = make(mesh, m) {
+                    match m {
+                        Move::Flip(_) => stats.flips += 1,
+                        Move::Peel(_) => stats.peeled += 1,
+                    }
+                    for t in changed {
                         status[t] = judge.verdict(mesh, t);
                         next.push(t);
                     }
