@@ -135,40 +135,52 @@ pub fn planarize(
     let mut stats = TpiStats::default();
     let (polys, reverse) = match hood {
         Neighbourhood::Global(t) => {
-            let (mut triangles, mut tri_v, peeled) = solve_and_peel(&ctx, t.triangles);
+            let tri_v = solve_all(&ctx, &t.triangles);
+            let (mut triangles, mut tri_v, peeled) = peel(&ctx, t.triangles, tri_v);
             stats.peeled = peeled;
             if matches!(
                 spec.neighbours,
                 NeighbourStrategy::Curvature | NeighbourStrategy::Exact
             ) {
-                let usable = |a: usize, b: usize, c: usize| {
-                    let refs =
-                        tpi::sorted([PlaneRef::Panel(a), PlaneRef::Panel(b), PlaneRef::Panel(c)]);
-                    let (p, flags) = ctx.solve(refs);
-                    (flags & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) == 0).then_some(p)
+                let vertex =
+                    |a: usize, b: usize, c: usize| usable(ctx.solve(triangle_refs([a, b, c])));
+                let finish_open = |s: usize, ring: &[usize], verts: &[DVec3]| {
+                    finish_open_panel(&ctx, s, ring, verts, !reverse)
                 };
-                // The pass's trial flips, undone, may leave a triangle at another index or
-                // rotated, so the vertices are solved again unless nothing at all moved.
-                let (untangled, phase) =
-                    neighbours::untangle(&seeds, triangles.clone(), spec.max_flip_rounds, &usable);
+                let known: Vec<Option<DVec3>> = tri_v.par_iter().map(|&v| usable(v)).collect();
+                let geometry = neighbours::PanelGeometry {
+                    vertex: &vertex,
+                    finish_open: &finish_open,
+                    triangles: &triangles,
+                    known: &known,
+                };
+                let (slots, phase) = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
                 neighbour_stats.push_phase(phase);
-                if untangled != triangles {
-                    let (tr, tv, again) = solve_and_peel(&ctx, untangled);
-                    stats.peeled += again;
-                    (triangles, tri_v) = (tr, tv);
-                }
+                // Slots the pass left alone keep their vertex; the others are solved, and
+                // the hull is peeled again.
+                let (tr, tv): (Vec<[usize; 3]>, Vec<(DVec3, u8)>) = slots
+                    .into_par_iter()
+                    .zip(triangles.par_iter().zip(tri_v.par_iter()))
+                    .filter_map(|(slot, (&was, &v))| {
+                        let now = slot?;
+                        Some((
+                            now,
+                            if now == was {
+                                v
+                            } else {
+                                ctx.solve(triangle_refs(now))
+                            },
+                        ))
+                    })
+                    .unzip();
+                let (tr, tv, again) = peel(&ctx, tr, tv);
+                stats.peeled += again;
+                (triangles, tri_v) = (tr, tv);
             }
             stats.triangles = triangles.len();
             let fans = tpi::global_fans(n, &triangles)
                 .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
-            let tri_key = |t_idx: usize| {
-                let [a, b, c] = triangles[t_idx];
-                VKey::Planes(tpi::sorted([
-                    PlaneRef::Panel(a),
-                    PlaneRef::Panel(b),
-                    PlaneRef::Panel(c),
-                ]))
-            };
+            let tri_key = |t_idx: usize| VKey::Planes(triangle_refs(triangles[t_idx]));
             let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
                 .into_par_iter()
                 .map(|i| {
@@ -294,23 +306,31 @@ pub fn planarize(
     })
 }
 
-/// The TPI vertex of every triangle, then the triangles left after peeling the hull slivers
-/// whose vertex is far or degenerate ([`peel`]): (triangles, their vertices, number peeled).
-fn solve_and_peel(ctx: &Ctx, all: Vec<[usize; 3]>) -> (Vec<[usize; 3]>, Vec<(DVec3, u8)>, usize) {
-    let all_v: Vec<(DVec3, u8)> = all
-        .par_iter()
-        .map(|&[a, b, c]| {
-            ctx.solve(tpi::sorted([
-                PlaneRef::Panel(a),
-                PlaneRef::Panel(b),
-                PlaneRef::Panel(c),
-            ]))
-        })
-        .collect();
-    let bad: Vec<bool> = all_v
-        .iter()
-        .map(|v| v.1 & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) != 0)
-        .collect();
+/// The sorted plane references of a triangle's TPI vertex.
+fn triangle_refs([a, b, c]: [usize; 3]) -> [PlaneRef; 3] {
+    tpi::sorted([PlaneRef::Panel(a), PlaneRef::Panel(b), PlaneRef::Panel(c)])
+}
+
+/// A solved vertex as the untangle pass sees it: `None` when flagged far or degenerate.
+fn usable((p, flags): (DVec3, u8)) -> Option<DVec3> {
+    (flags & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) == 0).then_some(p)
+}
+
+/// The TPI vertex of every triangle.
+fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
+    all.par_iter()
+        .map(|&t| ctx.solve(triangle_refs(t)))
+        .collect()
+}
+
+/// The triangles and their vertices left after peeling the hull slivers whose vertex is far
+/// or degenerate ([`peel`]), and the number peeled.
+fn peel(
+    ctx: &Ctx,
+    all: Vec<[usize; 3]>,
+    all_v: Vec<(DVec3, u8)>,
+) -> (Vec<[usize; 3]>, Vec<(DVec3, u8)>, usize) {
+    let bad: Vec<bool> = all_v.iter().map(|&v| usable(v).is_none()).collect();
     let keep = peel::peel_hull(ctx.seeds.len(), &all, &bad);
     let kept: Vec<([usize; 3], (DVec3, u8))> = all
         .into_iter()
@@ -321,6 +341,27 @@ fn solve_and_peel(ctx: &Ctx, all: Vec<[usize; 3]>) -> (Vec<[usize; 3]>, Vec<(DVe
     let peeled = bad.len() - kept.len();
     let (triangles, tri_v) = kept.into_iter().unzip();
     (triangles, tri_v, peeled)
+}
+
+/// The finished panel of hull seed `s` from its open fan (the TPI vertex of each consecutive
+/// ring pair), as the panels get it, or `None` when it does not close or a vertex is flagged.
+fn finish_open_panel(
+    ctx: &Ctx,
+    s: usize,
+    ring: &[usize],
+    verts: &[DVec3],
+    ccw: bool,
+) -> Option<Vec<DVec3>> {
+    let corners: Vec<(VKey, DVec3, u8)> = verts
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| (VKey::Planes(triangle_refs([s, ring[k], ring[k + 1]])), p, 0))
+        .collect();
+    let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
+    let poly = close_and_clip(ctx, s, ring, &corners, false, ccw, far).ok()?;
+    poly.iter()
+        .map(|c| usable((c.point, c.flags)))
+        .collect::<Option<Vec<DVec3>>>()
 }
 
 /// Builds seed `i`'s polygon and clips it by the cuts: an open fan's rays are joined by a

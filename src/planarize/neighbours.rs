@@ -24,7 +24,7 @@ mod tests;
 mod untangle;
 
 pub use adjacency::Adjacency;
-pub use untangle::VertexFn;
+pub use untangle::{OpenPanelFn, PanelGeometry, VertexFn};
 
 use crate::job::NeighbourStrategy;
 use crate::planarize::SeedPoint;
@@ -203,21 +203,22 @@ pub fn build(
 }
 
 /// The `untangle` pass ([`untangle`]) on a finished (possibly peeled) triangulation of
-/// `seeds`: flips that make self-intersecting or clockwise interior panels simple. Returns the
-/// new triangles and what the pass did.
+/// `seeds`, `geometry.triangles`: flips and hull peels that make self-intersecting or
+/// clockwise panels simple. Returns the triangles by slot (the slot of the triangle they
+/// replace; `None` where a hull triangle was peeled) and what the pass did.
 ///
-/// `vertex` gives the TPI vertex of a triangle exactly as the panels will get it, `None` when
-/// it would be flagged; the pass never trades a bad panel for an unusable vertex.
+/// `geometry` gives the TPI vertex of a triangle and the finished panel of an open fan exactly
+/// as the panels will get them, `None` when flagged; the pass never trades a bad panel for an
+/// unusable vertex. Its `known` vertices spare solving the unchanged triangles again.
 pub fn untangle(
     seeds: &[SeedPoint],
-    triangles: Vec<[usize; 3]>,
+    geometry: PanelGeometry<'_>,
     max_flip_rounds: usize,
-    vertex: &VertexFn<'_>,
-) -> (Vec<[usize; 3]>, PhaseStats) {
-    let mut mesh = halfedge::Mesh::from_triangles(triangles, seeds.len());
+) -> (Vec<Option<[usize; 3]>>, PhaseStats) {
+    let mut mesh = halfedge::Mesh::from_triangles(geometry.triangles.to_vec(), seeds.len());
     let orient = flips::orientation(seeds, &mesh);
-    let phase = untangle::run(&mut mesh, seeds, orient, vertex, max_flip_rounds.max(1));
-    (mesh.into_triangles(), phase)
+    let phase = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
+    (mesh.into_slots(), phase)
 }
 
 impl NeighbourStats {

@@ -374,7 +374,7 @@ fn anisotropic_saddle_exact_panels_are_simple_where_uv_are_not() {
     let (uc, total) = centre_non_simple(&ru);
     assert!(uc * 2 >= total, "uv centre {uc}/{total}");
     // curvature/exact: the untangle pass leaves at most 1 in 1000 away from the border and
-    // at most 1 % overall (3 of 1254: boundary panels whose cut finishes them crossed), and
+    // at most 1 % overall (2 of 1254: boundary panels whose cut finishes them crossed), and
     // no panel clockwise. Its peels of hull triangles are what repairs the outer rows (18
     // self-intersecting and 7 clockwise panels with flips alone).
     for (st, r, k) in [(S::Exact, &re, ex), (S::Curvature, &rc, cu)] {

@@ -20,6 +20,16 @@ pub(super) struct Removed {
     tri: [usize; 3],
 }
 
+/// What [`Mesh::flip_undoable`] changed, to be put back exactly by [`Mesh::unflip`]: the two
+/// slots' triangles and twins and the four seeds' outgoing half-edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Unflip {
+    slots: [usize; 2],
+    tri: [[usize; 3]; 2],
+    twin: [usize; 6],
+    out: [(usize, usize); 4],
+}
+
 /// A triangulation as half-edge arrays.
 #[derive(Debug, Clone)]
 pub(super) struct Mesh {
@@ -381,9 +391,45 @@ impl Mesh {
         }
     }
 
-    /// The triangles still in place.
-    pub fn into_triangles(self) -> Vec<[usize; 3]> {
-        self.tri.into_iter().filter(|t| *t != REMOVED).collect()
+    /// The triangles by slot, `None` where one was removed.
+    pub fn into_slots(self) -> Vec<Option<[usize; 3]>> {
+        self.tri
+            .into_iter()
+            .map(|t| (t != REMOVED).then_some(t))
+            .collect()
+    }
+
+    /// [`Mesh::flip`], remembering what it changes.
+    pub fn flip_undoable(&mut self, q: Quad) -> Unflip {
+        let slots = [q.h / 3, self.twin[q.h] / 3];
+        let twin = |k: usize| self.twin[3 * slots[k / 3] + k % 3];
+        let undo = Unflip {
+            slots,
+            tri: slots.map(|t| self.tri[t]),
+            twin: std::array::from_fn(twin),
+            out: [q.a, q.b, q.c, q.d].map(|s| (s, self.out[s])),
+        };
+        self.flip(q);
+        undo
+    }
+
+    /// Takes back the last flip made by [`Mesh::flip_undoable`] (flips and removals are undone
+    /// in the reverse order they were made).
+    pub fn unflip(&mut self, u: Unflip) {
+        for (k, &t) in u.slots.iter().enumerate() {
+            self.tri[t] = u.tri[k];
+        }
+        for k in 0..6 {
+            let h = 3 * u.slots[k / 3] + k % 3;
+            let g = u.twin[k];
+            self.twin[h] = g;
+            if g != NONE {
+                self.twin[g] = h;
+            }
+        }
+        for (s, h) in u.out {
+            self.out[s] = h;
+        }
     }
 
     /// Replaces the diagonal a–b of the quad by c–d. The caller checks convexity.

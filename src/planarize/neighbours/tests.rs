@@ -495,5 +495,7 @@ fn a_hull_triangle_peels_and_restores() {
     }
     let mut removed = Mesh::from_triangles(tri, 6);
     removed.remove(0);
-    assert_eq!(removed.into_triangles().len(), 4);
+    let slots = removed.into_slots();
+    assert_eq!(slots[0], None);
+    assert_eq!(slots.iter().flatten().count(), 4);
 }

@@ -18,12 +18,13 @@
 //! hull triangle and no flip can move it. The pass makes the sequence that removes the most bad
 //! panels among the seeds it touches (ties: the first found) without making an open fan worse
 //! or leaving a vertex the solver would flag. The count of bad panels falls with every sequence
-//! made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is finished later
-//! by the boundary cuts, not by its TPI ring, so it is judged by a proxy: the polygon of the
-//! seed and its chain of TPI vertices must be simple and counter-clockwise.
+//! made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is finished by the
+//! boundary cuts, not by its TPI ring, so it is judged as the cuts will finish it: closed by
+//! its outer rays and clipped, with no vertex flagged (a peel whose new rays graze a cut and
+//! run to a far corner is refused).
 
 use super::flips::strictly_convex;
-use super::halfedge::{Mesh, Quad, Removed, NONE};
+use super::halfedge::{Mesh, Removed, Unflip, NONE};
 use super::PhaseStats;
 use crate::geom::{is_simple, signed_area};
 use crate::planarize::SeedPoint;
@@ -43,13 +44,20 @@ pub type VertexFn<'a> = dyn Fn(usize, usize, usize) -> Option<DVec3> + Sync + 'a
 /// Longest move sequence searched from one bad panel. One move repairs most interior panels;
 /// two and three repair those whose neighbour would break in turn (on the jittered saddle
 /// z = ½(x² − 0.2y²) they take the self-intersecting panels from 2.6 % to 1.4 % with flips
-/// alone, to 0.24 % with peels). The search grows about 24-fold per extra move, and runs only
+/// alone, to 0.16 % with peels). The search grows about 24-fold per extra move, and runs only
 /// where the shorter ones found nothing.
 const MAX_MOVES: usize = 3;
 
-/// The seeds counter-clockwise around `s` (in uv) and whether they close around it; an open
-/// fan runs from its clockwise-most to its counter-clockwise-most neighbour.
-fn fan(mesh: &Mesh, s: usize) -> Option<(Vec<usize>, bool)> {
+/// The seeds counter-clockwise around `s` (in uv), the triangle slot of each consecutive pair
+/// (s, ring[i], ring[i + 1]), and whether they close around it; an open fan runs from its
+/// clockwise-most to its counter-clockwise-most neighbour.
+struct Fan {
+    ring: Vec<usize>,
+    tris: Vec<usize>,
+    closed: bool,
+}
+
+fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
     let start = *mesh.out.get(s)?;
     if start == NONE {
         return None;
@@ -69,51 +77,79 @@ fn fan(mesh: &Mesh, s: usize) -> Option<(Vec<usize>, bool)> {
     }
     let first = h;
     let mut ring = Vec::new();
+    let mut tris = Vec::new();
     for _ in 0..limit {
         ring.push(mesh.to(h));
+        tris.push(h / 3);
         let g = mesh.twin[Mesh::prev(h)];
         if g == NONE {
             ring.push(mesh.from(Mesh::prev(h)));
-            return Some((ring, false));
+            return Some(Fan {
+                ring,
+                tris,
+                closed: false,
+            });
         }
         if g == first {
-            return Some((ring, true));
+            return Some(Fan {
+                ring,
+                tris,
+                closed: true,
+            });
         }
         h = g;
     }
     None
 }
 
+/// The finished polygon of a hull seed's panel from its open fan (s, ring, the TPI vertex of
+/// each consecutive pair), closed by its outer rays and clipped by the cuts exactly as the
+/// panels will be; `None` when it does not close or a vertex would be flagged.
+pub type OpenPanelFn<'a> = dyn Fn(usize, &[usize], &[DVec3]) -> Option<Vec<DVec3>> + Sync + 'a;
+
+/// How the pass sees the panels it judges.
+pub struct PanelGeometry<'a> {
+    /// The TPI vertex of a triangle.
+    pub vertex: &'a VertexFn<'a>,
+    /// The finished panel of an open fan.
+    pub finish_open: &'a OpenPanelFn<'a>,
+    /// The triangles the pass starts from, by slot.
+    pub triangles: &'a [[usize; 3]],
+    /// Their vertices as `vertex` gives them, solved beforehand: valid for a slot as long as
+    /// it holds the triangle it held then (moves are undone exactly, so a trial leaves none
+    /// stale).
+    pub known: &'a [Option<DVec3>],
+}
+
 /// Whether seed `s`'s panel is simple and counter-clockwise seen from the normal's tip
 /// (`orient` as in [`super::flips::orientation`]), `None` when one of its vertices is
-/// unusable. A closed fan is judged by its TPI polygon;
-/// an open one, whose panel the boundary cuts finish later, by the polygon of the seed and its
-/// TPI vertices, which is simple and counter-clockwise when the chain runs round the seed.
-fn panel_is_good(
-    seeds: &[SeedPoint],
-    orient: f64,
-    vertex: &VertexFn<'_>,
-    s: usize,
-    ring: &[usize],
-    closed: bool,
-) -> Option<bool> {
-    let n = seeds[s].geo.normal * orient;
+/// unusable. A closed fan is judged by its TPI polygon, an open one by the panel the boundary
+/// cuts finish from it.
+fn panel_is_good(judge: &Judge<'_>, mesh: &Mesh, s: usize, fan: &Fan) -> Option<bool> {
+    let seeds = judge.seeds;
+    let ring = &fan.ring;
+    let verts = fan
+        .tris
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| judge.vertex_of(mesh, t, s, ring[i], ring[(i + 1) % ring.len()]))
+        .collect::<Option<Vec<DVec3>>>()?;
+    let polygon = if fan.closed {
+        verts
+    } else {
+        (judge.geometry.finish_open)(s, ring, &verts)?
+    };
+    let n = seeds[s].geo.normal * judge.orient;
     let e1 = n.any_orthonormal_vector();
     let e2 = n.cross(e1);
     let origin = seeds[s].geo.point;
-    let pairs = if closed { ring.len() } else { ring.len() - 1 };
-    let mut pts = Vec::with_capacity(pairs + 1);
-    if !closed {
-        if pairs < 2 {
-            return Some(true);
-        }
-        pts.push(DVec2::ZERO);
-    }
-    for i in 0..pairs {
-        let (x, y) = (ring[i], ring[(i + 1) % ring.len()]);
-        let d: DVec3 = vertex(s, x, y)? - origin;
-        pts.push(DVec2::new(d.dot(e1), d.dot(e2)));
-    }
+    let pts: Vec<DVec2> = polygon
+        .iter()
+        .map(|&p| {
+            let d = p - origin;
+            DVec2::new(d.dot(e1), d.dot(e2))
+        })
+        .collect();
     let reach = ring
         .iter()
         .map(|&x| (seeds[x].geo.point - origin).length_squared())
@@ -125,7 +161,7 @@ fn panel_is_good(
 struct Judge<'a> {
     seeds: &'a [SeedPoint],
     orient: f64,
-    vertex: &'a VertexFn<'a>,
+    geometry: PanelGeometry<'a>,
 }
 
 /// A seed's panel verdict: whether it is bad, whether that is because a vertex is unusable,
@@ -146,14 +182,24 @@ impl Verdict {
 }
 
 impl Judge<'_> {
+    /// The TPI vertex of the triangle in slot `t`, (s, x, y): the one solved before the pass
+    /// while the slot is unchanged, else solved now.
+    fn vertex_of(&self, mesh: &Mesh, t: usize, s: usize, x: usize, y: usize) -> Option<DVec3> {
+        let g = &self.geometry;
+        match (g.triangles.get(t), g.known.get(t)) {
+            (Some(&tri), Some(&v)) if tri == mesh.tri[t] => v,
+            _ => (g.vertex)(s, x, y),
+        }
+    }
+
     /// The verdict on seed `s`'s panel, or `None` when its fan is broken (or it has none).
     fn verdict(&self, mesh: &Mesh, s: usize) -> Option<Verdict> {
-        let (ring, closed) = fan(mesh, s)?;
-        let good = panel_is_good(self.seeds, self.orient, self.vertex, s, &ring, closed);
+        let fan = fan(mesh, s)?;
+        let good = panel_is_good(self, mesh, s, &fan);
         Some(Verdict {
             bad: good != Some(true),
             unusable: good.is_none(),
-            closed,
+            closed: fan.closed,
         })
     }
 
@@ -170,11 +216,12 @@ impl Judge<'_> {
     /// The moves around `s`: the flips of its strictly convex quads, then the peels of its
     /// hull triangles.
     fn candidates(&self, mesh: &Mesh, s: usize) -> Vec<Move> {
-        let Some((ring, _)) = fan(mesh, s) else {
+        let Some(fan) = fan(mesh, s) else {
             return Vec::new();
         };
         let uv = |i: usize| self.seeds[i].uv;
-        let flips = ring
+        let flips = fan
+            .ring
             .iter()
             .filter_map(|&x| mesh.quad(s.min(x), s.max(x)))
             .filter(|q| strictly_convex(uv(q.a), uv(q.b), uv(q.c), uv(q.d)))
@@ -240,18 +287,17 @@ enum Move {
     Peel([usize; 3]),
 }
 
-/// How to take a move back.
+/// How to take a move back exactly: the same triangles in the same slots, so the vertices
+/// known by slot stay valid.
 enum Undo {
-    Flip(Quad),
+    Flip(Unflip),
     Peel(Removed),
 }
 
 impl Undo {
     fn apply(self, mesh: &mut Mesh) {
         match self {
-            Undo::Flip(q) => {
-                flip_edge(mesh, [q.c, q.d]);
-            }
+            Undo::Flip(u) => mesh.unflip(u),
             Undo::Peel(r) => mesh.restore(r),
         }
     }
@@ -261,9 +307,10 @@ impl Undo {
 /// changes.
 fn make(mesh: &mut Mesh, m: Move) -> Option<(Undo, [usize; 4])> {
     match m {
-        Move::Flip(e) => {
-            let q = flip_edge(mesh, e)?;
-            Some((Undo::Flip(q), [q.a, q.b, q.c, q.d]))
+        Move::Flip([a, b]) => {
+            let q = mesh.quad(a.min(b), a.max(b))?;
+            let undo = mesh.flip_undoable(q);
+            Some((Undo::Flip(undo), [q.a, q.b, q.c, q.d]))
         }
         Move::Peel([a, b, c]) => {
             let (t, _) = mesh
@@ -310,14 +357,6 @@ impl Search<'_> {
     }
 }
 
-/// Flips the edge {a, b} if it is interior, returning the quad as it was (its new diagonal
-/// is c–d).
-fn flip_edge(mesh: &mut Mesh, [a, b]: [usize; 2]) -> Option<Quad> {
-    let q = mesh.quad(a.min(b), a.max(b))?;
-    mesh.flip(q);
-    Some(q)
-}
-
 fn is_bad_interior(v: Option<Verdict>) -> bool {
     v.is_some_and(|v| v.bad && v.closed)
 }
@@ -327,13 +366,13 @@ pub(super) fn run(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
     orient: f64,
-    vertex: &VertexFn<'_>,
+    geometry: PanelGeometry<'_>,
     max_rounds: usize,
 ) -> PhaseStats {
     let judge = Judge {
         seeds,
         orient,
-        vertex,
+        geometry,
     };
     let mut stats = PhaseStats {
         phase: "untangle".to_string(),
