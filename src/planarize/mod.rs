@@ -155,27 +155,26 @@ pub fn planarize(
                     known: &known,
                 };
                 let (slots, phase) = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
+                let moved = phase.flips + phase.peeled > 0;
                 neighbour_stats.push_phase(phase);
-                // Slots the pass left alone keep their vertex; the others are solved, and
-                // the hull is peeled again.
-                let (tr, tv): (Vec<[usize; 3]>, Vec<(DVec3, u8)>) = slots
-                    .into_par_iter()
-                    .zip(triangles.par_iter().zip(tri_v.par_iter()))
-                    .filter_map(|(slot, (&was, &v))| {
-                        let now = slot?;
-                        Some((
-                            now,
-                            if now == was {
-                                v
-                            } else {
-                                ctx.solve(triangle_refs(now))
-                            },
-                        ))
-                    })
-                    .unzip();
-                let (tr, tv, again) = peel(&ctx, tr, tv);
-                stats.peeled += again;
-                (triangles, tri_v) = (tr, tv);
+                if moved {
+                    // Slots the pass left alone keep their vertex; the others are solved, and
+                    // the hull is peeled again.
+                    let mut tr = Vec::with_capacity(triangles.len());
+                    let mut tv = Vec::with_capacity(triangles.len());
+                    for ((slot, &was), &v) in slots.into_iter().zip(&triangles).zip(&tri_v) {
+                        let Some(now) = slot else { continue };
+                        tr.push(now);
+                        tv.push(if now == was {
+                            v
+                        } else {
+                            ctx.solve(triangle_refs(now))
+                        });
+                    }
+                    let (tr, tv, again) = peel(&ctx, tr, tv);
+                    stats.peeled += again;
+                    (triangles, tri_v) = (tr, tv);
+                }
             }
             stats.triangles = triangles.len();
             let fans = tpi::global_fans(n, &triangles)

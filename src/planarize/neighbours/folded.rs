@@ -19,7 +19,7 @@
 //! polyhedron's face structure on a convex surface.
 
 use super::flips::{run_from, strictly_convex, Decision};
-use super::halfedge::{Mesh, Quad};
+use super::halfedge::{HintedEdge, Mesh, Quad};
 use super::PhaseStats;
 use crate::geom::{intersect_three_planes, REL_LENGTH_TOL};
 use crate::planarize::SeedPoint;
@@ -84,12 +84,12 @@ pub(super) fn run(
     orient: f64,
     max_rounds: usize,
 ) -> PhaseStats {
-    let start: Vec<[usize; 2]> = mesh
-        .interior_edges()
+    let start: Vec<HintedEdge> = mesh
+        .hinted_interior_edges()
         .into_iter()
-        .filter(|&[a, b]| elliptic(&seeds[a]) && elliptic(&seeds[b]))
+        .filter(|e| e.seeds.iter().all(|&s| elliptic(&seeds[s])))
         .collect();
-    run_from(mesh, seeds, start, max_rounds, "folded", |_, q| {
+    run_from(mesh, seeds, start, max_rounds, "folded", |q| {
         if !(elliptic(&seeds[q.a]) && elliptic(&seeds[q.b])) {
             return Decision::Keep;
         }
