@@ -1,11 +1,11 @@
 //! Quality figures of a panel mesh (DESIGN §4 "Quality"), over all panels and split by the
 //! class of each panel's seed.
 //!
-//! Distance to the surface: for every vertex, the closest surface point is found by Newton's
-//! method on ½|S(u, v) − x|² in uv, started at the mean uv of the seeds of the panels holding the
-//! vertex, until a step moves the foot by less than [`CLOSEST_POINT_TOL_REL`] of the spacing or
-//! [`CLOSEST_POINT_STEPS`] steps, falling back to a Gauss–Newton step where the
-//! Hessian is not positive definite, clamped to the domain. The figure is |S(u, v) − x| there.
+//! Distance to the surface: for every vertex, the closest surface point is found by
+//! Gauss–Newton steps on ½|S(u, v) − x|² in uv, started at the mean uv of the seeds of the
+//! panels holding the vertex, until a step moves the foot by less than
+//! [`CLOSEST_POINT_TOL_REL`] of the spacing or [`CLOSEST_POINT_STEPS`] steps, clamped to the
+//! domain. The figure is |S(u, v) − x| there.
 
 use super::mesh::{frame, PanelMesh, PlaneRef, VertexFlag};
 use super::TpiStats;
@@ -19,8 +19,9 @@ use serde::Serialize;
 /// distance itself, stationary at the foot, is then exact to O(step²) (1e-12·h).
 pub const CLOSEST_POINT_TOL_REL: f64 = 1e-6;
 
-/// Newton steps for the closest surface point (quadratic convergence from a start within a
-/// panel's size: 8 steps reach f64 precision with room to spare).
+/// Steps for the closest surface point: from a start within a panel's size each step cuts the
+/// foot's error by about |S − x|·|κ| (≪ 1 for a vertex near the surface), so 8 steps reach
+/// f64 precision with room to spare.
 pub const CLOSEST_POINT_STEPS: usize = 8;
 
 /// A dual edge counts as folded when σ < −this·h: co-circular seeds give σ = 0 up to rounding,
@@ -354,7 +355,12 @@ fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
     w != 0
 }
 
-/// Distance from `x` to the surface by Newton steps in uv from `start`.
+/// Distance from `x` to the surface by Gauss–Newton steps in uv from `start`.
+///
+/// Gauss–Newton (first derivatives only) converges to the same foot as Newton: the step
+/// solves the normal equations of the linearised residual, and its error shrinks by a factor
+/// of about |S − x|·|κ| per step, which is tiny for a vertex within a panel's sagitta of the
+/// surface.
 pub fn closest_distance(
     surface: &dyn Surface,
     domain: &UvDomain,
@@ -371,25 +377,15 @@ pub fn closest_distance(
     let mut uv = clamp(start);
     let mut best = f64::INFINITY;
     for _ in 0..CLOSEST_POINT_STEPS {
-        let d = surface.eval(uv.x, uv.y);
+        let d = surface.eval_first(uv.x, uv.y);
         let r = d.s - x;
         let dist = r.length();
         if dist.is_finite() {
             best = best.min(dist);
         }
         let g = DVec2::new(d.su.dot(r), d.sv.dot(r));
-        let (gn00, gn01, gn11) = (d.su.dot(d.su), d.su.dot(d.sv), d.sv.dot(d.sv));
-        let (h00, h01, h11) = (
-            gn00 + d.suu.dot(r),
-            gn01 + d.suv.dot(r),
-            gn11 + d.svv.dot(r),
-        );
-        let det = h00 * h11 - h01 * h01;
-        let (a, b, c, det) = if h00 > 0.0 && det > 0.0 {
-            (h00, h01, h11, det)
-        } else {
-            (gn00, gn01, gn11, gn00 * gn11 - gn01 * gn01)
-        };
+        let (a, b, c) = (d.su.dot(d.su), d.su.dot(d.sv), d.sv.dot(d.sv));
+        let det = a * c - b * b;
         if !(det > 0.0) {
             break;
         }
@@ -405,6 +401,6 @@ pub fn closest_distance(
         }
         uv = next;
     }
-    let d = surface.eval(uv.x, uv.y).s - x;
+    let d = surface.eval_first(uv.x, uv.y).s - x;
     best.min(d.length())
 }

@@ -46,6 +46,27 @@ pub struct Derivatives {
     pub svv: DVec3,
 }
 
+/// S and its first derivatives at a point: all a closest-point iteration needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstDerivatives {
+    /// The point S(u, v).
+    pub s: DVec3,
+    /// ∂S/∂u.
+    pub su: DVec3,
+    /// ∂S/∂v.
+    pub sv: DVec3,
+}
+
+impl From<Derivatives> for FirstDerivatives {
+    fn from(d: Derivatives) -> Self {
+        FirstDerivatives {
+            s: d.s,
+            su: d.su,
+            sv: d.sv,
+        }
+    }
+}
+
 /// A closed uv rectangle `[u0, u1] × [v0, v1]` with u0 < u1 and v0 < v1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct UvDomain {
@@ -78,6 +99,12 @@ impl UvDomain {
 pub trait Surface: Send + Sync + std::fmt::Debug {
     /// S and its derivatives at (u, v) (internal uv; lengths in mm).
     fn eval(&self, u: f64, v: f64) -> Derivatives;
+
+    /// S and its first derivatives only; surfaces where the second derivatives cost extra
+    /// (NURBS) skip them.
+    fn eval_first(&self, u: f64, v: f64) -> FirstDerivatives {
+        self.eval(u, v).into()
+    }
 
     /// The surface's natural parameter domain (the job may restrict it further).
     fn natural_domain(&self) -> UvDomain;
@@ -130,6 +157,10 @@ impl SurfaceKind {
 impl Surface for SurfaceKind {
     fn eval(&self, u: f64, v: f64) -> Derivatives {
         self.as_surface().eval(u, v)
+    }
+
+    fn eval_first(&self, u: f64, v: f64) -> FirstDerivatives {
+        self.as_surface().eval_first(u, v)
     }
 
     fn natural_domain(&self) -> UvDomain {

@@ -2,7 +2,7 @@
 //! order (basis-function derivatives, Piegl & Tiller A2.3, and the rational quotient rule,
 //! A4.4). Parameters are knot values; control points are in mm.
 
-use super::{Derivatives, Surface, UvDomain};
+use super::{Derivatives, FirstDerivatives, Surface, UvDomain};
 use glam::DVec3;
 
 /// A NURBS definition that cannot be evaluated: names the field, the value and why.
@@ -87,10 +87,23 @@ impl Nurbs {
 
 impl Surface for Nurbs {
     fn eval(&self, u: f64, v: f64) -> Derivatives {
-        if self.degree[0] < SMALL_ORDER && self.degree[1] < SMALL_ORDER {
-            self.eval_with::<SMALL_ORDER>(u, v)
-        } else {
-            self.eval_with::<MAX_ORDER>(u, v)
+        let d = self.derivatives(u, v, 2);
+        Derivatives {
+            s: d[0][0],
+            su: d[1][0],
+            sv: d[0][1],
+            suu: d[2][0],
+            suv: d[1][1],
+            svv: d[0][2],
+        }
+    }
+
+    fn eval_first(&self, u: f64, v: f64) -> FirstDerivatives {
+        let d = self.derivatives(u, v, 1);
+        FirstDerivatives {
+            s: d[0][0],
+            su: d[1][0],
+            sv: d[0][1],
         }
     }
 
@@ -103,11 +116,20 @@ impl Surface for Nurbs {
 }
 
 impl Nurbs {
-    /// [`Surface::eval`] with basis arrays of order `N` (> both degrees).
-    fn eval_with<const N: usize>(&self, u: f64, v: f64) -> Derivatives {
-        let (su, bu) = basis_ders::<N>(self.degree[0], &self.knots[0], u);
-        let (sv, bv) = basis_ders::<N>(self.degree[1], &self.knots[1], v);
-        // Homogeneous derivatives A^(k,l), w^(k,l) for k + l ≤ 2.
+    /// S^(k,l) for k + l ≤ `order` (1 or 2; the others are left 0).
+    fn derivatives(&self, u: f64, v: f64, order: usize) -> [[DVec3; 3]; 3] {
+        if self.degree[0] < SMALL_ORDER && self.degree[1] < SMALL_ORDER {
+            self.derivatives_with::<SMALL_ORDER>(u, v, order)
+        } else {
+            self.derivatives_with::<MAX_ORDER>(u, v, order)
+        }
+    }
+
+    /// [`Nurbs::derivatives`] with basis arrays of order `N` (> both degrees).
+    fn derivatives_with<const N: usize>(&self, u: f64, v: f64, order: usize) -> [[DVec3; 3]; 3] {
+        let (su, bu) = basis_ders::<N>(self.degree[0], &self.knots[0], u, order);
+        let (sv, bv) = basis_ders::<N>(self.degree[1], &self.knots[1], v, order);
+        // Homogeneous derivatives A^(k,l), w^(k,l) for k + l ≤ order.
         let mut a = [[DVec3::ZERO; 3]; 3];
         let mut w = [[0.0; 3]; 3];
         let (pu, pv) = (self.degree[0], self.degree[1]);
@@ -115,8 +137,8 @@ impl Nurbs {
             let row = &self.homogeneous[su - pu + r];
             for s in 0..=pv {
                 let (pw, wt) = row[sv - pv + s];
-                for k in 0..3 {
-                    for l in 0..3 - k {
+                for k in 0..=order {
+                    for l in 0..=order - k {
                         let n = bu_r[k] * bv[l][s];
                         a[k][l] += pw * n;
                         w[k][l] += wt * n;
@@ -124,15 +146,7 @@ impl Nurbs {
                 }
             }
         }
-        let d = rational(&a, &w);
-        Derivatives {
-            s: d[0][0],
-            su: d[1][0],
-            sv: d[0][1],
-            suu: d[2][0],
-            suv: d[1][1],
-            svv: d[0][2],
-        }
+        rational(&a, &w, order)
     }
 }
 
@@ -147,12 +161,12 @@ const MAX_ORDER: usize = MAX_DEGREE + 1;
 /// table of A2.3 is then 16 values instead of 256, which is most of an evaluation's cost.
 const SMALL_ORDER: usize = 4;
 
-/// S^(k,l) from the homogeneous derivatives (Piegl & Tiller A4.4, d = 2).
-fn rational(a: &[[DVec3; 3]; 3], w: &[[f64; 3]; 3]) -> [[DVec3; 3]; 3] {
+/// S^(k,l) for k + l ≤ `order` ≤ 2 from the homogeneous derivatives (Piegl & Tiller A4.4).
+fn rational(a: &[[DVec3; 3]; 3], w: &[[f64; 3]; 3], order: usize) -> [[DVec3; 3]; 3] {
     const BIN: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 2.0, 1.0]];
     let mut s = [[DVec3::ZERO; 3]; 3];
-    for k in 0..3 {
-        for l in 0..3 - k {
+    for k in 0..=order {
+        for l in 0..=order - k {
             let mut v = a[k][l];
             for j in 1..=l {
                 v -= BIN[l][j] * w[0][j] * s[k][l - j];
@@ -196,10 +210,15 @@ fn find_span(p: usize, knots: &[f64], t: f64) -> usize {
     i.clamp(p, n - 1)
 }
 
-/// The span of `t` and the derivatives 0..=2 of the p + 1 basis functions that are non-zero
-/// there (Piegl & Tiller A2.3); derivatives above the degree are 0.
+/// The span of `t` and the derivatives 0..=`order` (≤ 2) of the p + 1 basis functions that
+/// are non-zero there (Piegl & Tiller A2.3); derivatives above the degree or the order are 0.
 /// `N` is the array order, greater than `p`.
-fn basis_ders<const N: usize>(p: usize, knots: &[f64], t: f64) -> (usize, [[f64; N]; 3]) {
+fn basis_ders<const N: usize>(
+    p: usize,
+    knots: &[f64],
+    t: f64,
+    order: usize,
+) -> (usize, [[f64; N]; 3]) {
     let span = find_span(p, knots, t);
     let mut ndu = [[0.0; N]; N];
     let mut left = [0.0; N];
@@ -221,7 +240,7 @@ fn basis_ders<const N: usize>(p: usize, knots: &[f64], t: f64) -> (usize, [[f64;
     for j in 0..=p {
         ders[0][j] = ndu[j][p];
     }
-    let n_der = p.min(2);
+    let n_der = p.min(order);
     let p_i = p as isize;
     for r in 0..=p_i {
         let mut a = [[0.0; N]; 2];
@@ -541,6 +560,8 @@ pub(crate) mod tests {
                     "{what} at ({u}, {v}): {a} vs {b}"
                 );
             }
+            // The first-order evaluation is the same arithmetic, without the second order.
+            assert_eq!(n.eval_first(u, v), FirstDerivatives::from(d), "({u}, {v})");
         }
         // The range end evaluates the last piece (clamped: the last control point).
         assert!(
