@@ -27,6 +27,48 @@ pub(super) struct HintedEdge {
     pub hint: usize,
 }
 
+/// The half-edges leaving a seed: counter-clockwise from its `out` half-edge, round to it
+/// again or to the hull, and then clockwise from it to the hull.
+struct Outgoing<'a> {
+    mesh: &'a Mesh,
+    start: usize,
+    next: Option<usize>,
+    ccw: bool,
+}
+
+impl Outgoing<'_> {
+    /// The half-edge clockwise of `h` about its seed, unless that is the hull or the start.
+    fn clockwise(&self, h: usize) -> Option<usize> {
+        let t = self.mesh.twin[h];
+        if t == NONE {
+            return None;
+        }
+        let g = Mesh::next(t);
+        (g != self.start).then_some(g)
+    }
+}
+
+impl Iterator for Outgoing<'_> {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        let h = self.next?;
+        self.next = if self.ccw {
+            match self.mesh.twin[Mesh::prev(h)] {
+                NONE => {
+                    self.ccw = false;
+                    self.clockwise(self.start)
+                }
+                g if g == self.start => None,
+                g => Some(g),
+            }
+        } else {
+            self.clockwise(h)
+        };
+        Some(h)
+    }
+}
+
 /// What [`Mesh::flip_undoable`] changed, to be put back exactly by [`Mesh::unflip`]: the two
 /// slots' triangles and twins and the four seeds' outgoing half-edges.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -280,38 +322,17 @@ impl Mesh {
 
     /// The half-edge a → b, if the edge exists. O(valence of a).
     pub fn find(&self, a: usize, b: usize) -> Option<usize> {
-        let start = *self.out.get(a)?;
-        if start == NONE {
-            return None;
-        }
-        // Rotate counter-clockwise, then clockwise from the start if the hull stops us.
-        let mut h = start;
-        loop {
-            if self.to(h) == b {
-                return Some(h);
-            }
-            let g = self.twin[Mesh::prev(h)];
-            if g == NONE {
-                break;
-            }
-            if g == start {
-                return None;
-            }
-            h = g;
-        }
-        let mut h = start;
-        loop {
-            let t = self.twin[h];
-            if t == NONE {
-                return None;
-            }
-            h = Mesh::next(t);
-            if h == start {
-                return None;
-            }
-            if self.to(h) == b {
-                return Some(h);
-            }
+        self.outgoing(a).find(|&h| self.to(h) == b)
+    }
+
+    /// The half-edges leaving seed `s`, one per triangle at `s`.
+    fn outgoing(&self, s: usize) -> Outgoing<'_> {
+        let start = self.out.get(s).copied().unwrap_or(NONE);
+        Outgoing {
+            mesh: self,
+            start,
+            next: (start != NONE).then_some(start),
+            ccw: true,
         }
     }
 
@@ -359,47 +380,16 @@ impl Mesh {
     /// keep a triangle each, and the third seed c interior, so it becomes a hull seed rather
     /// than a pinch point. As (triangle, [a, b, c]).
     pub fn peelable_at(&self, s: usize) -> Vec<(usize, [usize; 3])> {
-        let Some(&start) = self.out.get(s) else {
-            return Vec::new();
-        };
-        if start == NONE {
-            return Vec::new();
-        }
-        let mut found = Vec::new();
-        let mut h = start;
-        // Counter-clockwise round s (triangle by triangle), then clockwise from the start if
-        // the hull stops the first walk.
-        let visit = |h: usize, found: &mut Vec<(usize, [usize; 3])>| {
-            let t = h / 3;
-            let hull: Vec<usize> = (0..3).filter(|&k| self.twin[3 * t + k] == NONE).collect();
-            if let [k] = hull[..] {
+        self.outgoing(s)
+            .filter_map(|h| {
+                let t = h / 3;
+                let hull: Vec<usize> = (0..3).filter(|&k| self.twin[3 * t + k] == NONE).collect();
+                let [k] = hull[..] else { return None };
                 let tri = self.tri[t];
                 let abc = [tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]];
-                if self.is_interior(abc[2]) {
-                    found.push((t, abc));
-                }
-            }
-        };
-        loop {
-            visit(h, &mut found);
-            let g = self.twin[Mesh::prev(h)];
-            if g == NONE {
-                break;
-            }
-            if g == start {
-                return found;
-            }
-            h = g;
-        }
-        let mut h = start;
-        loop {
-            let t = self.twin[h];
-            if t == NONE {
-                return found;
-            }
-            h = Mesh::next(t);
-            visit(h, &mut found);
-        }
+                self.is_interior(abc[2]).then_some((t, abc))
+            })
+            .collect()
     }
 
     /// Takes triangle `t` out: its three sides lose their twins and its seeds their outgoing
