@@ -136,7 +136,7 @@ pub fn planarize(
     let (polys, reverse) = match hood {
         Neighbourhood::Global(t) => {
             let tri_v = solve_all(&ctx, &t.triangles);
-            let (mut triangles, mut tri_v, peeled) = peel(&ctx, t.triangles, tri_v);
+            let (mut triangles, mut tri_v, peeled) = peel_slivers(&ctx, t.triangles, tri_v);
             stats.peeled = peeled;
             if matches!(
                 spec.neighbours,
@@ -171,7 +171,7 @@ pub fn planarize(
                             ctx.solve(triangle_refs(now))
                         });
                     }
-                    let (tr, tv, again) = peel(&ctx, tr, tv);
+                    let (tr, tv, again) = peel_slivers(&ctx, tr, tv);
                     stats.peeled += again;
                     (triangles, tri_v) = (tr, tv);
                 }
@@ -323,8 +323,8 @@ fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
 }
 
 /// The triangles and their vertices left after peeling the hull slivers whose vertex is far
-/// or degenerate ([`peel`]), and the number peeled.
-fn peel(
+/// or degenerate ([`peel::peel_hull`]), and the number peeled.
+fn peel_slivers(
     ctx: &Ctx,
     all: Vec<[usize; 3]>,
     all_v: Vec<(DVec3, u8)>,

@@ -364,23 +364,21 @@ pub(crate) fn fan_polygon(
     poly
 }
 
-/// Clips panel `i`'s polygon by cut `c` (keeps `signed_distance ≤ 0`).
+/// Clips panel `i`'s polygon by cut `c` (keeps `signed_distance ≤ 0`); a polygon wholly
+/// inside (most panels, against most cuts) comes back as it is.
 pub(crate) fn clip(
     ctx: &Ctx,
     i: usize,
     c: usize,
-    poly: &[Corner],
+    poly: Vec<Corner>,
     serial: &mut usize,
 ) -> Vec<Corner> {
     let cut = &ctx.cuts[c];
     let n = poly.len();
-    if n == 0 {
-        return Vec::new();
+    if poly.iter().all(|p| cut.signed_distance(p.point) <= 0.0) {
+        return poly;
     }
     let d: Vec<f64> = poly.iter().map(|p| cut.signed_distance(p.point)).collect();
-    if d.iter().all(|&x| x <= 0.0) {
-        return poly.to_vec();
-    }
     let mut out = Vec::with_capacity(n + 2);
     for k in 0..n {
         let (a, b) = (&poly[k], &poly[(k + 1) % n]);
@@ -422,7 +420,7 @@ pub(crate) fn clip(
 pub(crate) fn clip_all(ctx: &Ctx, i: usize, mut poly: Vec<Corner>) -> Result<Vec<Corner>, ()> {
     let mut serial = 0;
     for c in 0..ctx.cuts.len() {
-        poly = clip(ctx, i, c, &poly, &mut serial);
+        poly = clip(ctx, i, c, poly, &mut serial);
         if poly.is_empty() {
             return Ok(poly);
         }

@@ -4,9 +4,9 @@
 //! outer edges of its quad for the next round (sorted, deduplicated), so the result does not
 //! depend on thread count or hash order. The tests of a round are computed in parallel on the
 //! mesh as the round finds it; an edge whose quad an earlier flip of the round changed is
-//! tested again when its turn comes, so the flips are those of testing one by one in order. A flip is made only when the predicate asks for it
-//! and the quad is strictly convex in uv (exact orient2d), which keeps every triangle
-//! counter-clockwise in uv.
+//! tested again when its turn comes, so the flips are those of testing one by one in order.
+//! A flip is made only when the predicate asks for it and the quad is strictly convex in uv
+//! (exact orient2d), which keeps every triangle counter-clockwise in uv.
 
 use super::halfedge::{HintedEdge, Mesh, Quad};
 use super::PhaseStats;

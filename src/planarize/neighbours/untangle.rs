@@ -13,9 +13,9 @@
 //! the sequences of up to [`MAX_MOVES`] moves that start around it, each next move around a
 //! seed the previous one changed, shortest first. A move is a flip of a strictly convex quad or
 //! a *peel*: taking out a hull triangle (a, b, c) whose third seed c is interior, so c joins the
-//! hull and the boundary cuts finish its panel (the triangulation stays a disk, as in
-//! [`crate::planarize::peel`]). Peels reach the outer rows, where a bad vertex belongs to a
-//! hull triangle and no flip can move it. The pass makes the sequence that removes the most bad
+//! hull and the boundary cuts finish its panel (the triangulation stays a disk, as in the
+//! sliver peel of `planarize::peel`). Peels reach the outer rows, where a bad vertex belongs
+//! to a hull triangle and no flip can move it. The pass makes the sequence that removes the most bad
 //! panels among the seeds it touches (ties: the first found) without making an open fan worse
 //! or leaving a vertex the solver would flag. The count of bad panels falls with every sequence
 //! made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is finished by the
