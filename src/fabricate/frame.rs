@@ -62,11 +62,7 @@ fn grain_direction(
     surface: &dyn Surface,
     spec: &Fabrication,
 ) -> Option<DVec3> {
-    // Seeds are sorted by id (PanelMesh's invariant).
-    let at = mesh
-        .seeds
-        .binary_search_by_key(&panel.seed, |s| s.id)
-        .ok()?;
+    let at = mesh.seed_index(panel.seed)?;
     let seed = &mesh.seeds[at];
     match spec.grain {
         Grain::LongestEdge => None,

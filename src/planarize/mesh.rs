@@ -139,6 +139,16 @@ pub struct CutPlane {
 pub const PLANARITY_REL_TOL: f64 = 1e-9;
 
 impl PanelMesh {
+    /// The index in [`PanelMesh::seeds`] of the seed with `id`: `id` itself when the ids are
+    /// 0..n with none dropped (the common case, O(1)), else found by binary search (the seeds
+    /// are in id order).
+    pub fn seed_index(&self, id: usize) -> Option<usize> {
+        if self.seeds.get(id).is_some_and(|s| s.id == id) {
+            return Some(id);
+        }
+        self.seeds.binary_search_by_key(&id, |s| s.id).ok()
+    }
+
     /// Checks every invariant of a watertight panel mesh and lists every violation:
     /// finite points, planarity (≤ [`PLANARITY_REL_TOL`] of the panel size, flagged
     /// least-squares vertices exempt), vertex valence by kind (interior 3 panels, boundary 2,

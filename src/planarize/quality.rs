@@ -139,7 +139,6 @@ pub fn measure(
     mesh: &PanelMesh,
     stats: &TpiStats,
 ) -> Quality {
-    let seed_index = |id: usize| mesh.seeds.binary_search_by_key(&id, |s| s.id).ok();
     let centre = DVec2::new(
         0.5 * (domain.u[0] + domain.u[1]),
         0.5 * (domain.v[0] + domain.v[1]),
@@ -154,7 +153,7 @@ pub fn measure(
                 .planes
                 .iter()
                 .filter_map(|r| match r {
-                    PlaneRef::Panel(p) => mesh.panels.get(*p).and_then(|p| seed_index(p.seed)),
+                    PlaneRef::Panel(p) => mesh.panels.get(*p).and_then(|p| mesh.seed_index(p.seed)),
                     PlaneRef::Cut(_) => None,
                 })
                 .fold((DVec2::ZERO, 0.0), |(s, k), i| {
@@ -169,7 +168,7 @@ pub fn measure(
         .panels
         .par_iter()
         .map(|p| {
-            let si = seed_index(p.seed);
+            let si = mesh.seed_index(p.seed);
             let seed = si.map(|s| &mesh.seeds[s]);
             let class = seed
                 .map(|s| s.geo.class)
@@ -192,7 +191,7 @@ pub fn measure(
             let mut neighbour_elliptic = true;
             for s in 0..m {
                 if let Some(q) = p.neighbours[s] {
-                    let qs = seed_index(mesh.panels[q].seed).map(|k| &mesh.seeds[k]);
+                    let qs = mesh.seed_index(mesh.panels[q].seed).map(|k| &mesh.seeds[k]);
                     if let Some(qs) = qs {
                         neighbour_elliptic &= qs.geo.class == CurvatureClass::Elliptic;
                         let dir = n.cross(qs.geo.point - seed_pt).normalize_or_zero();
@@ -288,8 +287,8 @@ pub fn measure(
             e.panels.len() == 2 && {
                 let side_folded = |p: usize, a: usize, b: usize, q: usize| {
                     let (Some(sp), Some(sq)) = (
-                        seed_index(mesh.panels[p].seed),
-                        seed_index(mesh.panels[q].seed),
+                        mesh.seed_index(mesh.panels[p].seed),
+                        mesh.seed_index(mesh.panels[q].seed),
                     ) else {
                         return false;
                     };

@@ -334,6 +334,32 @@ fn a_seed_at_the_pole_is_dropped_with_a_diagnostic() {
     }
 }
 
+/// A seed dropped before the others leaves the ids with a gap: every panel still finds its
+/// own seed (and the quality figures their seeds) by id.
+#[test]
+fn seeds_are_found_by_id_across_a_dropped_one() {
+    let s = Sphere::new(5000.0, DVec3::ZERO);
+    let d = UvDomain {
+        u: [-60.0, 60.0],
+        v: [30.0, 90.0],
+    };
+    let mut seeds = vec![(0, DVec2::new(0.0, 90.0))];
+    seeds.extend(
+        hex_seeds(&d, 8.0, 0.0, 1)
+            .into_iter()
+            .map(|(id, uv)| (id + 1, uv)),
+    );
+    let r = planarize(&s, &input(d, seeds), &PlanarizeSpec::default()).expect("planarize");
+    let m = &r.mesh;
+    assert_eq!(m.seeds[0].id, 1, "the pole (id 0) is dropped");
+    for p in &m.panels {
+        let i = m.seed_index(p.seed).expect("the panel's seed");
+        assert_eq!(m.seeds[i].id, p.seed);
+    }
+    assert_eq!(m.seed_index(0), None);
+    assert!(r.quality.all.mean_surface_distance > 0.0);
+}
+
 /// Self-intersecting panels on z = ½(x² − 0.2y²) for a strategy.
 #[allow(clippy::print_stderr)]
 fn saddle_non_simple(strategy: crate::job::NeighbourStrategy) -> (usize, usize, Planarized) {
