@@ -2,17 +2,14 @@
 //!
 //! Round 1 tests every candidate edge in sorted (min, max) seed order; each flip queues the four
 //! outer edges of its quad for the next round (sorted, deduplicated), so the result does not
-//! depend on thread count or hash order. The tests of a round are computed in parallel on the
-//! mesh as the round finds it; an edge whose quad an earlier flip of the round changed is
-//! tested again when its turn comes, so the flips are those of testing one by one in order.
-//! A flip is made only when the predicate asks for it and the quad is strictly convex in uv
-//! (exact orient2d), which keeps every triangle counter-clockwise in uv.
+//! depend on thread count or hash order. A flip is made only when the predicate asks for it
+//! and the quad is strictly convex in uv (exact orient2d), which keeps every triangle
+//! counter-clockwise in uv.
 
-use super::halfedge::{HintedEdge, Mesh, Quad};
+use super::halfedge::{Mesh, Quad};
 use super::PhaseStats;
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
-use rayon::prelude::*;
 use robust::Coord;
 
 /// What a flip predicate decided for one quad.
@@ -66,20 +63,20 @@ pub(super) fn run(
     seeds: &[SeedPoint],
     max_rounds: usize,
     phase: &str,
-    predicate: impl Fn(Quad) -> Decision + Sync,
+    predicate: impl FnMut(&Mesh, Quad) -> Decision,
 ) -> PhaseStats {
-    let start = mesh.hinted_interior_edges();
+    let start = mesh.interior_edges();
     run_from(mesh, seeds, start, max_rounds, phase, predicate)
 }
 
-/// Runs flip rounds from the given candidate edges, sorted by seeds.
+/// Runs flip rounds from the given sorted candidate edges.
 pub(super) fn run_from(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
-    mut current: Vec<HintedEdge>,
+    mut current: Vec<[usize; 2]>,
     max_rounds: usize,
     phase: &str,
-    predicate: impl Fn(Quad) -> Decision + Sync,
+    mut predicate: impl FnMut(&Mesh, Quad) -> Decision,
 ) -> PhaseStats {
     let mut stats = PhaseStats {
         phase: phase.to_string(),
@@ -93,21 +90,9 @@ pub(super) fn run_from(
     while !current.is_empty() && stats.rounds < max_rounds {
         stats.rounds += 1;
         let mut flipped = 0;
-        let shared: &Mesh = mesh;
-        let decided: Vec<Option<(Quad, Decision)>> = current
-            .par_iter()
-            .map(|&e| shared.hinted_quad(e).map(|q| (q, predicate(q))))
-            .collect();
-        for (&e, early) in current.iter().zip(decided) {
-            let Some(q) = mesh.hinted_quad(e) else {
-                continue;
-            };
-            // The predicates depend on the quad's four seeds only.
-            let decision = match early {
-                Some((q0, d)) if q0 == q => d,
-                _ => predicate(q),
-            };
-            match decision {
+        for &[a, b] in &current {
+            let Some(q) = mesh.quad(a, b) else { continue };
+            match predicate(mesh, q) {
                 Decision::Keep => {}
                 Decision::Degenerate => stats.skipped_degenerate += 1,
                 Decision::Flip => {
@@ -117,13 +102,15 @@ pub(super) fn run_from(
                     }
                     mesh.flip(q);
                     flipped += 1;
-                    next.extend(mesh.flipped_outer_edges(q));
+                    for [x, y] in [[q.a, q.c], [q.c, q.b], [q.b, q.d], [q.d, q.a]] {
+                        next.push([x.min(y), x.max(y)]);
+                    }
                 }
             }
         }
         stats.flips += flipped;
-        next.sort_unstable_by_key(|e: &HintedEdge| e.seeds);
-        next.dedup_by_key(|e| e.seeds);
+        next.sort_unstable();
+        next.dedup();
         current = std::mem::take(&mut next);
         if stats.rounds == max_rounds && flipped > 0 && !current.is_empty() {
             stats.round_cap_hit = true;
@@ -163,7 +150,7 @@ pub(super) fn plane_basis(n: DVec3) -> (DVec3, DVec3) {
 
 /// `tangent`: the in-circle test of the quad's 3D points projected (relative to their
 /// centroid) into the plane of the quad's averaged normal.
-pub(super) fn tangent_incircle(seeds: &[SeedPoint], orient: f64, q: Quad) -> Decision {
+pub(super) fn tangent_incircle(seeds: &[SeedPoint], orient: f64, _m: &Mesh, q: Quad) -> Decision {
     let ids = [q.a, q.b, q.c, q.d];
     let n: DVec3 = ids.iter().map(|&i| seeds[i].geo.normal).sum::<DVec3>() * orient;
     let Some(n) = n.try_normalize() else {

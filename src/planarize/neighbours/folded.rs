@@ -19,7 +19,7 @@
 //! polyhedron's face structure on a convex surface.
 
 use super::flips::{run_from, strictly_convex, Decision};
-use super::halfedge::{HintedEdge, Mesh, Quad};
+use super::halfedge::{Mesh, Quad};
 use super::PhaseStats;
 use crate::geom::{intersect_three_planes, REL_LENGTH_TOL};
 use crate::planarize::SeedPoint;
@@ -84,12 +84,12 @@ pub(super) fn run(
     orient: f64,
     max_rounds: usize,
 ) -> PhaseStats {
-    let start: Vec<HintedEdge> = mesh
-        .hinted_interior_edges()
+    let start: Vec<[usize; 2]> = mesh
+        .interior_edges()
         .into_iter()
-        .filter(|e| e.seeds.iter().all(|&s| elliptic(&seeds[s])))
+        .filter(|&[a, b]| elliptic(&seeds[a]) && elliptic(&seeds[b]))
         .collect();
-    run_from(mesh, seeds, start, max_rounds, "folded", |q| {
+    run_from(mesh, seeds, start, max_rounds, "folded", |_, q| {
         if !(elliptic(&seeds[q.a]) && elliptic(&seeds[q.b])) {
             return Decision::Keep;
         }

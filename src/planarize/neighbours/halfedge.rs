@@ -20,13 +20,6 @@ pub(super) struct Removed {
     tri: [usize; 3],
 }
 
-/// An edge as its seeds [min, max] and a half-edge that was one of its two when it was listed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct HintedEdge {
-    pub seeds: [usize; 2],
-    pub hint: usize,
-}
-
 /// The half-edges leaving a seed: counter-clockwise from its `out` half-edge, round to it
 /// again or to the hull, and then clockwise from it to the hull.
 struct Outgoing<'a> {
@@ -254,70 +247,16 @@ impl Mesh {
     }
 
     /// Every interior edge once as [min, max], sorted.
-    #[cfg(test)]
     pub fn interior_edges(&self) -> Vec<[usize; 2]> {
-        self.hinted_interior_edges()
-            .into_iter()
-            .map(|e| e.seeds)
-            .collect()
-    }
-
-    /// Every interior edge once as [min, max] with one of its half-edges, sorted by seeds.
-    pub fn hinted_interior_edges(&self) -> Vec<HintedEdge> {
-        let mut e: Vec<HintedEdge> = (0..self.twin.len())
+        let mut e: Vec<[usize; 2]> = (0..self.twin.len())
             .filter(|&h| self.twin[h] != NONE && self.twin[h] > h)
             .map(|h| {
                 let (a, b) = (self.from(h), self.to(h));
-                HintedEdge {
-                    seeds: [a.min(b), a.max(b)],
-                    hint: h,
-                }
+                [a.min(b), a.max(b)]
             })
             .collect();
-        e.sort_unstable_by_key(|e| e.seeds);
+        e.sort_unstable();
         e
-    }
-
-    /// [`Mesh::quad`] of the edge, in O(1) when its hint is still one of its half-edges (a
-    /// flip since may have moved it; then the edge is looked up).
-    pub fn hinted_quad(&self, e: HintedEdge) -> Option<Quad> {
-        let [a, b] = e.seeds;
-        let at = |h: usize| h < self.twin.len() && self.from(h) == a && self.to(h) == b;
-        let h = if at(e.hint) {
-            e.hint
-        } else if e.hint < self.twin.len() && at(self.twin[e.hint]) {
-            self.twin[e.hint]
-        } else {
-            return self.quad(a, b);
-        };
-        let g = self.twin[h];
-        if g == NONE {
-            return None;
-        }
-        Some(Quad {
-            a,
-            b,
-            c: self.tri[h / 3][(h % 3 + 2) % 3],
-            d: self.tri[g / 3][(g % 3 + 2) % 3],
-            h,
-        })
-    }
-
-    /// The four outer edges of a quad just flipped by [`Mesh::flip`], hinted.
-    pub fn flipped_outer_edges(&self, q: Quad) -> [HintedEdge; 4] {
-        // After the flip, t = (c, a, d) and u = (d, b, c); t's side d → c is u's c → d.
-        let t = q.h / 3;
-        let u = self.twin[3 * t + 2] / 3;
-        let edge = |x: usize, y: usize, hint: usize| HintedEdge {
-            seeds: [x.min(y), x.max(y)],
-            hint,
-        };
-        [
-            edge(q.a, q.c, 3 * t),
-            edge(q.c, q.b, 3 * u + 1),
-            edge(q.b, q.d, 3 * u),
-            edge(q.d, q.a, 3 * t + 1),
-        ]
     }
 
     /// The half-edge a → b, if the edge exists. O(valence of a).
