@@ -135,9 +135,9 @@ pub fn planarize(
     let mut stats = TpiStats::default();
     let (polys, reverse) = match hood {
         Neighbourhood::Global(t) => {
-            let tri_v = solve_all(&ctx, &t.triangles);
-            let (mut triangles, mut tri_v, peeled) = peel_slivers(&ctx, t.triangles, tri_v);
-            stats.peeled = peeled;
+            let mut triangles = t.triangles;
+            let mut tri_v = solve_all(&ctx, &triangles);
+            stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v);
             if matches!(
                 spec.neighbours,
                 NeighbourStrategy::Curvature | NeighbourStrategy::Exact
@@ -147,33 +147,30 @@ pub fn planarize(
                 let finish_open = |s: usize, ring: &[usize], verts: &[DVec3]| {
                     finish_open_panel(&ctx, s, ring, verts, !reverse)
                 };
-                let known: Vec<Option<DVec3>> = tri_v.par_iter().map(|&v| usable(v)).collect();
+                let known = |t: usize| tri_v.get(t).and_then(|&v| usable(v));
                 let geometry = neighbours::PanelGeometry {
                     vertex: &vertex,
                     finish_open: &finish_open,
                     triangles: &triangles,
                     known: &known,
                 };
-                let (slots, phase) = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
-                let moved = phase.flips + phase.peeled > 0;
+                let (changed, phase) = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
                 neighbour_stats.push_phase(phase);
-                if moved {
-                    // Slots the pass left alone keep their vertex; the others are solved, and
-                    // the hull is peeled again.
-                    let mut tr = Vec::with_capacity(triangles.len());
-                    let mut tv = Vec::with_capacity(triangles.len());
-                    for ((slot, &was), &v) in slots.into_iter().zip(&triangles).zip(&tri_v) {
-                        let Some(now) = slot else { continue };
-                        tr.push(now);
-                        tv.push(if now == was {
-                            v
-                        } else {
-                            ctx.solve(triangle_refs(now))
-                        });
+                if !changed.is_empty() {
+                    // The changed slots get their new triangle and vertex (in place: a large
+                    // shell keeps one copy), the peeled ones go, and the hull is peeled again.
+                    let mut keep = vec![true; triangles.len()];
+                    for (t, now) in changed {
+                        match now {
+                            Some(tri) => {
+                                triangles[t] = tri;
+                                tri_v[t] = ctx.solve(triangle_refs(tri));
+                            }
+                            None => keep[t] = false,
+                        }
                     }
-                    let (tr, tv, again) = peel_slivers(&ctx, tr, tv);
-                    stats.peeled += again;
-                    (triangles, tri_v) = (tr, tv);
+                    retain_slots(&mut triangles, &mut tri_v, &keep);
+                    stats.peeled += peel_slivers(&ctx, &mut triangles, &mut tri_v);
                 }
             }
             stats.triangles = triangles.len();
@@ -322,24 +319,29 @@ fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
         .collect()
 }
 
-/// The triangles and their vertices left after peeling the hull slivers whose vertex is far
-/// or degenerate ([`peel::peel_hull`]), and the number peeled.
-fn peel_slivers(
-    ctx: &Ctx,
-    all: Vec<[usize; 3]>,
-    all_v: Vec<(DVec3, u8)>,
-) -> (Vec<[usize; 3]>, Vec<(DVec3, u8)>, usize) {
-    let bad: Vec<bool> = all_v.iter().map(|&v| usable(v).is_none()).collect();
-    let keep = peel::peel_hull(ctx.seeds.len(), &all, &bad);
-    let kept: Vec<([usize; 3], (DVec3, u8))> = all
-        .into_iter()
-        .zip(all_v)
-        .zip(keep)
-        .filter_map(|(tv, k)| k.then_some(tv))
-        .collect();
-    let peeled = bad.len() - kept.len();
-    let (triangles, tri_v) = kept.into_iter().unzip();
-    (triangles, tri_v, peeled)
+/// Peels the hull slivers whose vertex is far or degenerate ([`peel::peel_hull`]) off the
+/// triangles and their vertices, in place; returns how many went.
+fn peel_slivers(ctx: &Ctx, triangles: &mut Vec<[usize; 3]>, tri_v: &mut Vec<(DVec3, u8)>) -> usize {
+    let bad: Vec<bool> = tri_v.iter().map(|&v| usable(v).is_none()).collect();
+    let keep = peel::peel_hull(ctx.seeds.len(), triangles, &bad);
+    let before = triangles.len();
+    retain_slots(triangles, tri_v, &keep);
+    before - triangles.len()
+}
+
+/// Keeps the triangles (and their vertices) whose `keep` is set, in order, in place: a large
+/// shell holds one copy of its triangles, not two.
+fn retain_slots(triangles: &mut Vec<[usize; 3]>, tri_v: &mut Vec<(DVec3, u8)>, keep: &[bool]) {
+    let mut k = 0;
+    for (t, &kept) in keep.iter().enumerate() {
+        if kept {
+            triangles[k] = triangles[t];
+            tri_v[k] = tri_v[t];
+            k += 1;
+        }
+    }
+    triangles.truncate(k);
+    tri_v.truncate(k);
 }
 
 /// The finished panel of hull seed `s` from its open fan (the TPI vertex of each consecutive

@@ -24,7 +24,7 @@ mod tests;
 mod untangle;
 
 pub use adjacency::Adjacency;
-pub use untangle::{OpenPanelFn, PanelGeometry, VertexFn};
+pub use untangle::{KnownFn, OpenPanelFn, PanelGeometry, VertexFn};
 
 use crate::job::NeighbourStrategy;
 use crate::planarize::SeedPoint;
@@ -202,10 +202,15 @@ pub fn build(
     Ok((Neighbourhood::Global(mesh.to_triangulation()), stats))
 }
 
+/// A triangle slot the `untangle` pass changed: its index and the triangle now there (`None`
+/// where it was peeled).
+pub type ChangedSlot = (usize, Option<[usize; 3]>);
+
 /// The `untangle` pass ([`untangle`]) on a finished (possibly peeled) triangulation of
 /// `seeds`, `geometry.triangles`: flips and hull peels that make self-intersecting or
-/// clockwise panels simple. Returns the triangles by slot (the slot of the triangle they
-/// replace; `None` where a hull triangle was peeled) and what the pass did.
+/// clockwise panels simple. Returns the slots of `geometry.triangles` that changed, in slot
+/// order, with their new triangle (`None` where a hull triangle was peeled), and what the
+/// pass did.
 ///
 /// `geometry` gives the TPI vertex of a triangle and the finished panel of an open fan exactly
 /// as the panels will get them, `None` when flagged; the pass never trades a bad panel for an
@@ -214,11 +219,12 @@ pub fn untangle(
     seeds: &[SeedPoint],
     geometry: PanelGeometry<'_>,
     max_flip_rounds: usize,
-) -> (Vec<Option<[usize; 3]>>, PhaseStats) {
-    let mut mesh = halfedge::Mesh::from_triangles(geometry.triangles.to_vec(), seeds.len());
+) -> (Vec<ChangedSlot>, PhaseStats) {
+    let before = geometry.triangles;
+    let mut mesh = halfedge::Mesh::from_triangles(before.to_vec(), seeds.len());
     let orient = flips::orientation(seeds, &mesh);
     let phase = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
-    (mesh.into_slots(), phase)
+    (mesh.changed_slots(before), phase)
 }
 
 impl NeighbourStats {

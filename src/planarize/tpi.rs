@@ -289,7 +289,9 @@ pub(crate) fn fan_polygon(
     far_key: impl Fn(usize, usize) -> VKey,
 ) -> Vec<Corner> {
     let m = verts.len();
-    let mut poly = Vec::with_capacity(m + 2);
+    // Exactly m for a closed fan: most panels are kept as built (until assembly, for every
+    // panel at once), so spare room would cost as much as two corners per panel.
+    let mut poly = Vec::with_capacity(if closed { m } else { m + 2 });
     for (k, &(key, point, flags)) in verts.iter().enumerate() {
         let next = if closed {
             ring[(k + 1) % ring.len()]

@@ -18,6 +18,8 @@ pub(super) const REMOVED: [usize; 3] = [NONE; 3];
 pub(super) struct Removed {
     t: usize,
     tri: [usize; 3],
+    /// The outgoing half-edges its seeds had.
+    out: [usize; 3],
 }
 
 /// The half-edges leaving a seed: counter-clockwise from its `out` half-edge, round to it
@@ -335,6 +337,7 @@ impl Mesh {
     /// half-edge in it. The slot stays, marked [`REMOVED`]; [`Mesh::restore`] puts it back.
     pub fn remove(&mut self, t: usize) -> Removed {
         let tri = self.tri[t];
+        let out = tri.map(|s| self.out[s]);
         for (k, &s) in tri.iter().enumerate() {
             let h = 3 * t + k;
             if self.out[s] / 3 == t {
@@ -359,13 +362,15 @@ impl Mesh {
             self.twin[h] = NONE;
         }
         self.tri[t] = REMOVED;
-        Removed { t, tri }
+        Removed { t, tri, out }
     }
 
-    /// Puts a removed triangle back. Its neighbours are found by their seeds, so flips made
-    /// and undone in between (which may renumber half-edges) do no harm.
+    /// Puts a removed triangle back, with its seeds' outgoing half-edges as they were (where
+    /// those still leave them). Its neighbours are found by their seeds, so flips made and
+    /// undone in between (which may renumber half-edges) do no harm.
     pub fn restore(&mut self, r: Removed) {
         let t = r.t;
+        self.tri[t] = r.tri;
         for k in 0..3 {
             let (a, b) = (r.tri[k], r.tri[(k + 1) % 3]);
             if let Some(g) = self.find(b, a) {
@@ -373,19 +378,24 @@ impl Mesh {
                 self.twin[g] = 3 * t + k;
             }
         }
-        self.tri[t] = r.tri;
-        for k in 0..3 {
-            if self.out[r.tri[k]] == NONE {
-                self.out[r.tri[k]] = 3 * t + k;
-            }
+        for (k, (&s, &h)) in r.tri.iter().zip(&r.out).enumerate() {
+            self.out[s] = if h < self.twin.len() && self.from(h) == s {
+                h
+            } else {
+                3 * t + k
+            };
         }
     }
 
-    /// The triangles by slot, `None` where one was removed.
-    pub fn into_slots(self) -> Vec<Option<[usize; 3]>> {
+    /// The slots whose triangle differs from `before` (the triangles the mesh was built
+    /// from), in slot order, with the triangle now there (`None` where it was removed).
+    pub fn changed_slots(&self, before: &[[usize; 3]]) -> Vec<super::ChangedSlot> {
         self.tri
-            .into_iter()
-            .map(|t| (t != REMOVED).then_some(t))
+            .iter()
+            .zip(before)
+            .enumerate()
+            .filter(|(_, (now, was))| now != was)
+            .map(|(t, (&now, _))| (t, (now != REMOVED).then_some(now)))
             .collect()
     }
 

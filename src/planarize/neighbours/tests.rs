@@ -493,9 +493,17 @@ fn a_hull_triangle_peels_and_restores() {
             assert_eq!(m.from(h), m.to(m.twin[h]));
         }
     }
-    let mut removed = Mesh::from_triangles(tri, 6);
-    removed.remove(0);
-    let slots = removed.into_slots();
-    assert_eq!(slots[0], None);
-    assert_eq!(slots.iter().flatten().count(), 4);
+    // An undoable flip and a removal, taken back in reverse order, leave every slot as it
+    // was (what lets the untangle pass keep vertices by slot).
+    let mut exact = Mesh::from_triangles(tri.clone(), 6);
+    let r = exact.remove(0);
+    assert_eq!(exact.changed_slots(&tri), vec![(0, None)]);
+    let q = exact.quad(2, 3).expect("interior edge 2–3");
+    let undo = exact.flip_undoable(q);
+    assert_eq!(exact.changed_slots(&tri).len(), 3);
+    exact.unflip(undo);
+    exact.restore(r);
+    assert!(exact.changed_slots(&tri).is_empty());
+    assert_eq!(exact.twin, before.twin);
+    assert_eq!(exact.out, before.out);
 }

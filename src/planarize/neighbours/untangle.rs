@@ -107,6 +107,9 @@ fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
 /// panels will be; `None` when it does not close or a vertex would be flagged.
 pub type OpenPanelFn<'a> = dyn Fn(usize, &[usize], &[DVec3]) -> Option<Vec<DVec3>> + Sync + 'a;
 
+/// The vertex solved beforehand for a triangle slot (`None` when flagged).
+pub type KnownFn<'a> = dyn Fn(usize) -> Option<DVec3> + Sync + 'a;
+
 /// How the pass sees the panels it judges.
 pub struct PanelGeometry<'a> {
     /// The TPI vertex of a triangle.
@@ -115,10 +118,10 @@ pub struct PanelGeometry<'a> {
     pub finish_open: &'a OpenPanelFn<'a>,
     /// The triangles the pass starts from, by slot.
     pub triangles: &'a [[usize; 3]],
-    /// Their vertices as `vertex` gives them, solved beforehand: valid for a slot as long as
-    /// it holds the triangle it held then (moves are undone exactly, so a trial leaves none
-    /// stale).
-    pub known: &'a [Option<DVec3>],
+    /// The vertex of the triangle in a slot as `vertex` gives it, solved beforehand: valid
+    /// for a slot as long as it holds the triangle it held then (moves are undone exactly, so
+    /// a trial leaves none stale).
+    pub known: &'a KnownFn<'a>,
 }
 
 /// Whether seed `s`'s panel is simple and counter-clockwise seen from the normal's tip
@@ -186,8 +189,8 @@ impl Judge<'_> {
     /// while the slot is unchanged, else solved now.
     fn vertex_of(&self, mesh: &Mesh, t: usize, s: usize, x: usize, y: usize) -> Option<DVec3> {
         let g = &self.geometry;
-        match (g.triangles.get(t), g.known.get(t)) {
-            (Some(&tri), Some(&v)) if tri == mesh.tri[t] => v,
+        match g.triangles.get(t) {
+            Some(&tri) if tri == mesh.tri[t] => (g.known)(t),
             _ => (g.vertex)(s, x, y),
         }
     }
