@@ -15,13 +15,13 @@
 //! a *peel*: taking out a hull triangle (a, b, c) whose third seed c is interior, so c joins the
 //! hull and the boundary cuts finish its panel (the triangulation stays a disk, as in the
 //! sliver peel of `planarize::peel`). Peels reach the outer rows, where a bad vertex belongs
-//! to a hull triangle and no flip can move it. The pass makes the sequence that removes the most bad
-//! panels among the seeds it touches (ties: the first found) without making an open fan worse
-//! or leaving a vertex the solver would flag. The count of bad panels falls with every sequence
-//! made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is finished by the
-//! boundary cuts, not by its TPI ring, so it is judged as the cuts will finish it: closed by
-//! its outer rays and clipped, with no vertex flagged (a peel whose new rays graze a cut and
-//! run to a far corner is refused).
+//! to a hull triangle and no flip can move it. The pass makes the sequence that removes the
+//! most bad panels among the seeds it touches (ties: the first found) without making an open
+//! fan worse or leaving a vertex the solver would flag. The count of bad panels falls with
+//! every sequence made, so the pass ends; a round cap bounds it anyway. A hull seed's panel is
+//! finished by the boundary cuts, not by its TPI ring, so it is judged as the cuts will finish
+//! it: closed by its outer rays and clipped, with no vertex flagged (a peel whose new rays
+//! graze a cut and run to a far corner is refused).
 
 use super::flips::strictly_convex;
 use super::halfedge::{Mesh, Removed, Unflip, NONE};
@@ -57,6 +57,7 @@ struct Fan {
     closed: bool,
 }
 
+/// Seed `s`'s fan, or `None` when it has no triangle.
 fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
     let start = *mesh.out.get(s)?;
     if start == NONE {
