@@ -304,13 +304,18 @@ fn bad_seeds_are_named() {
     ));
 }
 
-#[test]
-fn a_seed_at_the_pole_is_dropped_with_a_diagnostic() {
-    let s = Sphere::new(5000.0, DVec3::ZERO);
+/// A sphere of radius 5 m and a lat/long domain whose v1 side is the pole.
+fn polar_cap() -> (Sphere, UvDomain) {
     let d = UvDomain {
         u: [-60.0, 60.0],
         v: [30.0, 90.0],
     };
+    (Sphere::new(5000.0, DVec3::ZERO), d)
+}
+
+#[test]
+fn a_seed_at_the_pole_is_dropped_with_a_diagnostic() {
+    let (s, d) = polar_cap();
     let mut seeds = hex_seeds(&d, 8.0, 0.0, 1);
     let pole = seeds.len();
     seeds.push((pole, DVec2::new(0.0, 90.0)));
@@ -338,11 +343,7 @@ fn a_seed_at_the_pole_is_dropped_with_a_diagnostic() {
 /// own seed (and the quality figures their seeds) by id.
 #[test]
 fn seeds_are_found_by_id_across_a_dropped_one() {
-    let s = Sphere::new(5000.0, DVec3::ZERO);
-    let d = UvDomain {
-        u: [-60.0, 60.0],
-        v: [30.0, 90.0],
-    };
+    let (s, d) = polar_cap();
     let mut seeds = vec![(0, DVec2::new(0.0, 90.0))];
     seeds.extend(
         hex_seeds(&d, 8.0, 0.0, 1)

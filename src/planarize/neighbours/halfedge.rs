@@ -294,26 +294,17 @@ impl Mesh {
         })
     }
 
-    /// Whether seed `s` lies inside the triangulation: its triangles close around it.
+    /// Whether seed `s` lies inside the triangulation: its triangles close around it (no
+    /// half-edge leaving it has a hull side coming in before it).
     pub fn is_interior(&self, s: usize) -> bool {
-        let Some(&start) = self.out.get(s) else {
-            return false;
-        };
-        if start == NONE {
-            return false;
-        }
-        let mut h = start;
-        for _ in 0..self.tri.len() {
-            let g = self.twin[Mesh::prev(h)];
-            if g == NONE {
+        let mut any = false;
+        for h in self.outgoing(s) {
+            if self.twin[Mesh::prev(h)] == NONE {
                 return false;
             }
-            if g == start {
-                return true;
-            }
-            h = g;
+            any = true;
         }
-        false
+        any
     }
 
     /// The hull triangles at seed `s` that can be taken out with the triangulation staying a
