@@ -165,13 +165,13 @@ fn number_vertices(
     // Reserved up front: grown by doubling, the table's copies and fresh pages cost more than
     // the sort.
     let corners: usize = oriented.iter().map(Vec::len).sum();
-    let mut occ: Vec<(VKey, u32, u32)> = Vec::with_capacity(corners);
+    // Keys packed into two words each: a third of the table's size, and integer compares.
+    let mut occ: Vec<(u64, u64, u32, u32)> = Vec::with_capacity(corners);
     for (p, poly) in oriented.iter().enumerate() {
-        occ.extend(
-            poly.iter()
-                .enumerate()
-                .map(|(k, c)| (c.key, p as u32, k as u32)),
-        );
+        occ.extend(poly.iter().enumerate().map(|(k, c)| {
+            let key = c.key.packed();
+            ((key >> 64) as u64, key as u64, p as u32, k as u32)
+        }));
     }
     occ.par_sort_unstable();
     let mut vid_of: Vec<Vec<u32>> = oriented.iter().map(|p| vec![0; p.len()]).collect();
@@ -179,12 +179,12 @@ fn number_vertices(
     let mut vertices: Vec<Vertex> = Vec::with_capacity(occ.len() / 3 + oriented.len() / 8);
     let mut k = 0;
     while k < occ.len() {
-        let key = occ[k].0;
-        let (p0, c0) = (occ[k].1 as usize, occ[k].2 as usize);
+        let key = (occ[k].0, occ[k].1);
+        let (p0, c0) = (occ[k].2 as usize, occ[k].3 as usize);
         let id = vertices.len();
         vertices.push(vertex(id, &oriented[p0][c0], kept[p0], p0, panel_of, stats));
-        while k < occ.len() && occ[k].0 == key {
-            vid_of[occ[k].1 as usize][occ[k].2 as usize] = id as u32;
+        while k < occ.len() && (occ[k].0, occ[k].1) == key {
+            vid_of[occ[k].2 as usize][occ[k].3 as usize] = id as u32;
             k += 1;
         }
     }

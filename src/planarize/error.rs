@@ -27,6 +27,15 @@ pub enum PlanarizeError {
         /// Domain v1.
         v1: f64,
     },
+    /// More seeds than the planarization's indices hold ([`super::tpi::MAX_SEEDS`]). Split
+    /// the shell into regions.
+    #[error("{count} seeds: the planarization takes at most {max}; split the shell into regions")]
+    TooManySeeds {
+        /// Seeds given.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
     /// Two seeds carry the same id (the ornament stage numbers seeds uniquely).
     #[error("seed id {id} occurs twice")]
     DuplicateSeedId {

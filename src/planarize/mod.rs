@@ -481,6 +481,12 @@ fn seed_points(
     input: &PlanarizeInput,
     diags: &mut Vec<Diagnostic>,
 ) -> Result<Vec<SeedPoint>, PlanarizeError> {
+    if input.seeds.len() >= tpi::MAX_SEEDS {
+        return Err(PlanarizeError::TooManySeeds {
+            count: input.seeds.len(),
+            max: tpi::MAX_SEEDS - 1,
+        });
+    }
     let d = &input.domain;
     let mut raw = input.seeds.clone();
     raw.sort_by_key(|s| s.0);

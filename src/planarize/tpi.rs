@@ -62,6 +62,18 @@ pub(crate) enum VKey {
     Arc(usize, usize),
 }
 
+/// Bits per field of a [`VKey::packed`] key: a 3-bit variant tag and four 31-bit fields fill
+/// 127 bits of a u128.
+const PACKED_FIELD_BITS: u32 = 31;
+
+/// A packed [`PlaneRef::Cut`]'s bit: above every panel index, so panels sort before cuts as
+/// [`PlaneRef`]'s derived order has them.
+const PACKED_CUT_BIT: u128 = 1 << (PACKED_FIELD_BITS - 1);
+
+/// The most seeds the planarization takes: every seed and cut index must fit a packed key's
+/// plane field (30 bits). A billion seeds would need terabytes long before this limit.
+pub const MAX_SEEDS: usize = 1 << (PACKED_FIELD_BITS - 1);
+
 impl VKey {
     /// Whether the key is a point at the far end of an open fan (must be cut away).
     fn is_far(&self) -> bool {
@@ -69,6 +81,28 @@ impl VKey {
             self,
             VKey::Far(..) | VKey::FarOwn(..) | VKey::Local(..) | VKey::Arc(..)
         )
+    }
+
+    /// The key as one integer in the same order as the key's derived `Ord` (variant, then the
+    /// fields in turn), for seed and cut indices below [`MAX_SEEDS`]: sorting the corners of a
+    /// large shell then compares integers, not nested enums.
+    pub fn packed(&self) -> u128 {
+        let plane = |r: PlaneRef| match r {
+            PlaneRef::Panel(s) => s as u128,
+            PlaneRef::Cut(c) => PACKED_CUT_BIT | c as u128,
+        };
+        let (tag, fields) = match *self {
+            VKey::Planes([a, b, c]) => (0, [plane(a), plane(b), plane(c), 0]),
+            VKey::Own(i, [a, b, c]) => (1, [i as u128, plane(a), plane(b), plane(c)]),
+            VKey::Far(a, b) => (2, [a as u128, b as u128, 0, 0]),
+            VKey::FarOwn(a, b) => (3, [a as u128, b as u128, 0, 0]),
+            VKey::Local(a, b) => (4, [a as u128, b as u128, 0, 0]),
+            VKey::Arc(a, b) => (5, [a as u128, b as u128, 0, 0]),
+        };
+        debug_assert!(fields.iter().all(|&f| f < 1 << PACKED_FIELD_BITS));
+        fields
+            .iter()
+            .fold(tag, |key, &f| (key << PACKED_FIELD_BITS) | f)
     }
 }
 
@@ -439,5 +473,43 @@ pub(crate) fn unclosed(seed: &SeedPoint) -> PlanarizeError {
         seed: seed.id,
         u: seed.uv.x,
         v: seed.uv.y,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Indices near both ends of the packed range, so a field that spilt into its neighbour
+    /// or a cut that sorted among the panels would show.
+    fn index() -> impl Strategy<Value = usize> {
+        prop_oneof![0usize..4, (MAX_SEEDS - 4)..MAX_SEEDS]
+    }
+
+    fn plane() -> impl Strategy<Value = PlaneRef> {
+        prop_oneof![
+            index().prop_map(PlaneRef::Panel),
+            index().prop_map(PlaneRef::Cut)
+        ]
+    }
+
+    fn key() -> impl Strategy<Value = VKey> {
+        let planes = || [plane(), plane(), plane()];
+        prop_oneof![
+            planes().prop_map(VKey::Planes),
+            (index(), planes()).prop_map(|(i, r)| VKey::Own(i, r)),
+            (index(), index()).prop_map(|(a, b)| VKey::Far(a, b)),
+            (index(), index()).prop_map(|(a, b)| VKey::FarOwn(a, b)),
+            (index(), index()).prop_map(|(a, b)| VKey::Local(a, b)),
+            (index(), index()).prop_map(|(a, b)| VKey::Arc(a, b)),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn packed_keys_sort_as_the_keys(a in key(), b in key()) {
+            prop_assert_eq!(a.packed().cmp(&b.packed()), a.cmp(&b));
+        }
     }
 }
