@@ -3,7 +3,7 @@
 //! A4.4). Parameters are knot values; control points are in mm.
 
 use super::{Derivatives, FirstDerivatives, Surface, UvDomain};
-use glam::DVec3;
+use glam::{DVec3, DVec4};
 
 /// A NURBS definition that cannot be evaluated: names the field, the value and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -34,8 +34,10 @@ fn bad(
 pub struct Nurbs {
     degree: [usize; 2],
     knots: [Vec<f64>; 2],
-    /// Homogeneous control points (w·P, w), row i along u.
-    homogeneous: Vec<Vec<(DVec3, f64)>>,
+    /// Homogeneous control points (w·P, w), row by row (row i along u, `stride` points each).
+    homogeneous: Vec<DVec4>,
+    /// Control points per row (the count along v).
+    stride: usize,
 }
 
 impl Nurbs {
@@ -60,20 +62,19 @@ impl Nurbs {
         let homogeneous = control
             .iter()
             .enumerate()
-            .map(|(i, row)| {
-                row.iter()
-                    .enumerate()
-                    .map(|(j, p)| {
-                        let w = weights.as_ref().map_or(1.0, |w| w[i][j]);
-                        (*p * w, w)
-                    })
-                    .collect()
+            .flat_map(|(i, row)| {
+                let weights = weights.as_ref();
+                row.iter().enumerate().map(move |(j, p)| {
+                    let w = weights.map_or(1.0, |w| w[i][j]);
+                    (*p * w).extend(w)
+                })
             })
             .collect();
         Ok(Nurbs {
             degree: [degree_u, degree_v],
             knots: [knots_u, knots_v],
             homogeneous,
+            stride: nv,
         })
     }
 
@@ -87,7 +88,7 @@ impl Nurbs {
 
 impl Surface for Nurbs {
     fn eval(&self, u: f64, v: f64) -> Derivatives {
-        let d = self.derivatives(u, v, 2);
+        let d = self.derivatives::<2>(u, v);
         Derivatives {
             s: d[0][0],
             su: d[1][0],
@@ -99,7 +100,7 @@ impl Surface for Nurbs {
     }
 
     fn eval_first(&self, u: f64, v: f64) -> FirstDerivatives {
-        let d = self.derivatives(u, v, 1);
+        let d = self.derivatives::<1>(u, v);
         FirstDerivatives {
             s: d[0][0],
             su: d[1][0],
@@ -116,42 +117,39 @@ impl Surface for Nurbs {
 }
 
 impl Nurbs {
-    /// S^(k,l) for k + l ≤ `order` (1 or 2; the others are left 0).
-    fn derivatives(&self, u: f64, v: f64, order: usize) -> [[DVec3; 3]; 3] {
+    /// S^(k,l) for k + l ≤ `D` (1 or 2; the others are left 0).
+    fn derivatives<const D: usize>(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
         if self.degree[0] < SMALL_ORDER && self.degree[1] < SMALL_ORDER {
-            self.derivatives_with::<SMALL_ORDER>(u, v, order)
+            self.derivatives_with::<SMALL_ORDER, D>(u, v)
         } else {
-            self.derivatives_with::<MAX_ORDER>(u, v, order)
+            self.derivatives_with::<MAX_ORDER, D>(u, v)
         }
     }
 
     /// [`Nurbs::derivatives`] with basis arrays of order `N` (> both degrees).
-    fn derivatives_with<const N: usize>(&self, u: f64, v: f64, order: usize) -> [[DVec3; 3]; 3] {
-        let (su, bu) = basis_ders::<N>(self.degree[0], &self.knots[0], u, order);
-        let (sv, bv) = basis_ders::<N>(self.degree[1], &self.knots[1], v, order);
-        // Homogeneous derivatives A^(k,l), w^(k,l) for k + l ≤ order.
-        let mut a = [[DVec3::ZERO; 3]; 3];
-        let mut w = [[0.0; 3]; 3];
-        let (pu, pv) = (self.degree[0], self.degree[1]);
-        for (r, bu_r) in (0..=pu).map(|r| (r, column(&bu, r))) {
-            let row = &self.homogeneous[su - pu + r];
-            for s in 0..=pv {
-                let (pw, wt) = row[sv - pv + s];
-                for k in 0..=order {
-                    for l in 0..=order - k {
-                        let n = bu_r[k] * bv[l][s];
-                        a[k][l] += pw * n;
-                        w[k][l] += wt * n;
-                    }
+    fn derivatives_with<const N: usize, const D: usize>(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
+        let [pu, pv] = self.degree;
+        let (su, bu) = basis_ders::<N, D>(pu, &self.knots[0], u);
+        let (sv, bv) = basis_ders::<N, D>(pv, &self.knots[1], v);
+        // Homogeneous derivatives H^(k,l) = Σ_r N_r^(k)(u) Σ_s N_s^(l)(v) P^w_rs: the sums
+        // along v once per row, then weighted by the u basis.
+        let mut h = [[DVec4::ZERO; 3]; 3];
+        for (r, row) in (su - pu..=su).enumerate() {
+            let start = row * self.stride + sv - pv;
+            let mut along_v = [DVec4::ZERO; 3];
+            for (s, pw) in self.homogeneous[start..=start + pv].iter().enumerate() {
+                for (l, sum) in along_v.iter_mut().enumerate().take(D + 1) {
+                    *sum += *pw * bv[l][s];
+                }
+            }
+            for k in 0..=D {
+                for l in 0..=D - k {
+                    h[k][l] += along_v[l] * bu[k][r];
                 }
             }
         }
-        rational(&a, &w, order)
+        rational::<D>(&h)
     }
-}
-
-fn column<const N: usize>(b: &[[f64; N]; 3], r: usize) -> [f64; 3] {
-    [b[0][r], b[1][r], b[2][r]]
 }
 
 /// Highest degree supported plus one (Rhino allows up to 11; 15 is generous).
@@ -161,25 +159,26 @@ const MAX_ORDER: usize = MAX_DEGREE + 1;
 /// table of A2.3 is then 16 values instead of 256, which is most of an evaluation's cost.
 const SMALL_ORDER: usize = 4;
 
-/// S^(k,l) for k + l ≤ `order` ≤ 2 from the homogeneous derivatives (Piegl & Tiller A4.4).
-fn rational(a: &[[DVec3; 3]; 3], w: &[[f64; 3]; 3], order: usize) -> [[DVec3; 3]; 3] {
+/// S^(k,l) for k + l ≤ `D` ≤ 2 from the homogeneous derivatives (w·S, w)^(k,l) (Piegl &
+/// Tiller A4.4).
+fn rational<const D: usize>(h: &[[DVec4; 3]; 3]) -> [[DVec3; 3]; 3] {
     const BIN: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 2.0, 1.0]];
     let mut s = [[DVec3::ZERO; 3]; 3];
-    for k in 0..=order {
-        for l in 0..=order - k {
-            let mut v = a[k][l];
+    for k in 0..=D {
+        for l in 0..=D - k {
+            let mut v = h[k][l].truncate();
             for j in 1..=l {
-                v -= BIN[l][j] * w[0][j] * s[k][l - j];
+                v -= BIN[l][j] * h[0][j].w * s[k][l - j];
             }
             for i in 1..=k {
-                v -= BIN[k][i] * w[i][0] * s[k - i][l];
+                v -= BIN[k][i] * h[i][0].w * s[k - i][l];
                 let mut v2 = DVec3::ZERO;
                 for j in 1..=l {
-                    v2 += BIN[l][j] * w[i][j] * s[k - i][l - j];
+                    v2 += BIN[l][j] * h[i][j].w * s[k - i][l - j];
                 }
                 v -= BIN[k][i] * v2;
             }
-            s[k][l] = v / w[0][0];
+            s[k][l] = v / h[0][0].w;
         }
     }
     s
@@ -210,14 +209,13 @@ fn find_span(p: usize, knots: &[f64], t: f64) -> usize {
     i.clamp(p, n - 1)
 }
 
-/// The span of `t` and the derivatives 0..=`order` (≤ 2) of the p + 1 basis functions that
-/// are non-zero there (Piegl & Tiller A2.3); derivatives above the degree or the order are 0.
-/// `N` is the array order, greater than `p`.
-fn basis_ders<const N: usize>(
+/// The span of `t` and the derivatives 0..=`D` (≤ 2) of the p + 1 basis functions that are
+/// non-zero there (Piegl & Tiller A2.3); derivatives above the degree or `D` are 0. `N` is the
+/// array order, greater than `p`.
+fn basis_ders<const N: usize, const D: usize>(
     p: usize,
     knots: &[f64],
     t: f64,
-    order: usize,
 ) -> (usize, [[f64; N]; 3]) {
     let span = find_span(p, knots, t);
     let mut ndu = [[0.0; N]; N];
@@ -240,7 +238,11 @@ fn basis_ders<const N: usize>(
     for j in 0..=p {
         ders[0][j] = ndu[j][p];
     }
-    let n_der = p.min(order);
+    if D == 1 {
+        first_ders(p, &ndu, &mut ders[1]);
+        return (span, ders);
+    }
+    let n_der = p.min(D);
     let p_i = p as isize;
     for r in 0..=p_i {
         let mut a = [[0.0; N]; 2];
@@ -278,6 +280,27 @@ fn basis_ders<const N: usize>(
         factor *= (p - k) as f64;
     }
     (span, ders)
+}
+
+/// The first derivatives of the p + 1 basis functions from A2.3's table `ndu`, which holds the
+/// degree p − 1 values in column p − 1 and the knot gaps in row p:
+/// N′_r = p·(N_{r−1,p−1} / gap_{r−1} − N_{r,p−1} / gap_r), the same sums as A2.3's k = 1 step
+/// without its general recurrence.
+fn first_ders<const N: usize>(p: usize, ndu: &[[f64; N]; N], out: &mut [f64; N]) {
+    if p == 0 {
+        return;
+    }
+    let factor = p as f64;
+    for r in 0..=p {
+        let mut d = 0.0;
+        if r >= 1 {
+            d = ndu[r - 1][p - 1] / ndu[p][r - 1];
+        }
+        if r < p {
+            d -= ndu[r][p - 1] / ndu[p][r];
+        }
+        out[r] = factor * d;
+    }
 }
 
 /// Control grid rectangular, finite, non-empty; weights (if any) of the same shape, positive.
