@@ -16,10 +16,42 @@ pub fn signed_area(pts: &[DVec2]) -> f64 {
 /// vertex where four seeds are co-circular shows up as a repeated point, not a crossing).
 pub fn is_simple(pts: &[DVec2]) -> bool {
     let ring: Vec<DVec2> = dedup_ring(pts);
-    let n = ring.len();
-    if n < 3 {
+    if ring.len() < 3 {
         return false;
     }
+    convex_verdict(&ring).unwrap_or_else(|| no_sides_cross(&ring))
+}
+
+/// The answer for a ring that turns the same way at every corner (strictly, by exact
+/// orientation): such a ring is simple exactly when its sides' direction goes round once — a
+/// locally convex closed polygon with total turning 2π is convex. `None` for any other ring
+/// (a reflex or straight corner), which needs the side-by-side test.
+///
+/// Each turn is less than π, so the direction passes the +x axis once per time round; each
+/// pass is a step from the lower half-circle of directions to the upper one (or the reverse,
+/// turning clockwise). The halves are decided by the signs of the coordinate differences,
+/// which floating-point subtraction gets exactly right.
+fn convex_verdict(ring: &[DVec2]) -> Option<bool> {
+    let n = ring.len();
+    let turn = |i: usize| orient(ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+    let first = turn(0);
+    if first == 0.0 || (1..n).any(|i| turn(i) * first <= 0.0) {
+        return None;
+    }
+    let upper = |i: usize| {
+        let d = ring[(i + 1) % n] - ring[i];
+        d.y > 0.0 || (d.y == 0.0 && d.x > 0.0)
+    };
+    let rising = first > 0.0;
+    let passes = (0..n)
+        .filter(|&i| upper(i) != rising && upper((i + 1) % n) == rising)
+        .count();
+    Some(passes == 1)
+}
+
+/// Whether no two non-adjacent sides of a ring touch or cross: the O(n²) side-by-side test.
+fn no_sides_cross(ring: &[DVec2]) -> bool {
+    let n = ring.len();
     for i in 0..n {
         let (a, b) = (ring[i], ring[(i + 1) % n]);
         for j in (i + 1)..n {
@@ -76,6 +108,7 @@ pub(crate) fn segments_intersect(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn v(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
@@ -106,5 +139,65 @@ mod tests {
             v(0.0, 1.0),
         ];
         assert!(is_simple(&sq));
+    }
+
+    #[test]
+    fn a_pentagram_turns_left_everywhere_and_is_not_simple() {
+        // Every corner of the star {5/2} turns the same way, but it goes round twice.
+        let star: Vec<DVec2> = (0..5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k) as f64 / 5.0;
+                v(a.cos(), a.sin())
+            })
+            .collect();
+        assert_eq!(convex_verdict(&star), Some(false));
+        assert!(!is_simple(&star));
+        let hexagon: Vec<DVec2> = (0..6)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 6.0;
+                v(a.cos(), a.sin())
+            })
+            .collect();
+        assert_eq!(convex_verdict(&hexagon), Some(true));
+        let cw: Vec<DVec2> = hexagon.iter().rev().copied().collect();
+        assert_eq!(convex_verdict(&cw), Some(true));
+    }
+
+    /// Rings of 3–9 corners on a unit circle at random angles over one or two turns (so many
+    /// are convex, some wind twice), their radii and order perturbed.
+    fn rings() -> impl Strategy<Value = Vec<DVec2>> {
+        (3usize..10, 1usize..3, any::<bool>()).prop_flat_map(|(n, turns, shuffle)| {
+            (
+                prop::collection::vec(0.0..1.0f64, n),
+                prop::collection::vec(0.5..1.5f64, n),
+                Just(turns),
+                Just(shuffle),
+            )
+                .prop_map(|(mut at, radii, turns, shuffle)| {
+                    at.sort_by(f64::total_cmp);
+                    if shuffle {
+                        let middle = at.len() / 2;
+                        at.swap(0, middle);
+                    }
+                    at.iter()
+                        .zip(&radii)
+                        .map(|(&t, &r)| {
+                            let a = std::f64::consts::TAU * turns as f64 * t;
+                            v(r * a.cos(), r * a.sin())
+                        })
+                        .collect()
+                })
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn the_convex_shortcut_agrees_with_the_side_by_side_test(ring in rings()) {
+            let ring = dedup_ring(&ring);
+            prop_assume!(ring.len() >= 3);
+            if let Some(simple) = convex_verdict(&ring) {
+                prop_assert_eq!(simple, no_sides_cross(&ring));
+            }
+        }
     }
 }
