@@ -31,6 +31,7 @@ pub use wallpaper::{reduce_into_cell, CellOp, WallpaperGroup};
 use crate::diagnostics::{Diagnostic, Level};
 use crate::job::ResolvedOrnament;
 use crate::surface::{Surface, UvDomain};
+use foldhash::fast::FixedState;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashMap};
@@ -315,7 +316,8 @@ fn lattice_seeds(p: &Pattern, ops: &[CellOp], frame: &Frame) -> Vec<Raw> {
 fn merge(raw: Vec<Raw>, tol: f64) -> (Vec<Raw>, Vec<(usize, usize)>) {
     let key = |p: DVec2| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64);
     // Only looked up, never iterated: the hash order cannot reach the result.
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::with_capacity(raw.len());
+    let mut grid: HashMap<(i64, i64), Vec<usize>, FixedState> =
+        HashMap::with_capacity_and_hasher(raw.len(), FixedState::default());
     let mut kept: Vec<Raw> = Vec::with_capacity(raw.len());
     let mut merged = Vec::new();
     for r in raw {
