@@ -2,12 +2,13 @@
 //! class of each panel's seed.
 //!
 //! Distance to the surface: for every vertex, the closest surface point is found by
-//! Gauss–Newton steps on ½|S(u, v) − x|² in uv, started at the mean uv of the seeds of the
-//! panels holding the vertex, until a step moves the foot by less than
+//! Gauss–Newton steps on ½|S(u, v) − x|² in uv, started where the uv of the seeds of the
+//! panels holding the vertex, interpolated linearly, puts it (their mean uv for a vertex on a
+//! cut), until a step moves the foot by less than
 //! [`CLOSEST_POINT_TOL_REL`] of the spacing or [`CLOSEST_POINT_STEPS`] steps, clamped to the
 //! domain. The figure is |S(u, v) − x| there.
 
-use super::mesh::{frame, PanelMesh, PlaneRef, VertexFlag};
+use super::mesh::{frame, PanelMesh, PlaneRef, SeedPoint, VertexFlag};
 use super::TpiStats;
 use crate::surface::{CurvatureClass, Surface, UvDomain};
 use glam::{DVec2, DVec3};
@@ -18,6 +19,11 @@ use serde::Serialize;
 /// this fraction of the seed spacing: 1e-6·h is a micron on a metre-spaced shell, and the
 /// distance itself, stationary at the foot, is then exact to O(step²) (1e-12·h).
 pub const CLOSEST_POINT_TOL_REL: f64 = 1e-6;
+
+/// Three seeds whose Gram determinant is below this fraction of |e1|²·|e2|² (the sine² of
+/// their angle at the first seed: about 0.6°) are too close to a line to interpolate the foot's
+/// uv from; the start is then their mean.
+const COLLINEAR_SEEDS_REL: f64 = 1e-4;
 
 /// Steps for the closest surface point: from a start within a panel's size each step cuts the
 /// foot's error by about |S − x|·|κ| (≪ 1 for a vertex near the surface), so 8 steps reach
@@ -31,6 +37,10 @@ pub const FOLD_TOL_REL: f64 = 1e-9;
 /// A panel counts as non-convex when a turn's cross product is below −this·size² (so collinear
 /// consecutive sides from co-circular seeds do not count).
 pub const CONVEX_TOL_REL: f64 = 1e-9;
+
+/// A seed counts as outside its panel only when it is farther than this·size outside: a seed on
+/// the domain's edge lies on its panel's cut side, where rounding alone puts it on either side.
+pub const SEED_ON_SIDE_TOL_REL: f64 = 1e-9;
 
 /// Minimum, median and maximum of a figure.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -148,18 +158,15 @@ pub fn measure(
         .vertices
         .par_iter()
         .map(|v| {
-            // The mean uv of the vertex's panels' seeds: within a panel's size of the foot.
-            let (sum, k) = v
-                .planes
-                .iter()
-                .filter_map(|r| match r {
-                    PlaneRef::Panel(p) => mesh.panels.get(*p).and_then(|p| mesh.seed_index(p.seed)),
-                    PlaneRef::Cut(_) => None,
-                })
-                .fold((DVec2::ZERO, 0.0), |(s, k), i| {
-                    (s + mesh.seeds[i].uv, k + 1.0)
-                });
-            let start = if k > 0.0 { sum / k } else { centre };
+            let seeds = v.planes.map(|r| match r {
+                PlaneRef::Panel(p) => mesh
+                    .panels
+                    .get(p)
+                    .and_then(|p| mesh.seed_index(p.seed))
+                    .map(|i| &mesh.seeds[i]),
+                PlaneRef::Cut(_) => None,
+            });
+            let start = foot_guess(seeds, v.point).unwrap_or(centre);
             closest_distance(surface, domain, v.point, start, tol)
         })
         .collect();
@@ -224,7 +231,7 @@ pub fn measure(
                 sides: m,
                 folded,
                 simple,
-                seed_outside: !winding_contains(&flat, DVec2::ZERO),
+                seed_outside: seed_outside(&flat, size),
                 nonconvex_elliptic: !convex
                     && class == CurvatureClass::Elliptic
                     && neighbour_elliptic,
@@ -354,6 +361,63 @@ fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
     w != 0
 }
 
+/// Whether the seed (the origin of the panel's `flat` outline, `size` across) lies outside
+/// the panel by more than [`SEED_ON_SIDE_TOL_REL`]·size.
+fn seed_outside(flat: &[DVec2], size: f64) -> bool {
+    !winding_contains(flat, DVec2::ZERO)
+        && distance_to_sides(flat, DVec2::ZERO) > SEED_ON_SIDE_TOL_REL * size
+}
+
+/// The distance from `p` to the nearest side of a closed polygon.
+fn distance_to_sides(poly: &[DVec2], p: DVec2) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            let ab = b - a;
+            let t = (p - a).dot(ab) / ab.length_squared();
+            let t = if t.is_finite() {
+                t.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (a + t * ab).distance(p)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Where to start looking for the foot of `x` in uv: with three seeds, the uv interpolated
+/// linearly at x's projection onto the plane of their points (second-order close to the foot,
+/// which spares one Gauss–Newton step for an interior vertex); with fewer, or three nearly
+/// collinear ones, their mean uv, within a panel's size of the foot. `None` without seeds.
+fn foot_guess(seeds: [Option<&SeedPoint>; 3], x: DVec3) -> Option<DVec2> {
+    let mean = || {
+        let (sum, n) = seeds
+            .iter()
+            .flatten()
+            .fold((DVec2::ZERO, 0.0), |(sum, n), s| (sum + s.uv, n + 1.0));
+        (n > 0.0).then(|| sum / n)
+    };
+    let [Some(a), Some(b), Some(c)] = seeds else {
+        return mean();
+    };
+    let (e1, e2, r) = (
+        b.geo.point - a.geo.point,
+        c.geo.point - a.geo.point,
+        x - a.geo.point,
+    );
+    let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+    let det = g11 * g22 - g12 * g12;
+    // Nearly collinear seeds (a sliver triangle) give no stable interpolation.
+    if !(det > COLLINEAR_SEEDS_REL * g11 * g22) {
+        return mean();
+    }
+    let (r1, r2) = (e1.dot(r), e2.dot(r));
+    let s = (g22 * r1 - g12 * r2) / det;
+    let t = (g11 * r2 - g12 * r1) / det;
+    Some(a.uv + s * (b.uv - a.uv) + t * (c.uv - a.uv))
+}
+
 /// Distance from `x` to the surface by Gauss–Newton steps in uv from `start`.
 ///
 /// Gauss–Newton (first derivatives only) converges to the same foot as Newton: the step
@@ -402,4 +466,25 @@ pub fn closest_distance(
     }
     let d = surface.eval_first(uv.x, uv.y).s - x;
     best.min(d.length())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_seed_on_its_panel_side_is_not_outside() {
+        // A unit square with the seed (the origin) at the middle of its lower side, shifted
+        // down by `below`.
+        let square = |below: f64| {
+            [(-0.5, 0.0), (0.5, 0.0), (0.5, 1.0), (-0.5, 1.0)]
+                .map(|(x, y)| DVec2::new(x, y + below))
+        };
+        assert!(!seed_outside(&square(0.0), 1.0));
+        assert!(!seed_outside(&square(3e-16), 1.0), "rounding either way");
+        assert!(!seed_outside(&square(-3e-16), 1.0), "rounding either way");
+        assert!(!seed_outside(&square(-0.5), 1.0), "inside");
+        assert!(seed_outside(&square(1e-6), 1.0), "a micron out of a metre");
+        assert!(seed_outside(&square(0.25), 1.0));
+    }
 }
