@@ -190,7 +190,7 @@ pub fn build(
             }
         }
         NeighbourStrategy::Paper => {
-            let tri = mesh.to_triangulation();
+            let tri = mesh.into_triangulation();
             let fans = paper::fans(seeds, &tri, clamp);
             stats.one_sided = paper::one_sided(&fans);
             stats.one_sided_pairs = stats.one_sided.len();
@@ -199,7 +199,7 @@ pub fn build(
     }
     stats.flips = stats.phases.iter().map(|p| p.flips).sum();
     stats.round_cap_hit = stats.phases.iter().any(|p| p.round_cap_hit);
-    Ok((Neighbourhood::Global(mesh.to_triangulation()), stats))
+    Ok((Neighbourhood::Global(mesh.into_triangulation()), stats))
 }
 
 /// A triangle slot the `untangle` pass changed: its index and the triangle now there (`None`

@@ -221,10 +221,10 @@ impl Mesh {
         Mesh { tri, twin, out }
     }
 
-    /// The plain triangle list.
-    pub fn to_triangulation(&self) -> Triangulation {
+    /// The plain triangle list (the mesh's own, not a copy: its twin and outgoing tables go).
+    pub fn into_triangulation(self) -> Triangulation {
         Triangulation {
-            triangles: self.tri.clone(),
+            triangles: self.tri,
         }
     }
 
