@@ -169,7 +169,7 @@ fn number_vertices(
     let mut occ: Vec<(u64, u64, u32, u32)> = Vec::with_capacity(corners);
     for (p, poly) in oriented.iter().enumerate() {
         occ.extend(poly.iter().enumerate().map(|(k, c)| {
-            let key = c.key.packed();
+            let key = c.key.0;
             ((key >> 64) as u64, key as u64, p as u32, k as u32)
         }));
     }
@@ -201,7 +201,7 @@ fn vertex(
     panel_of: &[usize],
     stats: &mut AssemblyStats,
 ) -> Vertex {
-    let raw = match corner.key {
+    let raw = match corner.key.unpack() {
         VKey::Planes(r) | VKey::Own(_, r) => r,
         _ => [PlaneRef::Panel(seed0); 3],
     };

@@ -74,35 +74,76 @@ const PACKED_CUT_BIT: u128 = 1 << (PACKED_FIELD_BITS - 1);
 /// plane field (30 bits). A billion seeds would need terabytes long before this limit.
 pub const MAX_SEEDS: usize = 1 << (PACKED_FIELD_BITS - 1);
 
-impl VKey {
-    /// Whether the key is a point at the far end of an open fan (must be cut away).
-    fn is_far(&self) -> bool {
-        matches!(
-            self,
-            VKey::Far(..) | VKey::FarOwn(..) | VKey::Local(..) | VKey::Arc(..)
-        )
+/// A [`VKey`] packed into one integer ([`VKey::packed`]): 16 bytes where the key takes 64, so
+/// a large shell's corners take half the memory, and sorting them compares integers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct PackedKey(pub u128);
+
+/// The variant tags of a packed key, in [`VKey`]'s declaration order.
+const TAG_PLANES: u128 = 0;
+const TAG_OWN: u128 = 1;
+const TAG_FAR: u128 = 2;
+const TAG_FAR_OWN: u128 = 3;
+const TAG_LOCAL: u128 = 4;
+const TAG_ARC: u128 = 5;
+
+impl PackedKey {
+    /// Whether the key is a point at the far end of an open fan (must be cut away): every
+    /// variant after `Own`.
+    fn is_far(self) -> bool {
+        self.tag() >= TAG_FAR
     }
 
+    fn tag(self) -> u128 {
+        self.0 >> (4 * PACKED_FIELD_BITS)
+    }
+
+    /// The key back.
+    pub fn unpack(self) -> VKey {
+        let mask = (1u128 << PACKED_FIELD_BITS) - 1;
+        let field = |k: u32| ((self.0 >> ((3 - k) * PACKED_FIELD_BITS)) & mask) as usize;
+        let plane = |k: u32| {
+            let f = field(k);
+            if f as u128 & PACKED_CUT_BIT != 0 {
+                PlaneRef::Cut(f & !(PACKED_CUT_BIT as usize))
+            } else {
+                PlaneRef::Panel(f)
+            }
+        };
+        match self.tag() {
+            TAG_PLANES => VKey::Planes([plane(0), plane(1), plane(2)]),
+            TAG_OWN => VKey::Own(field(0), [plane(1), plane(2), plane(3)]),
+            TAG_FAR => VKey::Far(field(0), field(1)),
+            TAG_FAR_OWN => VKey::FarOwn(field(0), field(1)),
+            TAG_LOCAL => VKey::Local(field(0), field(1)),
+            _ => VKey::Arc(field(0), field(1)),
+        }
+    }
+}
+
+impl VKey {
     /// The key as one integer in the same order as the key's derived `Ord` (variant, then the
-    /// fields in turn), for seed and cut indices below [`MAX_SEEDS`]: sorting the corners of a
-    /// large shell then compares integers, not nested enums.
-    pub fn packed(&self) -> u128 {
+    /// fields in turn), for seed and cut indices below [`MAX_SEEDS`].
+    pub fn packed(&self) -> PackedKey {
         let plane = |r: PlaneRef| match r {
             PlaneRef::Panel(s) => s as u128,
             PlaneRef::Cut(c) => PACKED_CUT_BIT | c as u128,
         };
+        let pair = |a: usize, b: usize| [a as u128, b as u128, 0, 0];
         let (tag, fields) = match *self {
-            VKey::Planes([a, b, c]) => (0, [plane(a), plane(b), plane(c), 0]),
-            VKey::Own(i, [a, b, c]) => (1, [i as u128, plane(a), plane(b), plane(c)]),
-            VKey::Far(a, b) => (2, [a as u128, b as u128, 0, 0]),
-            VKey::FarOwn(a, b) => (3, [a as u128, b as u128, 0, 0]),
-            VKey::Local(a, b) => (4, [a as u128, b as u128, 0, 0]),
-            VKey::Arc(a, b) => (5, [a as u128, b as u128, 0, 0]),
+            VKey::Planes([a, b, c]) => (TAG_PLANES, [plane(a), plane(b), plane(c), 0]),
+            VKey::Own(i, [a, b, c]) => (TAG_OWN, [i as u128, plane(a), plane(b), plane(c)]),
+            VKey::Far(a, b) => (TAG_FAR, pair(a, b)),
+            VKey::FarOwn(a, b) => (TAG_FAR_OWN, pair(a, b)),
+            VKey::Local(a, b) => (TAG_LOCAL, pair(a, b)),
+            VKey::Arc(a, b) => (TAG_ARC, pair(a, b)),
         };
         debug_assert!(fields.iter().all(|&f| f < 1 << PACKED_FIELD_BITS));
-        fields
-            .iter()
-            .fold(tag, |key, &f| (key << PACKED_FIELD_BITS) | f)
+        PackedKey(
+            fields
+                .iter()
+                .fold(tag, |key, &f| (key << PACKED_FIELD_BITS) | f),
+        )
     }
 }
 
@@ -110,7 +151,7 @@ impl VKey {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Corner {
     /// What defines the corner.
-    pub key: VKey,
+    pub key: PackedKey,
     /// Its position.
     pub point: DVec3,
     /// `FLAG_*` bits.
@@ -333,7 +374,7 @@ pub(crate) fn fan_polygon(
             ring[k + 1]
         };
         poly.push(Corner {
-            key,
+            key: key.packed(),
             point,
             flags,
             side: Some(PlaneRef::Panel(next)),
@@ -345,7 +386,7 @@ pub(crate) fn fan_polygon(
         let start_third = if m >= 2 { ring[1] } else { last };
         let start = ctx.far_point(i, first, start_third, verts[0].1);
         poly.push(Corner {
-            key: far_key(i, last),
+            key: far_key(i, last).packed(),
             point: end,
             flags: 0,
             side: None,
@@ -356,7 +397,7 @@ pub(crate) fn fan_polygon(
         // (on a saddle a hull ray may run back across the domain).
         let Some(ccw) = ccw else {
             poly.push(Corner {
-                key: far_key(i, first),
+                key: far_key(i, first).packed(),
                 point: start,
                 flags: 0,
                 side: Some(PlaneRef::Panel(first)),
@@ -384,14 +425,14 @@ pub(crate) fn fan_polygon(
         for k in 0..=steps {
             let a = a0 + sweep * k as f64 / steps as f64;
             poly.push(Corner {
-                key: VKey::Arc(i, k),
+                key: VKey::Arc(i, k).packed(),
                 point: centre + radius * (a.cos() * e1 + a.sin() * e2),
                 flags: 0,
                 side: None,
             });
         }
         poly.push(Corner {
-            key: far_key(i, first),
+            key: far_key(i, first).packed(),
             point: start,
             flags: 0,
             side: Some(PlaneRef::Panel(first)),
@@ -433,7 +474,7 @@ pub(crate) fn clip(
                 }
             };
             out.push(Corner {
-                key,
+                key: key.packed(),
                 point,
                 flags,
                 side,
@@ -508,8 +549,9 @@ mod tests {
 
     proptest! {
         #[test]
-        fn packed_keys_sort_as_the_keys(a in key(), b in key()) {
+        fn packed_keys_sort_as_the_keys_and_unpack(a in key(), b in key()) {
             prop_assert_eq!(a.packed().cmp(&b.packed()), a.cmp(&b));
+            prop_assert_eq!(a.packed().unpack(), a);
         }
     }
 }
