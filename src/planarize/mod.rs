@@ -122,6 +122,16 @@ pub fn planarize(
         centroid,
     )?;
     diags.extend(cut_diags);
+    if cuts.len() >= tpi::MAX_SEEDS {
+        return Err(PlanarizeError::BadCut {
+            side: "region".into(),
+            reason: format!(
+                "{} cut planes; the planarization takes at most {}",
+                cuts.len(),
+                tpi::MAX_SEEDS - 1
+            ),
+        });
+    }
     let far_dist = spec.far_factor * h;
     let ctx = Ctx {
         seeds: &seeds,

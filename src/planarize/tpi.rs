@@ -70,8 +70,8 @@ const PACKED_FIELD_BITS: u32 = 31;
 /// [`PlaneRef`]'s derived order has them.
 const PACKED_CUT_BIT: u128 = 1 << (PACKED_FIELD_BITS - 1);
 
-/// The most seeds the planarization takes: every seed and cut index must fit a packed key's
-/// plane field (30 bits). A billion seeds would need terabytes long before this limit.
+/// The most seeds (and cut planes) the planarization takes: every seed and cut index must fit
+/// a packed key's plane field (30 bits). A billion seeds would need terabytes long before this.
 pub const MAX_SEEDS: usize = 1 << (PACKED_FIELD_BITS - 1);
 
 /// A [`VKey`] packed into one integer ([`VKey::packed`]): 16 bytes where the key takes 64, so
