@@ -57,6 +57,9 @@ struct Fan {
     closed: bool,
 }
 
+/// A fan's initial capacity: a seed has six neighbours on average, rarely more than eight.
+const FAN_CAPACITY: usize = 9;
+
 /// Seed `s`'s fan, or `None` when it has no triangle.
 fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
     let start = *mesh.out.get(s)?;
@@ -77,8 +80,9 @@ fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
         }
     }
     let first = h;
-    let mut ring = Vec::new();
-    let mut tris = Vec::new();
+    // Room for the usual valence (six, up to eight), so the ring is allocated once.
+    let mut ring = Vec::with_capacity(FAN_CAPACITY);
+    let mut tris = Vec::with_capacity(FAN_CAPACITY);
     for _ in 0..limit {
         ring.push(mesh.to(h));
         tris.push(h / 3);
