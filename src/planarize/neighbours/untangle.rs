@@ -211,14 +211,26 @@ impl Judge<'_> {
         })
     }
 
-    /// Bad panels among `set`: [closed fans, open fans, unusable], or `None` if a fan is
-    /// broken.
-    fn bad_among(&self, mesh: &Mesh, set: &[usize]) -> Option<[usize; 3]> {
-        let mut n = [0; 3];
-        for &s in set {
-            self.verdict(mesh, s)?.count(&mut n);
+    /// How many fewer bad interior panels `set` has than `before` ([closed fans, open fans,
+    /// unusable] as [`Verdict::count`] adds them), or `None` unless that is more than none
+    /// with no open fan and no vertex worse (or when a fan is broken). The counts only grow,
+    /// so the first panel that makes one too many settles it: most trial moves are rejected
+    /// after judging a panel or two.
+    fn gain(&self, mesh: &Mesh, set: &[usize], before: [usize; 3]) -> Option<usize> {
+        let worse = |after: &[usize; 3]| {
+            after[0] >= before[0] || after[1] > before[1] || after[2] > before[2]
+        };
+        let mut after = [0; 3];
+        if worse(&after) {
+            return None;
         }
-        Some(n)
+        for &s in set {
+            self.verdict(mesh, s)?.count(&mut after);
+            if worse(&after) {
+                return None;
+            }
+        }
+        Some(before[0] - after[0])
     }
 
     /// The moves around `s`: the flips of its strictly convex quads, then the peels of its
@@ -351,14 +363,9 @@ impl Search<'_> {
             let Some(v) = self.status[s] else { return };
             v.count(&mut before);
         }
-        let Some(after) = judge.bad_among(mesh, &set) else {
+        let Some(gain) = judge.gain(mesh, &set, before) else {
             return;
         };
-        // No open fan and no vertex may get worse.
-        if after[1] > before[1] || after[2] > before[2] || after[0] >= before[0] {
-            return;
-        }
-        let gain = before[0] - after[0];
         if self.best.as_ref().is_none_or(|(g, _)| gain > *g) {
             self.best = Some((gain, self.moves.clone()));
         }
