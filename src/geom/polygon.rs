@@ -15,11 +15,20 @@ pub fn signed_area(pts: &[DVec2]) -> f64 {
 /// orientation predicates. O(n²): panels have few sides. Sides of zero length are skipped (a
 /// vertex where four seeds are co-circular shows up as a repeated point, not a crossing).
 pub fn is_simple(pts: &[DVec2]) -> bool {
-    let ring: Vec<DVec2> = dedup_ring(pts);
+    // Most rings repeat no point: they are judged in place, without a copy.
+    let repeats =
+        pts.windows(2).any(|w| w[0] == w[1]) || (pts.len() > 1 && pts[0] == pts[pts.len() - 1]);
+    let deduplicated;
+    let ring = if repeats {
+        deduplicated = dedup_ring(pts);
+        &deduplicated[..]
+    } else {
+        pts
+    };
     if ring.len() < 3 {
         return false;
     }
-    convex_verdict(&ring).unwrap_or_else(|| no_sides_cross(&ring))
+    convex_verdict(ring).unwrap_or_else(|| no_sides_cross(ring))
 }
 
 /// The answer for a ring that turns the same way at every corner (strictly, by exact
