@@ -136,12 +136,11 @@ pub struct PanelGeometry<'a> {
 fn panel_is_good(judge: &Judge<'_>, mesh: &Mesh, s: usize, fan: &Fan) -> Option<bool> {
     let seeds = judge.seeds;
     let ring = &fan.ring;
-    let verts = fan
-        .tris
-        .iter()
-        .enumerate()
-        .map(|(i, &t)| judge.vertex_of(mesh, t, s, ring[i], ring[(i + 1) % ring.len()]))
-        .collect::<Option<Vec<DVec3>>>()?;
+    // Filled in a loop at its final size: collecting into an Option<Vec> grows it step by step.
+    let mut verts = Vec::with_capacity(fan.tris.len());
+    for (i, &t) in fan.tris.iter().enumerate() {
+        verts.push(judge.vertex_of(mesh, t, s, ring[i], ring[(i + 1) % ring.len()])?);
+    }
     let polygon = if fan.closed {
         verts
     } else {
