@@ -594,6 +594,41 @@ pub(crate) mod tests {
         );
     }
 
+    #[test]
+    fn high_degree_patch_reproduces_a_plane() {
+        // Degrees 4 and 5 take the wide basis arrays. Control points at the Greville abscissae
+        // of a linear map reproduce it exactly (linear precision): S = (3u, 2v, u − 4v).
+        let (pu, pv) = (4, 5);
+        let map = |x: f64, y: f64| DVec3::new(3.0 * x, 2.0 * y, x - 4.0 * y);
+        let control: Vec<Vec<DVec3>> = (0..=pu)
+            .map(|i| {
+                (0..=pv)
+                    .map(|j| map(i as f64 / pu as f64, j as f64 / pv as f64))
+                    .collect()
+            })
+            .collect();
+        let knots = |p: usize| [vec![0.0; p + 1], vec![1.0; p + 1]].concat();
+        let n = Nurbs::new(pu, pv, knots(pu), knots(pv), control, None).unwrap();
+        for (u, v) in [(0.0, 0.0), (0.2, 0.7), (0.65, 0.35), (1.0, 1.0)] {
+            let d = n.eval(u, v);
+            assert!((d.s - map(u, v)).length() < TOL, "S at ({u}, {v}): {}", d.s);
+            assert!(
+                (d.su - DVec3::new(3.0, 0.0, 1.0)).length() < TOL,
+                "Su {}",
+                d.su
+            );
+            assert!(
+                (d.sv - DVec3::new(0.0, 2.0, -4.0)).length() < TOL,
+                "Sv {}",
+                d.sv
+            );
+            for (what, second) in [("Suu", d.suu), ("Suv", d.suv), ("Svv", d.svv)] {
+                assert!(second.length() < TOL, "{what} at ({u}, {v}): {second}");
+            }
+            assert_eq!(n.eval_first(u, v), FirstDerivatives::from(d), "({u}, {v})");
+        }
+    }
+
     fn one_by_one() -> (Vec<f64>, Vec<Vec<DVec3>>) {
         (
             vec![0.0, 0.0, 1.0, 1.0],
