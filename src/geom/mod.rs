@@ -10,7 +10,7 @@ mod polygon;
 
 pub use min_rect::{convex_hull, min_area_rect, MinRect};
 pub use plane::{intersect_three_planes, Plane, ThreePlanes};
-pub use polygon::{is_simple, signed_area};
+pub use polygon::{boundary_distance, is_simple, signed_area};
 
 /// Relative tolerance for "the same length", as a fraction of the length scale in play (seed
 /// spacing, panel size). f64 carries ~16 digits; geometry passes through a few dozen flops, so

@@ -1,6 +1,7 @@
-//! Planar polygon measures: signed area (winding) and simplicity.
+//! Planar polygon measures: signed area (winding), simplicity and the distance to the sides.
 
 use glam::DVec2;
+use std::borrow::Cow;
 
 /// Signed area of a closed polygon: positive when counter-clockwise.
 pub fn signed_area(pts: &[DVec2]) -> f64 {
@@ -11,24 +12,33 @@ pub fn signed_area(pts: &[DVec2]) -> f64 {
         * 0.5
 }
 
+/// Distance from `p` to the nearest side of `poly`.
+pub fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
+    (0..poly.len())
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let e = b - a;
+            let t = if e.length_squared() > 0.0 {
+                ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            p.distance(a + e * t)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Whether a closed polygon has no two non-adjacent sides that touch or cross, using robust
-/// orientation predicates. O(n²): panels have few sides. Sides of zero length are skipped (a
-/// vertex where four seeds are co-circular shows up as a repeated point, not a crossing).
+/// orientation predicates. A ring that turns the same way at every corner is decided in O(n)
+/// ([`convex_verdict`]), any other by testing every pair of sides, O(n²): panels have few
+/// sides. Sides of zero length are skipped (a vertex where four seeds are co-circular shows up
+/// as a repeated point, not a crossing).
 pub fn is_simple(pts: &[DVec2]) -> bool {
-    // Most rings repeat no point: they are judged in place, without a copy.
-    let repeats =
-        pts.windows(2).any(|w| w[0] == w[1]) || (pts.len() > 1 && pts[0] == pts[pts.len() - 1]);
-    let deduplicated;
-    let ring = if repeats {
-        deduplicated = dedup_ring(pts);
-        &deduplicated[..]
-    } else {
-        pts
-    };
+    let ring = dedup_ring(pts);
     if ring.len() < 3 {
         return false;
     }
-    convex_verdict(ring).unwrap_or_else(|| no_sides_cross(ring))
+    convex_verdict(&ring).unwrap_or_else(|| no_sides_cross(&ring))
 }
 
 /// The answer for a ring that turns the same way at every corner (strictly, by exact
@@ -76,7 +86,14 @@ fn no_sides_cross(ring: &[DVec2]) -> bool {
     true
 }
 
-fn dedup_ring(pts: &[DVec2]) -> Vec<DVec2> {
+/// The ring without repeated consecutive points (nor a last point equal to the first);
+/// borrowed as it is when it repeats none, as most do.
+fn dedup_ring(pts: &[DVec2]) -> Cow<'_, [DVec2]> {
+    let repeats =
+        pts.windows(2).any(|w| w[0] == w[1]) || (pts.len() > 1 && pts[0] == pts[pts.len() - 1]);
+    if !repeats {
+        return Cow::Borrowed(pts);
+    }
     let mut out: Vec<DVec2> = Vec::with_capacity(pts.len());
     for &p in pts {
         if out.last() != Some(&p) {
@@ -86,7 +103,7 @@ fn dedup_ring(pts: &[DVec2]) -> Vec<DVec2> {
     while out.len() > 1 && out.first() == out.last() {
         out.pop();
     }
-    out
+    Cow::Owned(out)
 }
 
 fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {

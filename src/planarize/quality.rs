@@ -10,6 +10,7 @@
 
 use super::mesh::{frame, PanelMesh, PlaneRef, SeedPoint, VertexFlag};
 use super::TpiStats;
+use crate::geom::boundary_distance;
 use crate::surface::{CurvatureClass, Surface, UvDomain};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -365,25 +366,7 @@ fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
 /// the panel by more than [`SEED_ON_SIDE_TOL_REL`]·size.
 fn seed_outside(flat: &[DVec2], size: f64) -> bool {
     !winding_contains(flat, DVec2::ZERO)
-        && distance_to_sides(flat, DVec2::ZERO) > SEED_ON_SIDE_TOL_REL * size
-}
-
-/// The distance from `p` to the nearest side of a closed polygon.
-fn distance_to_sides(poly: &[DVec2], p: DVec2) -> f64 {
-    let n = poly.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            let ab = b - a;
-            let t = (p - a).dot(ab) / ab.length_squared();
-            let t = if t.is_finite() {
-                t.clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (a + t * ab).distance(p)
-        })
-        .fold(f64::INFINITY, f64::min)
+        && boundary_distance(flat, DVec2::ZERO) > SEED_ON_SIDE_TOL_REL * size
 }
 
 /// Where to start looking for the foot of `x` in uv: with three seeds, the uv interpolated

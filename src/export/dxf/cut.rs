@@ -3,6 +3,7 @@
 //! the texts go, so the DXF and the laser SVG put them in the same places.
 
 use crate::fabricate::Plates;
+use crate::geom::boundary_distance;
 use crate::nest::{Layout, Pose};
 use glam::DVec2;
 
@@ -181,22 +182,6 @@ pub fn contains(poly: &[DVec2], p: DVec2) -> bool {
         }
     }
     inside
-}
-
-/// Distance from `p` to the nearest side of `poly`.
-pub fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
-    (0..poly.len())
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            let e = b - a;
-            let t = if e.length_squared() > 0.0 {
-                ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            p.distance(a + e * t)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// The point deepest inside `poly` (centre of its largest inscribed circle, found on a grid and
