@@ -171,14 +171,14 @@ pub fn build(
         NeighbourStrategy::Uv => {}
         NeighbourStrategy::Tangent => {
             let orient = flips::orientation(seeds, &mesh);
-            let phase = flips::run(&mut mesh, seeds, rounds, "tangent", |m, q| {
-                flips::tangent_incircle(seeds, orient, m, q)
+            let phase = flips::run(&mut mesh, seeds, rounds, "tangent", |q| {
+                flips::tangent_incircle(seeds, orient, q)
             });
             stats.phases.push(phase);
         }
         NeighbourStrategy::Curvature | NeighbourStrategy::Exact => {
             let metrics = metric::seed_metrics(seeds, clamp);
-            let phase = flips::run(&mut mesh, seeds, rounds, "curvature", |_, q| {
+            let phase = flips::run(&mut mesh, seeds, rounds, "curvature", |q| {
                 metric::metric_incircle(seeds, &metrics, q)
             });
             stats.phases.push(phase);

@@ -10,6 +10,7 @@ use super::halfedge::{Mesh, Quad};
 use super::PhaseStats;
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
+use rayon::prelude::*;
 use robust::Coord;
 
 /// What a flip predicate decided for one quad.
@@ -63,20 +64,27 @@ pub(super) fn run(
     seeds: &[SeedPoint],
     max_rounds: usize,
     phase: &str,
-    predicate: impl FnMut(&Mesh, Quad) -> Decision,
+    predicate: impl Fn(Quad) -> Decision + Sync,
 ) -> PhaseStats {
     let start = mesh.interior_edges();
     run_from(mesh, seeds, start, max_rounds, phase, predicate)
 }
 
 /// Runs flip rounds from the given sorted candidate edges.
+///
+/// Each round first decides every candidate's quad in parallel on the mesh as the round found
+/// it, then walks the candidates in order, flipping. A precomputed decision is used only while
+/// its quad is still in the mesh ([`Mesh::still_has`]): the predicate is a function of the
+/// quad's four seeds alone, so it would decide the same again. Other candidates are decided
+/// again on the current mesh. The flips made are therefore the ones a plain serial walk
+/// makes, whatever the thread count.
 pub(super) fn run_from(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
     mut current: Vec<[usize; 2]>,
     max_rounds: usize,
     phase: &str,
-    mut predicate: impl FnMut(&Mesh, Quad) -> Decision,
+    predicate: impl Fn(Quad) -> Decision + Sync,
 ) -> PhaseStats {
     let mut stats = PhaseStats {
         phase: phase.to_string(),
@@ -89,10 +97,23 @@ pub(super) fn run_from(
     let mut next = Vec::new();
     while !current.is_empty() && stats.rounds < max_rounds {
         stats.rounds += 1;
+        let decided: Vec<Option<(Quad, Decision)>> = {
+            let mesh = &*mesh;
+            current
+                .par_iter()
+                .map(|&[a, b]| mesh.quad(a, b).map(|q| (q, predicate(q))))
+                .collect()
+        };
         let mut flipped = 0;
-        for &[a, b] in &current {
-            let Some(q) = mesh.quad(a, b) else { continue };
-            match predicate(mesh, q) {
+        for (&[a, b], early) in current.iter().zip(decided) {
+            let (q, decision) = match early {
+                Some((q, d)) if mesh.still_has(q) => (q, d),
+                _ => match mesh.quad(a, b) {
+                    Some(q) => (q, predicate(q)),
+                    None => continue,
+                },
+            };
+            match decision {
                 Decision::Keep => {}
                 Decision::Degenerate => stats.skipped_degenerate += 1,
                 Decision::Flip => {
@@ -150,7 +171,7 @@ pub(super) fn plane_basis(n: DVec3) -> (DVec3, DVec3) {
 
 /// `tangent`: the in-circle test of the quad's 3D points projected (relative to their
 /// centroid) into the plane of the quad's averaged normal.
-pub(super) fn tangent_incircle(seeds: &[SeedPoint], orient: f64, _m: &Mesh, q: Quad) -> Decision {
+pub(super) fn tangent_incircle(seeds: &[SeedPoint], orient: f64, q: Quad) -> Decision {
     let ids = [q.a, q.b, q.c, q.d];
     let n: DVec3 = ids.iter().map(|&i| seeds[i].geo.normal).sum::<DVec3>() * orient;
     let Some(n) = n.try_normalize() else {

@@ -89,7 +89,7 @@ pub(super) fn run(
         .into_iter()
         .filter(|&[a, b]| elliptic(&seeds[a]) && elliptic(&seeds[b]))
         .collect();
-    run_from(mesh, seeds, start, max_rounds, "folded", |_, q| {
+    run_from(mesh, seeds, start, max_rounds, "folded", |q| {
         if !(elliptic(&seeds[q.a]) && elliptic(&seeds[q.b])) {
             return Decision::Keep;
         }

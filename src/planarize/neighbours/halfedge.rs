@@ -5,6 +5,7 @@
 
 use super::{NeighbourError, Triangulation};
 use crate::planarize::SeedPoint;
+use rayon::prelude::*;
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
 
 /// No half-edge (the outside of the hull).
@@ -125,23 +126,6 @@ impl Mesh {
                 });
             }
         }
-        let mut order: Vec<usize> = (0..seeds.len()).collect();
-        order.sort_unstable_by(|&i, &j| {
-            let (p, q) = (seeds[i].uv, seeds[j].uv);
-            p.x.total_cmp(&q.x)
-                .then(p.y.total_cmp(&q.y))
-                .then(i.cmp(&j))
-        });
-        for w in order.windows(2) {
-            let (p, q) = (&seeds[w[0]], &seeds[w[1]]);
-            if p.uv == q.uv {
-                return Err(NeighbourError::DuplicateUv {
-                    first_id: p.id,
-                    second_id: q.id,
-                    uv: p.uv.to_array(),
-                });
-            }
-        }
         let sites: Vec<Site> = seeds
             .iter()
             .enumerate()
@@ -164,21 +148,46 @@ impl Mesh {
                 .unwrap_or(0);
             invalid(worst)
         })?;
+        // spade merges duplicate points and leaves collinear ones without a face; only then
+        // are the seeds sorted, to name the offenders.
+        if dt.num_vertices() < seeds.len() || dt.num_inner_faces() == 0 {
+            return Err(Self::name_degenerate(seeds));
+        }
         let tri: Vec<[usize; 3]> = dt
             .inner_faces()
             .map(|f| f.vertices().map(|v| v.data().index))
             .collect();
-        if tri.is_empty() {
-            let (first, last) = (order[0], order[order.len() - 1]);
-            return Err(NeighbourError::Collinear {
-                count: seeds.len(),
-                first_id: seeds[first].id,
-                first_uv: seeds[first].uv.to_array(),
-                last_id: seeds[last].id,
-                last_uv: seeds[last].uv.to_array(),
-            });
-        }
         Ok(Mesh::from_triangles(tri, seeds.len()))
+    }
+
+    /// The error for seeds spade could not triangulate as given: the first two with the same
+    /// uv in (u, v, index) order, or else (all collinear) the first and last in that order.
+    fn name_degenerate(seeds: &[SeedPoint]) -> NeighbourError {
+        let mut order: Vec<usize> = (0..seeds.len()).collect();
+        order.sort_unstable_by(|&i, &j| {
+            let (p, q) = (seeds[i].uv, seeds[j].uv);
+            p.x.total_cmp(&q.x)
+                .then(p.y.total_cmp(&q.y))
+                .then(i.cmp(&j))
+        });
+        for w in order.windows(2) {
+            let (p, q) = (&seeds[w[0]], &seeds[w[1]]);
+            if p.uv == q.uv {
+                return NeighbourError::DuplicateUv {
+                    first_id: p.id,
+                    second_id: q.id,
+                    uv: p.uv.to_array(),
+                };
+            }
+        }
+        let (first, last) = (order[0], order[order.len() - 1]);
+        NeighbourError::Collinear {
+            count: seeds.len(),
+            first_id: seeds[first].id,
+            first_uv: seeds[first].uv.to_array(),
+            last_id: seeds[last].id,
+            last_uv: seeds[last].uv.to_array(),
+        }
     }
 
     /// Half-edge arrays of a valid, counter-clockwise triangulation of `n` seeds.
@@ -200,15 +209,17 @@ impl Mesh {
             outs[fill[s]] = h;
             fill[s] += 1;
         }
-        let mut twin = vec![NONE; he];
-        for h in 0..he {
-            let (a, b) = (tri[h / 3][h % 3], tri[h / 3][(h % 3 + 1) % 3]);
-            twin[h] = outs[out_start[b]..out_start[b + 1]]
-                .iter()
-                .copied()
-                .find(|&g| tri[g / 3][(g % 3 + 1) % 3] == a)
-                .unwrap_or(NONE);
-        }
+        let twin = (0..he)
+            .into_par_iter()
+            .map(|h| {
+                let (a, b) = (tri[h / 3][h % 3], tri[h / 3][(h % 3 + 1) % 3]);
+                outs[out_start[b]..out_start[b + 1]]
+                    .iter()
+                    .copied()
+                    .find(|&g| tri[g / 3][(g % 3 + 1) % 3] == a)
+                    .unwrap_or(NONE)
+            })
+            .collect();
         let out = (0..n)
             .map(|s| {
                 if out_start[s] < out_start[s + 1] {
@@ -248,17 +259,22 @@ impl Mesh {
         3 * (h / 3) + (h % 3 + 1) % 3
     }
 
-    /// Every interior edge once as [min, max], sorted.
+    /// Every interior edge once as [min, max], sorted: seed by seed (in parallel), each seed's
+    /// larger neighbours across shared sides sorted, so no sort of the whole edge list.
     pub fn interior_edges(&self) -> Vec<[usize; 2]> {
-        let mut e: Vec<[usize; 2]> = (0..self.twin.len())
-            .filter(|&h| self.twin[h] != NONE && self.twin[h] > h)
-            .map(|h| {
-                let (a, b) = (self.from(h), self.to(h));
-                [a.min(b), a.max(b)]
+        (0..self.out.len())
+            .into_par_iter()
+            .flat_map_iter(|a| {
+                let mut larger: Vec<[usize; 2]> = self
+                    .outgoing(a)
+                    .filter(|&h| self.twin[h] != NONE)
+                    .map(|h| [a, self.to(h)])
+                    .filter(|&[a, b]| b > a)
+                    .collect();
+                larger.sort_unstable();
+                larger
             })
-            .collect();
-        e.sort_unstable();
-        e
+            .collect()
     }
 
     /// The half-edge a → b, if the edge exists. O(valence of a).
@@ -292,6 +308,18 @@ impl Mesh {
             d: self.tri[g / 3][(g % 3 + 2) % 3],
             h,
         })
+    }
+
+    /// Whether `q` is still a quad of the mesh as it was found: its half-edge still runs a → b
+    /// with c opposite, and its twin has d opposite. O(1).
+    pub fn still_has(&self, q: Quad) -> bool {
+        let opposite = |h: usize| self.tri[h / 3][(h % 3 + 2) % 3];
+        let g = self.twin[q.h];
+        self.from(q.h) == q.a
+            && self.to(q.h) == q.b
+            && opposite(q.h) == q.c
+            && g != NONE
+            && opposite(g) == q.d
     }
 
     /// Whether seed `s` lies inside the triangulation: its triangles close around it (no

@@ -507,3 +507,51 @@ fn a_hull_triangle_peels_and_restores() {
     assert_eq!(exact.twin, before.twin);
     assert_eq!(exact.out, before.out);
 }
+
+/// What the parallel flip rounds rely on: `interior_edges` lists exactly the edges with two
+/// triangles, sorted, and `still_has` says whether a quad found earlier is the quad its edge
+/// has now, flip after flip.
+#[test]
+fn interior_edges_and_still_has_agree_with_the_half_edges() {
+    let mut rng = Pcg64::seed_from_u64(11);
+    let pts: Vec<Point2<f64>> = (0..400)
+        .map(|_| Point2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect();
+    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts.clone()).expect("points");
+    let tri: Vec<[usize; 3]> = dt
+        .inner_faces()
+        .map(|f| f.vertices().map(|v| v.fix().index()))
+        .collect();
+    let mut m = Mesh::from_triangles(tri, pts.len());
+    let brute = |m: &Mesh| {
+        let mut e: Vec<[usize; 2]> = (0..m.twin.len())
+            .filter(|&h| m.twin[h] != super::halfedge::NONE)
+            .map(|h| [m.from(h).min(m.to(h)), m.from(h).max(m.to(h))])
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    };
+    let uv = |i: usize| DVec2::new(pts[i].x, pts[i].y);
+    let mut flips = 0;
+    for step in 0..200 {
+        let edges = m.interior_edges();
+        assert_eq!(edges, brute(&m), "step {step}");
+        let quads: Vec<_> = edges.iter().filter_map(|&[a, b]| m.quad(a, b)).collect();
+        let pick = quads[rng.random_range(0..quads.len())];
+        if !super::flips::strictly_convex(uv(pick.a), uv(pick.b), uv(pick.c), uv(pick.d)) {
+            continue;
+        }
+        m.flip(pick);
+        flips += 1;
+        assert!(!m.still_has(pick));
+        let mut kept = 0;
+        for q in quads {
+            let now = m.quad(q.a, q.b);
+            assert_eq!(m.still_has(q), now == Some(q), "step {step}, quad {q:?}");
+            kept += usize::from(now == Some(q));
+        }
+        assert!(kept + 5 >= edges.len(), "a flip changes at most five quads");
+    }
+    assert!(flips > 100, "{flips} flips");
+}
