@@ -68,7 +68,7 @@ pub(crate) fn assemble(
         .into_par_iter()
         .map(|p| p.into_iter().map(|c| c.side).collect())
         .collect();
-    let rows = edge_rows(&vid_of);
+    let rows = edge_rows(&vid_of, vertices.len());
     let shell = Shell {
         tangents,
         kept: &kept,
@@ -162,45 +162,55 @@ fn number_vertices(
     panel_of: &[usize],
     stats: &mut AssemblyStats,
 ) -> (Vec<Vertex>, Vec<Vec<u32>>) {
-    // Reserved up front: grown by doubling, the table's copies and fresh pages cost more than
-    // the sort.
-    let corners: usize = oriented.iter().map(Vec::len).sum();
     // Keys packed into two words each: a third of the table's size, and integer compares.
-    let mut occ: Vec<(u64, u64, u32, u32)> = Vec::with_capacity(corners);
-    for (p, poly) in oriented.iter().enumerate() {
-        occ.extend(poly.iter().enumerate().map(|(k, c)| {
-            let key = c.key.0;
-            ((key >> 64) as u64, key as u64, p as u32, k as u32)
-        }));
-    }
+    let mut occ: Vec<(u64, u64, u32, u32)> = oriented
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(p, poly)| {
+            poly.iter().enumerate().map(move |(k, c)| {
+                let key = c.key.0;
+                ((key >> 64) as u64, key as u64, p as u32, k as u32)
+            })
+        })
+        .collect();
     occ.par_sort_unstable();
+    let key = |k: usize| (occ[k].0, occ[k].1);
+    // The first corner of each vertex, in key order: vertex ids are positions in this list.
+    let firsts: Vec<usize> = (0..occ.len())
+        .into_par_iter()
+        .filter(|&k| k == 0 || key(k) != key(k - 1))
+        .collect();
+    let made: Vec<(Vertex, bool)> = firsts
+        .par_iter()
+        .enumerate()
+        .map(|(id, &k)| {
+            let (p0, c0) = (occ[k].2 as usize, occ[k].3 as usize);
+            vertex(id, &oriented[p0][c0], kept[p0], p0, panel_of)
+        })
+        .collect();
+    stats.orphan_vertices += made.iter().filter(|v| v.1).count();
+    let vertices = made.into_iter().map(|v| v.0).collect();
     let mut vid_of: Vec<Vec<u32>> = oriented.iter().map(|p| vec![0; p.len()]).collect();
-    // Interior vertices are shared by three corners: a third of the corners, plus the border.
-    let mut vertices: Vec<Vertex> = Vec::with_capacity(occ.len() / 3 + oriented.len() / 8);
-    let mut k = 0;
-    while k < occ.len() {
-        let key = (occ[k].0, occ[k].1);
-        let (p0, c0) = (occ[k].2 as usize, occ[k].3 as usize);
-        let id = vertices.len();
-        vertices.push(vertex(id, &oriented[p0][c0], kept[p0], p0, panel_of, stats));
-        while k < occ.len() && (occ[k].0, occ[k].1) == key {
-            vid_of[occ[k].2 as usize][occ[k].3 as usize] = id as u32;
-            k += 1;
+    let mut id = 0;
+    for (k, &(_, _, p, c)) in occ.iter().enumerate() {
+        if id + 1 < firsts.len() && firsts[id + 1] == k {
+            id += 1;
         }
+        vid_of[p as usize][c as usize] = id as u32;
     }
     (vertices, vid_of)
 }
 
 /// The vertex `id` at `corner` of panel `p0` (seed `seed0`): its planes renumbered from seeds
-/// to panels (a dropped panel's plane counts as `p0`'s own: an orphan), kind and flags.
+/// to panels (a dropped panel's plane counts as `p0`'s own: an orphan), kind and flags; and
+/// whether it is an orphan.
 fn vertex(
     id: usize,
     corner: &Corner,
     seed0: usize,
     p0: usize,
     panel_of: &[usize],
-    stats: &mut AssemblyStats,
-) -> Vertex {
+) -> (Vertex, bool) {
     let raw = match corner.key.unpack() {
         VKey::Planes(r) | VKey::Own(_, r) => r,
         _ => [PlaneRef::Panel(seed0); 3],
@@ -215,9 +225,6 @@ fn vertex(
         c => c,
     });
     planes.sort_unstable();
-    if orphan {
-        stats.orphan_vertices += 1;
-    }
     let cuts = planes
         .iter()
         .filter(|r| matches!(r, PlaneRef::Cut(_)))
@@ -236,42 +243,76 @@ fn vertex(
     .filter(|&(bit, _)| corner.flags & bit != 0)
     .map(|(_, flag)| flag)
     .collect();
-    Vertex {
+    let vertex = Vertex {
         id,
         point: corner.point,
         kind,
         planes,
         flags,
-    }
+    };
+    (vertex, orphan)
 }
 
 /// An edge before numbering: (panel, side, the other panel's side when two panels share it).
 type EdgeRow = (u32, u32, Option<(u32, u32)>);
 
 /// Sides → edge rows, sorted: side a→b of p paired with b→a of q; a side with no such partner
-/// (on a cut, or a gap) is a row of its own.
-fn edge_rows(vid_of: &[Vec<u32>]) -> Vec<EdgeRow> {
-    let corners: usize = vid_of.iter().map(Vec::len).sum();
-    let mut sides: Vec<(u32, u32, u32, u32)> = Vec::with_capacity(corners); // (lo, hi, panel, side)
+/// (on a cut, or a gap) is a row of its own, and so is every side of a vertex pair that more
+/// than two sides share.
+///
+/// Linear: the sides are bucketed by their lower vertex id (a counting sort, each bucket in
+/// (panel, side) order) and paired within their bucket; the rows then come out in (panel,
+/// side) order, each pair at its first side.
+fn edge_rows(vid_of: &[Vec<u32>], vertex_count: usize) -> Vec<EdgeRow> {
+    let ends = |ids: &[u32], s: usize| (ids[s], ids[(s + 1) % ids.len()]);
+    let mut start = vec![0usize; vertex_count + 1];
+    for ids in vid_of {
+        for s in 0..ids.len() {
+            let (a, b) = ends(ids, s);
+            start[a.min(b) as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut bucket = vec![(0u32, 0u32, 0u32); start[vertex_count]]; // (hi, panel, side)
     for (p, ids) in vid_of.iter().enumerate() {
-        let m = ids.len();
-        for s in 0..m {
-            let (a, b) = (ids[s], ids[(s + 1) % m]);
-            sides.push((a.min(b), a.max(b), p as u32, s as u32));
+        for s in 0..ids.len() {
+            let (a, b) = ends(ids, s);
+            let lo = a.min(b) as usize;
+            bucket[fill[lo]] = (a.max(b), p as u32, s as u32);
+            fill[lo] += 1;
         }
     }
-    sides.par_sort_unstable();
-    let dir = |g: &(u32, u32, u32, u32)| vid_of[g.2 as usize][g.3 as usize];
-    let mut rows: Vec<EdgeRow> = Vec::with_capacity(sides.len() / 2 + vid_of.len());
-    for group in sides.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
-        if group.len() == 2 && group[0].2 != group[1].2 && dir(&group[0]) != dir(&group[1]) {
-            let (a, b) = (group[0], group[1]);
-            rows.push((a.2, a.3, Some((b.2, b.3))));
-        } else {
-            rows.extend(group.iter().map(|g| (g.2, g.3, None)));
+    drop(fill);
+    let mut partner: Vec<Vec<Option<(u32, u32)>>> =
+        vid_of.iter().map(|ids| vec![None; ids.len()]).collect();
+    let dir = |p: u32, s: u32| vid_of[p as usize][s as usize];
+    for w in start.windows(2) {
+        let group = &bucket[w[0]..w[1]];
+        for (i, &(hi, p, s)) in group.iter().enumerate() {
+            let mut same = group
+                .iter()
+                .enumerate()
+                .filter(|&(j, g)| j != i && g.0 == hi);
+            if let (Some((_, &(_, q, t))), None) = (same.next(), same.next()) {
+                if p != q && dir(p, s) != dir(q, t) {
+                    partner[p as usize][s as usize] = Some((q, t));
+                }
+            }
         }
     }
-    rows.par_sort_unstable();
+    let mut rows: Vec<EdgeRow> = Vec::with_capacity(start[vertex_count] / 2 + vid_of.len());
+    for (p, sides) in partner.iter().enumerate() {
+        for (s, &other) in sides.iter().enumerate() {
+            let here = (p as u32, s as u32);
+            match other {
+                Some(o) if o < here => {}
+                _ => rows.push((here.0, here.1, other)),
+            }
+        }
+    }
     rows
 }
 
@@ -327,5 +368,66 @@ impl Shell<'_> {
             });
         }
         (edges, neighbours)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The rows by sorting, as the definition reads: sides grouped by vertex pair, a group of
+    /// two opposite sides of different panels paired, rows in (panel, side) order.
+    fn rows_by_sorting(vid_of: &[Vec<u32>]) -> Vec<EdgeRow> {
+        let mut sides = Vec::new();
+        for (p, ids) in vid_of.iter().enumerate() {
+            for s in 0..ids.len() {
+                let (a, b) = (ids[s], ids[(s + 1) % ids.len()]);
+                sides.push((a.min(b), a.max(b), p as u32, s as u32));
+            }
+        }
+        sides.sort_unstable();
+        let dir = |g: &(u32, u32, u32, u32)| vid_of[g.2 as usize][g.3 as usize];
+        let mut rows = Vec::new();
+        for group in sides.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+            if group.len() == 2 && group[0].2 != group[1].2 && dir(&group[0]) != dir(&group[1]) {
+                rows.push((group[0].2, group[0].3, Some((group[1].2, group[1].3))));
+            } else {
+                rows.extend(group.iter().map(|g| (g.2, g.3, None)));
+            }
+        }
+        rows.sort_unstable();
+        rows
+    }
+
+    #[test]
+    fn two_triangles_share_one_edge() {
+        // 0-1-2 and 2-1-3 share 1–2 in opposite directions; 1–2 of a third panel, same way as
+        // the first, would make three sides on it and unpair them all.
+        let two = vec![vec![0, 1, 2], vec![2, 1, 3]];
+        let rows = edge_rows(&two, 4);
+        assert_eq!(
+            rows,
+            vec![
+                (0, 0, None),
+                (0, 1, Some((1, 0))),
+                (0, 2, None),
+                (1, 1, None),
+                (1, 2, None),
+            ]
+        );
+        let three = vec![vec![0, 1, 2], vec![2, 1, 3], vec![1, 2, 4]];
+        assert!(edge_rows(&three, 5).iter().all(|r| r.2.is_none()));
+    }
+
+    proptest! {
+        /// Random cycles over a few vertices, so sides repeat in every way: shared
+        /// oppositely, shared the same way, by three panels, within one panel.
+        #[test]
+        fn bucketed_rows_are_the_sorted_rows(
+            vid_of in prop::collection::vec(prop::collection::vec(0u32..12, 3..7), 1..40)
+        ) {
+            prop_assert_eq!(edge_rows(&vid_of, 12), rows_by_sorting(&vid_of));
+        }
     }
 }
