@@ -326,48 +326,61 @@ struct Shell<'a> {
 }
 
 impl Shell<'_> {
-    /// The edges, numbered in row order, and each panel's neighbour per side.
+    /// The edges, numbered in row order (made in parallel), and each panel's neighbour per
+    /// side.
     fn edges(
         &self,
         rows: &[EdgeRow],
         stats: &mut AssemblyStats,
     ) -> (Vec<Edge>, Vec<Vec<Option<usize>>>) {
+        let edges = rows
+            .par_iter()
+            .enumerate()
+            .map(|(id, &row)| self.edge(id, row))
+            .collect();
+        stats.unmatched_sides += rows
+            .par_iter()
+            .filter(|&&(p, s, other)| {
+                other.is_none()
+                    && matches!(self.leaving[p as usize][s as usize], Some(PlaneRef::Panel(_)))
+            })
+            .count();
         let mut neighbours: Vec<Vec<Option<usize>>> =
             self.vid_of.iter().map(|p| vec![None; p.len()]).collect();
-        let mut edges = Vec::with_capacity(rows.len());
-        for (id, &(p, s, other)) in rows.iter().enumerate() {
-            let (p, s) = (p as usize, s as usize);
-            let ids = &self.vid_of[p];
-            let (a, b) = (ids[s] as usize, ids[(s + 1) % ids.len()] as usize);
-            let length = (self.vertices[b].point - self.vertices[a].point).length();
-            let np = self.tangents[self.kept[p]].normal;
-            let (panels, fold_deg) = match other {
-                Some((q, t)) => {
-                    let (q, t) = (q as usize, t as usize);
-                    neighbours[p][s] = Some(q);
-                    neighbours[q][t] = Some(p);
-                    let nq = self.tangents[self.kept[q]].normal;
-                    (
-                        vec![p, q],
-                        np.cross(nq).length().atan2(np.dot(nq)).to_degrees(),
-                    )
-                }
-                None => {
-                    if matches!(self.leaving[p][s], Some(PlaneRef::Panel(_))) {
-                        stats.unmatched_sides += 1;
-                    }
-                    (vec![p], 0.0)
-                }
-            };
-            edges.push(Edge {
-                id,
-                vertices: [a, b],
-                panels,
-                length,
-                fold_deg,
-            });
+        for &(p, s, other) in rows {
+            if let Some((q, t)) = other {
+                neighbours[p as usize][s as usize] = Some(q as usize);
+                neighbours[q as usize][t as usize] = Some(p as usize);
+            }
         }
         (edges, neighbours)
+    }
+
+    /// Edge `id` of its row: side s of panel p, and the other panel's side if shared.
+    fn edge(&self, id: usize, (p, s, other): EdgeRow) -> Edge {
+        let (p, s) = (p as usize, s as usize);
+        let ids = &self.vid_of[p];
+        let (a, b) = (ids[s] as usize, ids[(s + 1) % ids.len()] as usize);
+        let length = (self.vertices[b].point - self.vertices[a].point).length();
+        let (panels, fold_deg) = match other {
+            Some((q, _)) => {
+                let q = q as usize;
+                let np = self.tangents[self.kept[p]].normal;
+                let nq = self.tangents[self.kept[q]].normal;
+                (
+                    vec![p, q],
+                    np.cross(nq).length().atan2(np.dot(nq)).to_degrees(),
+                )
+            }
+            None => (vec![p], 0.0),
+        };
+        Edge {
+            id,
+            vertices: [a, b],
+            panels,
+            length,
+            fold_deg,
+        }
     }
 }
 

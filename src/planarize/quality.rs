@@ -55,15 +55,19 @@ pub struct Spread {
 }
 
 impl Spread {
+    /// Linear: the median is selected, not sorted for (values equal under `total_cmp` are
+    /// the same bits, so the figures are those of a sorted list).
     fn of(mut xs: Vec<f64>) -> Spread {
         if xs.is_empty() {
             return Spread::default();
         }
-        xs.sort_by(f64::total_cmp);
+        let mid = (xs.len() - 1) / 2;
+        let (below, median, above) = xs.select_nth_unstable_by(mid, f64::total_cmp);
+        let median = *median;
         Spread {
-            min: xs[0],
-            median: xs[(xs.len() - 1) / 2],
-            max: xs[xs.len() - 1],
+            min: below.iter().copied().min_by(f64::total_cmp).unwrap_or(median),
+            median,
+            max: above.iter().copied().max_by(f64::total_cmp).unwrap_or(median),
         }
     }
 }
@@ -454,6 +458,32 @@ pub fn closest_distance(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spread_is_that_of_the_sorted_list() {
+        assert_eq!(Spread::of(Vec::new()), Spread::default());
+        let s = Spread::of(vec![3.0, -1.0, 7.5, 2.0]);
+        assert_eq!((s.min, s.median, s.max), (-1.0, 2.0, 7.5), "lower middle of four");
+        let s = Spread::of(vec![4.0]);
+        assert_eq!((s.min, s.median, s.max), (4.0, 4.0, 4.0));
+        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
+        for n in 1..60 {
+            let xs: Vec<f64> = (0..n)
+                .map(|_| {
+                    rng ^= rng << 13;
+                    rng ^= rng >> 7;
+                    rng ^= rng << 17;
+                    (rng % 17) as f64 - 8.0
+                })
+                .collect();
+            let mut sorted = xs.clone();
+            sorted.sort_by(f64::total_cmp);
+            let s = Spread::of(xs);
+            assert_eq!(s.min, sorted[0]);
+            assert_eq!(s.median, sorted[(n - 1) / 2]);
+            assert_eq!(s.max, sorted[n - 1]);
+        }
+    }
 
     #[test]
     fn a_seed_on_its_panel_side_is_not_outside() {
