@@ -342,7 +342,10 @@ impl Shell<'_> {
             .par_iter()
             .filter(|&&(p, s, other)| {
                 other.is_none()
-                    && matches!(self.leaving[p as usize][s as usize], Some(PlaneRef::Panel(_)))
+                    && matches!(
+                        self.leaving[p as usize][s as usize],
+                        Some(PlaneRef::Panel(_))
+                    )
             })
             .count();
         let mut neighbours: Vec<Vec<Option<usize>>> =

@@ -65,9 +65,17 @@ impl Spread {
         let (below, median, above) = xs.select_nth_unstable_by(mid, f64::total_cmp);
         let median = *median;
         Spread {
-            min: below.iter().copied().min_by(f64::total_cmp).unwrap_or(median),
+            min: below
+                .iter()
+                .copied()
+                .min_by(f64::total_cmp)
+                .unwrap_or(median),
             median,
-            max: above.iter().copied().max_by(f64::total_cmp).unwrap_or(median),
+            max: above
+                .iter()
+                .copied()
+                .max_by(f64::total_cmp)
+                .unwrap_or(median),
         }
     }
 }
@@ -463,7 +471,11 @@ mod tests {
     fn spread_is_that_of_the_sorted_list() {
         assert_eq!(Spread::of(Vec::new()), Spread::default());
         let s = Spread::of(vec![3.0, -1.0, 7.5, 2.0]);
-        assert_eq!((s.min, s.median, s.max), (-1.0, 2.0, 7.5), "lower middle of four");
+        assert_eq!(
+            (s.min, s.median, s.max),
+            (-1.0, 2.0, 7.5),
+            "lower middle of four"
+        );
         let s = Spread::of(vec![4.0]);
         assert_eq!((s.min, s.median, s.max), (4.0, 4.0, 4.0));
         let mut rng = 0x9e37_79b9_7f4a_7c15_u64;

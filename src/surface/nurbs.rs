@@ -119,16 +119,25 @@ impl Surface for Nurbs {
 impl Nurbs {
     /// S^(k,l) for k + l ≤ `D` (1 or 2; the others are left 0).
     fn derivatives<const D: usize>(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
-        if self.degree[0] < SMALL_ORDER && self.degree[1] < SMALL_ORDER {
-            self.derivatives_with::<SMALL_ORDER, D>(u, v)
-        } else {
-            self.derivatives_with::<MAX_ORDER, D>(u, v)
+        match self.degree {
+            // Bicubic, the common freeform patch: with the degrees constant (the helpers are
+            // inlined) every basis and sum loop unrolls.
+            [3, 3] => self.derivatives_with::<SMALL_ORDER, D>([3, 3], u, v),
+            [pu, pv] if pu < SMALL_ORDER && pv < SMALL_ORDER => {
+                self.derivatives_with::<SMALL_ORDER, D>([pu, pv], u, v)
+            }
+            degree => self.derivatives_with::<MAX_ORDER, D>(degree, u, v),
         }
     }
 
-    /// [`Nurbs::derivatives`] with basis arrays of order `N` (> both degrees).
-    fn derivatives_with<const N: usize, const D: usize>(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
-        let [pu, pv] = self.degree;
+    /// [`Nurbs::derivatives`] for `degree` with basis arrays of order `N` (> both degrees).
+    #[inline(always)]
+    fn derivatives_with<const N: usize, const D: usize>(
+        &self,
+        [pu, pv]: [usize; 2],
+        u: f64,
+        v: f64,
+    ) -> [[DVec3; 3]; 3] {
         let (su, bu) = basis_ders::<N, D>(pu, &self.knots[0], u);
         let (sv, bv) = basis_ders::<N, D>(pv, &self.knots[1], v);
         // Homogeneous derivatives H^(k,l) = Σ_r N_r^(k)(u) Σ_s N_s^(l)(v) P^w_rs: the sums
@@ -212,6 +221,7 @@ fn find_span(p: usize, knots: &[f64], t: f64) -> usize {
 /// The span of `t` and the derivatives 0..=`D` (≤ 2) of the p + 1 basis functions that are
 /// non-zero there (Piegl & Tiller A2.3); derivatives above the degree or `D` are 0. `N` is the
 /// array order, greater than `p`.
+#[inline(always)]
 fn basis_ders<const N: usize, const D: usize>(
     p: usize,
     knots: &[f64],
@@ -286,6 +296,7 @@ fn basis_ders<const N: usize, const D: usize>(
 /// degree p − 1 values in column p − 1 and the knot gaps in row p:
 /// N′_r = p·(N_{r−1,p−1} / gap_{r−1} − N_{r,p−1} / gap_r), the same sums as A2.3's k = 1 step
 /// without its general recurrence.
+#[inline(always)]
 fn first_ders<const N: usize>(p: usize, ndu: &[[f64; N]; N], out: &mut [f64; N]) {
     if p == 0 {
         return;
