@@ -12,6 +12,8 @@ use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use robust::Coord;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// What a flip predicate decided for one quad.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,12 +74,14 @@ pub(super) fn run(
 
 /// Runs flip rounds from the given sorted candidate edges.
 ///
-/// Each round first decides every candidate's quad in parallel on the mesh as the round found
-/// it, then walks the candidates in order, flipping. A precomputed decision is used only while
-/// its quad is still in the mesh ([`Mesh::still_has`]): the predicate is a function of the
-/// quad's four seeds alone, so it would decide the same again. Other candidates are decided
-/// again on the current mesh. The flips made are therefore the ones a plain serial walk
-/// makes, whatever the thread count.
+/// Each round decides every candidate's quad in parallel on the mesh as the round found it
+/// and keeps the ones that are not `Keep`. The serial walk then visits, in candidate order,
+/// those and the candidates whose quad a flip of this round has changed: a flip of a–b
+/// replaces exactly the quads of its five edges a–c, c–b, b–d, d–a and c–d. Every other
+/// candidate still has the quad it was decided on, and the predicate, a function of the quad's
+/// four seeds alone, would keep it again. A visited candidate uses its early decision while its
+/// quad is still there ([`Mesh::still_has`]) and is decided again otherwise. The flips made are
+/// therefore those of a plain serial walk over every candidate, whatever the thread count.
 pub(super) fn run_from(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
@@ -97,17 +101,36 @@ pub(super) fn run_from(
     let mut next = Vec::new();
     while !current.is_empty() && stats.rounds < max_rounds {
         stats.rounds += 1;
-        let decided: Vec<Option<(Quad, Decision)>> = {
+        let early: Vec<(usize, Quad, Decision)> = {
             let mesh = &*mesh;
             current
                 .par_iter()
-                .map(|&[a, b]| mesh.quad(a, b).map(|q| (q, predicate(q))))
+                .enumerate()
+                .filter_map(|(i, &[a, b])| {
+                    let q = mesh.quad(a, b)?;
+                    let d = predicate(q);
+                    (d != Decision::Keep).then_some((i, q, d))
+                })
                 .collect()
         };
+        let mut early = early.into_iter().peekable();
+        // Candidates after the walk's position whose quad a flip changed, smallest first.
+        let mut changed: BinaryHeap<Reverse<usize>> = BinaryHeap::new();
         let mut flipped = 0;
-        for (&[a, b], early) in current.iter().zip(decided) {
-            let (q, decision) = match early {
-                Some((q, d)) if mesh.still_has(q) => (q, d),
+        loop {
+            let i = match (early.peek(), changed.peek()) {
+                (Some(e), Some(&Reverse(c))) => e.0.min(c),
+                (Some(e), None) => e.0,
+                (None, Some(&Reverse(c))) => c,
+                (None, None) => break,
+            };
+            while changed.peek() == Some(&Reverse(i)) {
+                changed.pop();
+            }
+            let known = early.next_if(|e| e.0 == i);
+            let [a, b] = current[i];
+            let (q, decision) = match known {
+                Some((_, q, d)) if mesh.still_has(q) => (q, d),
                 _ => match mesh.quad(a, b) {
                     Some(q) => (q, predicate(q)),
                     None => continue,
@@ -123,7 +146,15 @@ pub(super) fn run_from(
                     }
                     mesh.flip(q);
                     flipped += 1;
-                    for [x, y] in [[q.a, q.c], [q.c, q.b], [q.b, q.d], [q.d, q.a]] {
+                    let outer = [[q.a, q.c], [q.c, q.b], [q.b, q.d], [q.d, q.a]];
+                    for [x, y] in outer.into_iter().chain([[q.c, q.d]]) {
+                        if let Ok(j) = current.binary_search(&[x.min(y), x.max(y)]) {
+                            if j > i {
+                                changed.push(Reverse(j));
+                            }
+                        }
+                    }
+                    for [x, y] in outer {
                         next.push([x.min(y), x.max(y)]);
                     }
                 }

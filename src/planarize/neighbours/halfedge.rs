@@ -259,22 +259,29 @@ impl Mesh {
         3 * (h / 3) + (h % 3 + 1) % 3
     }
 
-    /// Every interior edge once as [min, max], sorted: seed by seed (in parallel), each seed's
-    /// larger neighbours across shared sides sorted, so no sort of the whole edge list.
+    /// Every interior edge once as [min, max], sorted: seed by seed, each seed's larger
+    /// neighbours across shared sides sorted, so no sort of the whole edge list. Blocks of
+    /// seeds are listed in parallel, each into one buffer.
     pub fn interior_edges(&self) -> Vec<[usize; 2]> {
-        (0..self.out.len())
+        const BLOCK: usize = 4096;
+        let seeds = self.out.len();
+        let blocks: Vec<Vec<[usize; 2]>> = (0..seeds.div_ceil(BLOCK))
             .into_par_iter()
-            .flat_map_iter(|a| {
-                let mut larger: Vec<[usize; 2]> = self
-                    .outgoing(a)
-                    .filter(|&h| self.twin[h] != NONE)
-                    .map(|h| [a, self.to(h)])
-                    .filter(|&[a, b]| b > a)
-                    .collect();
-                larger.sort_unstable();
-                larger
+            .map(|k| {
+                let mut edges = Vec::with_capacity(3 * BLOCK);
+                for a in k * BLOCK..seeds.min((k + 1) * BLOCK) {
+                    let first = edges.len();
+                    edges.extend(
+                        self.outgoing(a)
+                            .filter(|&h| self.twin[h] != NONE && self.to(h) > a)
+                            .map(|h| [a, self.to(h)]),
+                    );
+                    edges[first..].sort_unstable();
+                }
+                edges
             })
-            .collect()
+            .collect();
+        blocks.concat()
     }
 
     /// The half-edge a → b, if the edge exists. O(valence of a).

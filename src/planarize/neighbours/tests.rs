@@ -555,3 +555,109 @@ fn interior_edges_and_still_has_agree_with_the_half_edges() {
     }
     assert!(flips > 100, "{flips} flips");
 }
+
+/// The flip walk of `flips::run_from` without its parallel decisions or its skipping: every
+/// candidate decided on the mesh as it is when reached. Returns (flips, degenerate).
+fn serial_flip_walk(
+    mesh: &mut Mesh,
+    seeds: &[SeedPoint],
+    mut current: Vec<[usize; 2]>,
+    rounds: usize,
+    predicate: impl Fn(super::halfedge::Quad) -> super::flips::Decision,
+) -> (usize, usize) {
+    use super::flips::{strictly_convex, Decision};
+    let (mut flips, mut degenerate) = (0, 0);
+    for _ in 0..rounds {
+        let mut next = Vec::new();
+        for &[a, b] in &current {
+            let Some(q) = mesh.quad(a, b) else { continue };
+            match predicate(q) {
+                Decision::Keep => {}
+                Decision::Degenerate => degenerate += 1,
+                Decision::Flip => {
+                    let uv = |i: usize| seeds[i].uv;
+                    if strictly_convex(uv(q.a), uv(q.b), uv(q.c), uv(q.d)) {
+                        mesh.flip(q);
+                        flips += 1;
+                        for [x, y] in [[q.a, q.c], [q.c, q.b], [q.b, q.d], [q.d, q.a]] {
+                            next.push([x.min(y), x.max(y)]);
+                        }
+                    }
+                }
+            }
+        }
+        next.sort_unstable();
+        next.dedup();
+        current = next;
+    }
+    (flips, degenerate)
+}
+
+/// The parallel rounds flip exactly what the plain serial walk flips, on predicates whose
+/// flips overlap a lot: one that wants a pseudo-random half of all quads (a hash of the four
+/// seeds in order, so a quad and its flip disagree and flips chain), and the uv Delaunay test
+/// from a start those hashed flips scrambled.
+#[test]
+fn parallel_flip_rounds_make_the_serial_walks_flips() {
+    use super::flips::{delaunay_decision, run_from, Decision};
+    use super::halfedge::Quad;
+    let mut rng = Pcg64::seed_from_u64(5);
+    let uv: Vec<DVec2> = (0..2000)
+        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect();
+    let seeds = seeds_on(paraboloid(1.0, 0.5), &uv);
+    let pts: Vec<Point2<f64>> = uv.iter().map(|p| Point2::new(p.x, p.y)).collect();
+    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts).expect("points");
+    let tri: Vec<[usize; 3]> = dt
+        .inner_faces()
+        .map(|f| f.vertices().map(|v| v.fix().index()))
+        .collect();
+    let hashed = |q: Quad| {
+        let h = [q.a, q.b, q.c, q.d]
+            .iter()
+            .fold(0xcbf2_9ce4_8422_2325_u64, |h, &s| {
+                (h ^ s as u64).wrapping_mul(0x0100_0000_01b3)
+            });
+        match h >> 61 {
+            0..=3 => Decision::Flip,
+            4 => Decision::Degenerate,
+            _ => Decision::Keep,
+        }
+    };
+    let delaunay = |q: Quad| {
+        let p = |i: usize| seeds[i].uv;
+        delaunay_decision(p(q.a), p(q.b), p(q.c), p(q.d))
+    };
+    let compare = |name: &str,
+                   base: &[[usize; 3]],
+                   rounds: usize,
+                   pred: &(dyn Fn(Quad) -> Decision + Sync)| {
+        let mut parallel = Mesh::from_triangles(base.to_vec(), uv.len());
+        let mut serial = parallel.clone();
+        let start = parallel.interior_edges();
+        let got = run_from(&mut parallel, &seeds, start.clone(), rounds, name, pred);
+        let want = serial_flip_walk(&mut serial, &seeds, start, rounds, pred);
+        assert_eq!(
+            (got.flips, got.skipped_degenerate),
+            want,
+            "{name}: flips, degenerate"
+        );
+        assert_eq!(parallel.tri, serial.tri, "{name}: triangles");
+        assert_eq!(parallel.twin, serial.twin, "{name}: twins");
+        assert!(got.flips > 100, "{name}: {} flips", got.flips);
+        parallel
+    };
+    let scrambled = compare("hashed", &tri, 6, &hashed);
+    let delaunay_mesh = compare("delaunay", &scrambled.tri, ROUNDS, &delaunay);
+    // The walk reached the Delaunay triangulation again.
+    let edges = |tri: &[[usize; 3]]| {
+        let mut e: Vec<[usize; 2]> = tri
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| [t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3])]))
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    };
+    assert_eq!(edges(&delaunay_mesh.tri), edges(&tri));
+}
