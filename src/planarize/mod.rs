@@ -91,10 +91,20 @@ pub fn planarize(
     spec: &PlanarizeSpec,
 ) -> Result<Planarized, PlanarizeError> {
     let mut diags: Vec<Diagnostic> = Vec::new();
-    let seeds = seed_points(surface, input, &mut diags)?;
+    let raw = checked_seeds(input)?;
+    // spade is serial: it triangulates the seeds' uv beside their (parallel) geometry, in the
+    // same order, and is used when no seed was dropped.
+    let uv: Vec<DVec2> = raw.iter().map(|s| s.1).collect();
+    let (seeds, early) = rayon::join(
+        || seed_geometry(surface, input.flip_normal, &raw, &mut diags),
+        || neighbours::uv_delaunay(&uv),
+    );
+    drop((raw, uv));
+    let seeds = seeds?;
     let n = seeds.len();
-    let (hood, mut neighbour_stats) = neighbours::build(
+    let (hood, mut neighbour_stats) = neighbours::build_on(
         &seeds,
+        early,
         spec.neighbours,
         spec.anisotropy_clamp,
         spec.max_flip_rounds,
@@ -485,12 +495,9 @@ fn inverted_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
     );
 }
 
-/// Validates the seeds and evaluates their geometry (in seed-id order).
-fn seed_points(
-    surface: &dyn Surface,
-    input: &PlanarizeInput,
-    diags: &mut Vec<Diagnostic>,
-) -> Result<Vec<SeedPoint>, PlanarizeError> {
+/// The seeds as (id, uv) in id order, checked: ids unique, uv inside the domain, no two at
+/// the same uv.
+fn checked_seeds(input: &PlanarizeInput) -> Result<Vec<(usize, DVec2)>, PlanarizeError> {
     if input.seeds.len() >= tpi::MAX_SEEDS {
         return Err(PlanarizeError::TooManySeeds {
             count: input.seeds.len(),
@@ -519,7 +526,12 @@ fn seed_points(
         }
     }
     let mut by_uv: Vec<(DVec2, usize)> = raw.iter().map(|&(id, uv)| (uv, id)).collect();
-    by_uv.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+    by_uv.par_sort_unstable_by(|a, b| {
+        a.0.x
+            .total_cmp(&b.0.x)
+            .then(a.0.y.total_cmp(&b.0.y))
+            .then(a.1.cmp(&b.1))
+    });
     for w in by_uv.windows(2) {
         if w[0].0 == w[1].0 {
             let (a, b) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
@@ -531,9 +543,20 @@ fn seed_points(
             });
         }
     }
+    Ok(raw)
+}
+
+/// The seeds' surface geometry, in the order of `raw`; seeds where it is not finite or the
+/// normal vanishes are dropped with a diagnostic.
+fn seed_geometry(
+    surface: &dyn Surface,
+    flip_normal: bool,
+    raw: &[(usize, DVec2)],
+    diags: &mut Vec<Diagnostic>,
+) -> Result<Vec<SeedPoint>, PlanarizeError> {
     let geo: Vec<_> = raw
         .par_iter()
-        .map(|&(id, uv)| (id, uv, surface.geometry(uv.x, uv.y, input.flip_normal)))
+        .map(|&(id, uv)| (id, uv, surface.geometry(uv.x, uv.y, flip_normal)))
         .collect();
     let mut kept = Vec::with_capacity(geo.len());
     let mut dropped = Vec::new();

@@ -156,7 +156,36 @@ pub fn build(
     anisotropy_clamp: f64,
     max_flip_rounds: usize,
 ) -> Result<(Neighbourhood, NeighbourStats), NeighbourError> {
-    let mut mesh = halfedge::Mesh::delaunay_uv(seeds)?;
+    build_on(seeds, None, strategy, anisotropy_clamp, max_flip_rounds)
+}
+
+/// The uv Delaunay triangulation of some points, made before their seeds' geometry (see
+/// [`build_on`]).
+pub(crate) struct UvDelaunay(halfedge::Mesh);
+
+/// The uv Delaunay triangulation of `uv` (a point's index is its position), or `None` when
+/// spade cannot triangulate the points as given; [`build`] then names the problem.
+pub(crate) fn uv_delaunay(uv: &[glam::DVec2]) -> Option<UvDelaunay> {
+    halfedge::Mesh::try_delaunay(uv).ok().map(UvDelaunay)
+}
+
+/// [`build`] starting from `early`, the uv Delaunay triangulation of these seeds' uv in this
+/// order, when it was made beforehand; it is used only when it has one point per seed (the
+/// caller made it from the same list), else the triangulation is made here.
+pub(crate) fn build_on(
+    seeds: &[SeedPoint],
+    early: Option<UvDelaunay>,
+    strategy: NeighbourStrategy,
+    anisotropy_clamp: f64,
+    max_flip_rounds: usize,
+) -> Result<(Neighbourhood, NeighbourStats), NeighbourError> {
+    let mut mesh = match early {
+        Some(UvDelaunay(mesh)) if mesh.out.len() == seeds.len() => {
+            halfedge::Mesh::check_seeds(seeds)?;
+            mesh
+        }
+        _ => halfedge::Mesh::delaunay_uv(seeds)?,
+    };
     let mut stats = NeighbourStats {
         strategy,
         phases: Vec::new(),

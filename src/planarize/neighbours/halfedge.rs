@@ -5,6 +5,7 @@
 
 use super::{NeighbourError, Triangulation};
 use crate::planarize::SeedPoint;
+use glam::DVec2;
 use rayon::prelude::*;
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation as _};
 
@@ -98,6 +99,15 @@ pub(super) struct Quad {
     pub h: usize,
 }
 
+/// Why spade could not triangulate a point set as given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Refusal {
+    /// A coordinate beyond spade's range.
+    Range,
+    /// Duplicate points, or all of them collinear.
+    Degenerate,
+}
+
 #[derive(Clone, Copy)]
 struct Site {
     pos: Point2<f64>,
@@ -114,53 +124,69 @@ impl HasPosition for Site {
 impl Mesh {
     /// The Delaunay triangulation of the seeds' uv, with the input checks of [`super::build`].
     pub fn delaunay_uv(seeds: &[SeedPoint]) -> Result<Mesh, NeighbourError> {
+        Self::check_seeds(seeds)?;
+        let uv: Vec<DVec2> = seeds.iter().map(|s| s.uv).collect();
+        Self::try_delaunay(&uv).map_err(|refusal| match refusal {
+            Refusal::Range => {
+                // spade rejects coordinates beyond its range; name the largest one.
+                let worst = (0..seeds.len())
+                    .max_by(|&i, &j| {
+                        let m = |k: usize| seeds[k].uv.abs().max_element();
+                        m(i).total_cmp(&m(j))
+                    })
+                    .unwrap_or(0);
+                NeighbourError::InvalidSeed {
+                    id: seeds[worst].id,
+                    uv: seeds[worst].uv.to_array(),
+                }
+            }
+            Refusal::Degenerate => Self::name_degenerate(seeds),
+        })
+    }
+
+    /// The input checks of [`super::build`]: at least three seeds, every uv, point and normal
+    /// finite.
+    pub fn check_seeds(seeds: &[SeedPoint]) -> Result<(), NeighbourError> {
         if seeds.len() < 3 {
             return Err(NeighbourError::TooFewSeeds { count: seeds.len() });
         }
-        for s in seeds {
+        match seeds.iter().find(|s| {
             let g = &s.geo;
-            if !(s.uv.is_finite() && g.point.is_finite() && g.normal.is_finite()) {
-                return Err(NeighbourError::InvalidSeed {
-                    id: s.id,
-                    uv: s.uv.to_array(),
-                });
-            }
+            !(s.uv.is_finite() && g.point.is_finite() && g.normal.is_finite())
+        }) {
+            Some(s) => Err(NeighbourError::InvalidSeed {
+                id: s.id,
+                uv: s.uv.to_array(),
+            }),
+            None => Ok(()),
         }
-        let sites: Vec<Site> = seeds
+    }
+
+    /// spade's Delaunay triangulation of the points `uv` (a point's index is its position), or
+    /// why spade could not triangulate them as given.
+    pub fn try_delaunay(uv: &[DVec2]) -> Result<Mesh, Refusal> {
+        let sites: Vec<Site> = uv
             .iter()
             .enumerate()
-            .map(|(index, s)| Site {
-                pos: Point2::new(s.uv.x, s.uv.y),
+            .map(|(index, p)| Site {
+                pos: Point2::new(p.x, p.y),
                 index,
             })
             .collect();
-        let invalid = |index: usize| NeighbourError::InvalidSeed {
-            id: seeds[index].id,
-            uv: seeds[index].uv.to_array(),
-        };
-        let dt = DelaunayTriangulation::<Site>::bulk_load_stable(sites).map_err(|_| {
-            // spade rejects coordinates beyond its range; name the largest one.
-            let worst = (0..seeds.len())
-                .max_by(|&i, &j| {
-                    let m = |k: usize| seeds[k].uv.abs().max_element();
-                    m(i).total_cmp(&m(j))
-                })
-                .unwrap_or(0);
-            invalid(worst)
-        })?;
-        // spade merges duplicate points and leaves collinear ones without a face; only then
-        // are the seeds sorted, to name the offenders.
-        if dt.num_vertices() < seeds.len() || dt.num_inner_faces() == 0 {
-            return Err(Self::name_degenerate(seeds));
+        let dt =
+            DelaunayTriangulation::<Site>::bulk_load_stable(sites).map_err(|_| Refusal::Range)?;
+        // spade merges duplicate points and leaves collinear ones without a face.
+        if dt.num_vertices() < uv.len() || dt.num_inner_faces() == 0 {
+            return Err(Refusal::Degenerate);
         }
         let tri: Vec<[usize; 3]> = dt
             .inner_faces()
             .map(|f| f.vertices().map(|v| v.data().index))
             .collect();
-        Ok(Mesh::from_triangles(tri, seeds.len()))
+        Ok(Mesh::from_triangles(tri, uv.len()))
     }
 
-    /// The error for seeds spade could not triangulate as given: the first two with the same
+    /// The error for seeds spade found degenerate: the first two with the same
     /// uv in (u, v, index) order, or else (all collinear) the first and last in that order.
     fn name_degenerate(seeds: &[SeedPoint]) -> NeighbourError {
         let mut order: Vec<usize> = (0..seeds.len()).collect();
