@@ -650,14 +650,11 @@ fn parallel_flip_rounds_make_the_serial_walks_flips() {
     let scrambled = compare("hashed", &tri, 6, &hashed);
     let delaunay_mesh = compare("delaunay", &scrambled.tri, ROUNDS, &delaunay);
     // The walk reached the Delaunay triangulation again.
-    let edges = |tri: &[[usize; 3]]| {
-        let mut e: Vec<[usize; 2]> = tri
-            .iter()
-            .flat_map(|t| (0..3).map(move |k| [t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3])]))
-            .collect();
-        e.sort_unstable();
-        e.dedup();
-        e
+    let edges = |triangles: &[[usize; 3]]| {
+        Triangulation {
+            triangles: triangles.to_vec(),
+        }
+        .edges()
     };
     assert_eq!(edges(&delaunay_mesh.tri), edges(&tri));
 }
