@@ -186,8 +186,8 @@ impl Mesh {
         Ok(Mesh::from_triangles(tri, uv.len()))
     }
 
-    /// The error for seeds spade found degenerate: the first two with the same
-    /// uv in (u, v, index) order, or else (all collinear) the first and last in that order.
+    /// The error for seeds spade found degenerate: the first two with the same uv in
+    /// (u, v, index) order, or else (all collinear) the first and last in that order.
     fn name_degenerate(seeds: &[SeedPoint]) -> NeighbourError {
         let mut order: Vec<usize> = (0..seeds.len()).collect();
         order.sort_unstable_by(|&i, &j| {
@@ -337,8 +337,8 @@ impl Mesh {
         Some(Quad {
             a,
             b,
-            c: self.tri[h / 3][(h % 3 + 2) % 3],
-            d: self.tri[g / 3][(g % 3 + 2) % 3],
+            c: self.opposite(h),
+            d: self.opposite(g),
             h,
         })
     }
@@ -346,13 +346,18 @@ impl Mesh {
     /// Whether `q` is still a quad of the mesh as it was found: its half-edge still runs a → b
     /// with c opposite, and its twin has d opposite. O(1).
     pub fn still_has(&self, q: Quad) -> bool {
-        let opposite = |h: usize| self.tri[h / 3][(h % 3 + 2) % 3];
         let g = self.twin[q.h];
         self.from(q.h) == q.a
             && self.to(q.h) == q.b
-            && opposite(q.h) == q.c
+            && self.opposite(q.h) == q.c
             && g != NONE
-            && opposite(g) == q.d
+            && self.opposite(g) == q.d
+    }
+
+    /// The seed opposite half-edge `h` in its triangle.
+    #[inline]
+    fn opposite(&self, h: usize) -> usize {
+        self.from(Mesh::prev(h))
     }
 
     /// Whether seed `s` lies inside the triangulation: its triangles close around it (no
