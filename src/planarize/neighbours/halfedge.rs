@@ -179,11 +179,57 @@ impl Mesh {
         if dt.num_vertices() < uv.len() || dt.num_inner_faces() == 0 {
             return Err(Refusal::Degenerate);
         }
-        let tri: Vec<[usize; 3]> = dt
-            .inner_faces()
-            .map(|f| f.vertices().map(|v| v.data().index))
-            .collect();
-        Ok(Mesh::from_triangles(tri, uv.len()))
+        Ok(Mesh::from_spade(&dt, uv.len()))
+    }
+
+    /// The half-edge arrays read straight off spade's edges: triangle `t` is inner face
+    /// `t + 1` (spade numbers its outer face 0 and the inner ones from 1), its half-edge `k`
+    /// the face's edge from its vertex `k`, and a twin the reverse edge's place in its own face.
+    /// The faces are read in parallel; the result is [`Mesh::from_triangles`]'s for spade's
+    /// triangle list (a test compares the two), which it takes instead if the numbering is not
+    /// as expected.
+    fn from_spade(dt: &DelaunayTriangulation<Site>, n: usize) -> Mesh {
+        type Face<'a> = spade::handles::FaceHandle<'a, spade::handles::InnerTag, Site, (), (), ()>;
+        let faces: Vec<Face<'_>> = dt.inner_faces().collect();
+        let tri = |f: &Face<'_>| f.vertices().map(|v| v.data().index);
+        if faces
+            .iter()
+            .enumerate()
+            .any(|(t, f)| f.fix().index() != t + 1)
+        {
+            return Mesh::from_triangles(faces.iter().map(tri).collect(), n);
+        }
+        let (tri, twin): (Vec<[usize; 3]>, Vec<[usize; 3]>) = faces
+            .par_iter()
+            .map(|f| {
+                let twins = f.adjacent_edges().map(|e| {
+                    let r = e.rev();
+                    let Some(g) = r.face().as_inner() else {
+                        return NONE;
+                    };
+                    let first = g.adjacent_edge();
+                    let k = if r.fix() == first.fix() {
+                        1
+                    } else if r.fix() == first.prev().fix() {
+                        0
+                    } else {
+                        2
+                    };
+                    3 * (g.fix().index() - 1) + k
+                });
+                (tri(f), twins)
+            })
+            .unzip();
+        // The first half-edge leaving each seed, as `from_triangles` picks it.
+        let mut out = vec![NONE; n];
+        for (h, &s) in tri.as_flattened().iter().enumerate().rev() {
+            out[s] = h;
+        }
+        Mesh {
+            tri,
+            twin: twin.into_flattened(),
+            out,
+        }
     }
 
     /// The error for seeds spade found degenerate: the first two with the same uv in

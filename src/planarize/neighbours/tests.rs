@@ -658,3 +658,27 @@ fn parallel_flip_rounds_make_the_serial_walks_flips() {
     };
     assert_eq!(edges(&delaunay_mesh.tri), edges(&tri));
 }
+
+#[test]
+fn spade_edges_give_the_half_edges_the_triangle_list_gives() {
+    // Jittered grid rows (hull edges, collinear runs along the border) and uniform points.
+    let mut rng = Pcg64::seed_from_u64(11);
+    let grid = (0..900).map(|k| {
+        let j = 0.3 * (rng.random::<f64>() - 0.5);
+        DVec2::new(
+            (k % 30) as f64 + if k % 30 == 0 { 0.0 } else { j },
+            (k / 30) as f64,
+        )
+    });
+    let uv: Vec<DVec2> = grid.collect();
+    let random: Vec<DVec2> = (0..3000)
+        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect();
+    for points in [uv, random] {
+        let mesh = Mesh::try_delaunay(&points).expect("triangulable");
+        let listed = Mesh::from_triangles(mesh.tri.clone(), points.len());
+        assert_eq!(mesh.twin, listed.twin, "twins");
+        assert_eq!(mesh.out, listed.out, "outgoing half-edges");
+        assert!(mesh.twin.iter().filter(|&&g| g == halfedge::NONE).count() > 3);
+    }
+}
