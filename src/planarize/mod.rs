@@ -610,8 +610,8 @@ fn seed_geometry(
 fn spacing(seeds: &[SeedPoint], hood: &Neighbourhood) -> f64 {
     let n = seeds.len();
     let mut nearest = vec![f64::INFINITY; n];
-    let mut see = |a: usize, b: usize| {
-        let d = (seeds[a].geo.point - seeds[b].geo.point).length();
+    let dist = |a: usize, b: usize| (seeds[a].geo.point - seeds[b].geo.point).length();
+    let mut see = |a: usize, b: usize, d: f64| {
         if d > 0.0 {
             nearest[a] = nearest[a].min(d);
             nearest[b] = nearest[b].min(d);
@@ -619,17 +619,23 @@ fn spacing(seeds: &[SeedPoint], hood: &Neighbourhood) -> f64 {
     };
     match hood {
         Neighbourhood::Global(t) => {
-            for &[a, b, c] in &t.triangles {
-                see(a, b);
-                see(b, c);
-                see(c, a);
+            // The lengths in parallel, the minima (order-free) in one pass.
+            let sides: Vec<[f64; 3]> = t
+                .triangles
+                .par_iter()
+                .map(|&[a, b, c]| [dist(a, b), dist(b, c), dist(c, a)])
+                .collect();
+            for (&[a, b, c], [ab, bc, ca]) in t.triangles.iter().zip(sides) {
+                see(a, b, ab);
+                see(b, c, bc);
+                see(c, a, ca);
             }
         }
         Neighbourhood::PerSeed(fans) => {
             for (i, f) in fans.iter().enumerate() {
                 for &j in &f.ring {
                     if j < n {
-                        see(i, j);
+                        see(i, j, dist(i, j));
                     }
                 }
             }

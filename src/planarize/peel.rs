@@ -19,6 +19,8 @@
 //! the triangulation stays a disk: the third seed must be interior (else it would become a
 //! pinch point with two gaps) and the two hull seeds must keep another triangle.
 
+use rayon::prelude::*;
+
 /// Directed edges by their start seed, in flat arrays: the triangle owning each directed
 /// edge a → b (a triangulation has each directed edge once), removable.
 struct Owners {
@@ -71,24 +73,28 @@ impl Owners {
 /// Deterministic (triangles are visited in index order, round by round).
 pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool> {
     let mut keep = vec![true; tris.len()];
-    let mut owner = Owners::new(n, tris);
-    let mut count = vec![0usize; n];
-    for tri in tris {
-        for &a in tri {
-            count[a] += 1;
-        }
+    if !bad.contains(&true) {
+        return keep;
     }
+    let mut owner = Owners::new(n, tris);
+    // A seed's triangles: one directed edge leaves it in each.
+    let mut count: Vec<usize> = owner.start.windows(2).map(|w| w[1] - w[0]).collect();
+    let hull_edges: Vec<(usize, usize, usize)> = (0..tris.len())
+        .into_par_iter()
+        .flat_map_iter(|t| {
+            let owner = &owner;
+            (0..3).filter_map(move |k| {
+                let (a, b) = (tris[t][k], tris[t][(k + 1) % 3]);
+                owner.is_hull(a, b).then_some((t, a, b))
+            })
+        })
+        .collect();
     let mut on_hull = vec![false; n];
-    let mut queue: Vec<usize> = Vec::new();
-    for (t, tri) in tris.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            if owner.is_hull(a, b) {
-                on_hull[a] = true;
-                on_hull[b] = true;
-                queue.push(t);
-            }
-        }
+    let mut queue: Vec<usize> = Vec::with_capacity(hull_edges.len());
+    for (t, a, b) in hull_edges {
+        on_hull[a] = true;
+        on_hull[b] = true;
+        queue.push(t);
     }
     while !queue.is_empty() {
         queue.sort_unstable();
