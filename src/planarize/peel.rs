@@ -21,51 +21,106 @@
 
 use rayon::prelude::*;
 
-/// Directed edges by their start seed, in flat arrays: the triangle owning each directed
-/// edge a → b (a triangulation has each directed edge once), removable.
+/// The directed edges at the seeds of the flagged triangles, in flat arrays: every query of
+/// the peel starts at such a seed (a peeled triangle is flagged, and its hull test, its
+/// removal and the triangles it uncovers all start at its own corners), so the rest of a
+/// large triangulation is never listed.
 struct Owners {
-    /// `start[a]..start[a + 1]` indexes the edges leaving a.
+    /// Each seed's place in `start`, [`NONE`] for a seed of no flagged triangle.
+    slot: Vec<usize>,
+    /// `start[i]..start[i + 1]` indexes the edges leaving the seed in slot i.
     start: Vec<usize>,
-    /// (b, triangle) per directed edge; the triangle is `NONE` once removed.
-    edges: Vec<(usize, usize)>,
+    /// (b, the seed before a, triangle) per directed edge a → b; the triangle is `NONE` once
+    /// removed.
+    edges: Vec<(usize, usize, usize)>,
 }
 
 const NONE: usize = usize::MAX;
 
 impl Owners {
-    fn new(n: usize, tris: &[[usize; 3]]) -> Owners {
-        let start = super::tpi::corner_offsets(n, tris);
-        let mut fill = start.clone();
-        let mut edges = vec![(NONE, NONE); 3 * tris.len()];
-        for (t, tri) in tris.iter().enumerate() {
-            for k in 0..3 {
-                let a = tri[k];
-                edges[fill[a]] = (tri[(k + 1) % 3], t);
-                fill[a] += 1;
+    fn new(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Owners {
+        let mut slot = vec![NONE; n];
+        let mut listed = 0;
+        for (tri, _) in tris.iter().zip(bad).filter(|(_, &b)| b) {
+            for &a in tri {
+                if slot[a] == NONE {
+                    slot[a] = listed;
+                    listed += 1;
+                }
             }
         }
-        Owners { start, edges }
+        // (slot, b, c, t) for each corner a of a triangle (a, b, c), in triangle order.
+        let corners: Vec<(usize, usize, usize, usize)> = (0..tris.len())
+            .into_par_iter()
+            .flat_map_iter(|t| {
+                let (tri, slot) = (tris[t], &slot);
+                (0..3).filter_map(move |k| {
+                    let i = slot[tri[k]];
+                    (i != NONE).then_some((i, tri[(k + 1) % 3], tri[(k + 2) % 3], t))
+                })
+            })
+            .collect();
+        let mut start = vec![0usize; listed + 1];
+        for c in &corners {
+            start[c.0 + 1] += 1;
+        }
+        for i in 0..listed {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut edges = vec![(NONE, NONE, NONE); corners.len()];
+        for (i, b, c, t) in corners {
+            edges[fill[i]] = (b, c, t);
+            fill[i] += 1;
+        }
+        Owners { slot, start, edges }
+    }
+
+    /// The edges leaving `a` (none for a seed of no flagged triangle).
+    fn at(&self, a: usize) -> &[(usize, usize, usize)] {
+        match self.slot[a] {
+            NONE => &[],
+            i => &self.edges[self.start[i]..self.start[i + 1]],
+        }
+    }
+
+    /// How many triangles are still at `a`.
+    fn triangles_at(&self, a: usize) -> usize {
+        self.at(a).iter().filter(|e| e.2 != NONE).count()
     }
 
     /// The triangle owning a → b, if it is still there.
     fn get(&self, a: usize, b: usize) -> Option<usize> {
-        self.edges[self.start[a]..self.start[a + 1]]
+        self.at(a)
             .iter()
-            .find(|&&(to, t)| to == b && t != NONE)
-            .map(|&(_, t)| t)
+            .find(|e| e.0 == b && e.2 != NONE)
+            .map(|e| e.2)
     }
 
     fn remove(&mut self, a: usize, b: usize) {
-        if let Some(e) = self.edges[self.start[a]..self.start[a + 1]]
+        let i = self.slot[a];
+        if i == NONE {
+            return;
+        }
+        if let Some(e) = self.edges[self.start[i]..self.start[i + 1]]
             .iter_mut()
-            .find(|(to, t)| *to == b && *t != NONE)
+            .find(|e| e.0 == b && e.2 != NONE)
         {
-            e.1 = NONE;
+            e.2 = NONE;
         }
     }
 
     fn is_hull(&self, a: usize, b: usize) -> bool {
         self.get(b, a).is_none()
+    }
+
+    /// Whether listed seed `a` has a hull side in the whole triangulation: an edge a → b
+    /// with no b → a (no triangle at a has b before a) or an edge c → a with no a → c. Read
+    /// off a's own triangles alone.
+    fn on_hull(&self, a: usize) -> bool {
+        let es = self.at(a);
+        es.iter().any(|e| !es.iter().any(|f| f.1 == e.0))
+            || es.iter().any(|e| !es.iter().any(|f| f.0 == e.1))
     }
 }
 
@@ -76,26 +131,12 @@ pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool
     if !bad.contains(&true) {
         return keep;
     }
-    let mut owner = Owners::new(n, tris);
-    // A seed's triangles: one directed edge leaves it in each.
-    let mut count: Vec<usize> = owner.start.windows(2).map(|w| w[1] - w[0]).collect();
-    let hull_edges: Vec<(usize, usize, usize)> = (0..tris.len())
-        .into_par_iter()
-        .flat_map_iter(|t| {
-            let owner = &owner;
-            (0..3).filter_map(move |k| {
-                let (a, b) = (tris[t][k], tris[t][(k + 1) % 3]);
-                owner.is_hull(a, b).then_some((t, a, b))
-            })
-        })
+    let mut owner = Owners::new(n, tris, bad);
+    let mut on_hull: Vec<bool> = (0..n).map(|a| owner.on_hull(a)).collect();
+    // Only flagged triangles are ever peeled: the hull ones start the queue.
+    let mut queue: Vec<usize> = (0..tris.len())
+        .filter(|&t| bad[t] && (0..3).any(|k| owner.is_hull(tris[t][k], tris[t][(k + 1) % 3])))
         .collect();
-    let mut on_hull = vec![false; n];
-    let mut queue: Vec<usize> = Vec::with_capacity(hull_edges.len());
-    for (t, a, b) in hull_edges {
-        on_hull[a] = true;
-        on_hull[b] = true;
-        queue.push(t);
-    }
     while !queue.is_empty() {
         queue.sort_unstable();
         queue.dedup();
@@ -110,13 +151,12 @@ pub(crate) fn peel_hull(n: usize, tris: &[[usize; 3]], bad: &[bool]) -> Vec<bool
                 .collect();
             let [k] = hull[..] else { continue };
             let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
-            if on_hull[c] || count[a] < 2 || count[b] < 2 {
+            if on_hull[c] || owner.triangles_at(a) < 2 || owner.triangles_at(b) < 2 {
                 continue;
             }
             keep[t] = false;
             for j in 0..3 {
                 owner.remove(tri[j], tri[(j + 1) % 3]);
-                count[tri[j]] -= 1;
             }
             on_hull[c] = true;
             // The triangles behind the new hull edges: they own a → c and c → b.
