@@ -174,19 +174,22 @@ pub(super) fn run_from(
 /// +1 when uv-counter-clockwise triangles are counter-clockwise seen from the seeds' normals
 /// (normal = S_u × S_v), −1 when the normals were flipped. Decided by the majority of triangles.
 pub(super) fn orientation(seeds: &[SeedPoint], mesh: &Mesh) -> f64 {
-    let mut votes = 0i64;
-    for t in &mesh.tri {
-        let p = |k: usize| seeds[t[k]].geo.point;
-        let n = seeds[t[0]].geo.normal + seeds[t[1]].geo.normal + seeds[t[2]].geo.normal;
-        let s = (p(1) - p(0)).cross(p(2) - p(0)).dot(n);
-        votes += if s > 0.0 {
-            1
-        } else if s < 0.0 {
-            -1
-        } else {
-            0
-        };
-    }
+    let votes: i64 = mesh
+        .tri
+        .par_iter()
+        .map(|t| {
+            let p = |k: usize| seeds[t[k]].geo.point;
+            let n = seeds[t[0]].geo.normal + seeds[t[1]].geo.normal + seeds[t[2]].geo.normal;
+            let s = (p(1) - p(0)).cross(p(2) - p(0)).dot(n);
+            if s > 0.0 {
+                1
+            } else if s < 0.0 {
+                -1
+            } else {
+                0
+            }
+        })
+        .sum();
     if votes < 0 {
         -1.0
     } else {

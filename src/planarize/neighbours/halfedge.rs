@@ -263,39 +263,47 @@ impl Mesh {
     }
 
     /// Half-edge arrays of a valid, counter-clockwise triangulation of `n` seeds.
+    ///
+    /// The half-edges leaving each seed are listed with the seed they reach (a counting sort
+    /// in half-edge order), so the twin of a → b is found by scanning b's short list alone.
     pub fn from_triangles(tri: Vec<[usize; 3]>, n: usize) -> Mesh {
-        let he = tri.len() * 3;
-        let mut out_start = vec![0usize; n + 1];
+        let mut start = vec![0usize; n + 1];
         for t in &tri {
             for &s in t {
-                out_start[s + 1] += 1;
+                start[s + 1] += 1;
             }
         }
         for s in 0..n {
-            out_start[s + 1] += out_start[s];
+            start[s + 1] += start[s];
         }
-        let mut fill = out_start.clone();
-        let mut outs = vec![0usize; he];
-        for h in 0..he {
-            let s = tri[h / 3][h % 3];
-            outs[fill[s]] = h;
-            fill[s] += 1;
+        let mut fill = start.clone();
+        // (seed reached, half-edge) per half-edge, by seed left.
+        let mut leaving = vec![(0usize, 0usize); tri.len() * 3];
+        for (t, corners) in tri.iter().enumerate() {
+            for k in 0..3 {
+                let s = corners[k];
+                leaving[fill[s]] = (corners[(k + 1) % 3], 3 * t + k);
+                fill[s] += 1;
+            }
         }
-        let twin = (0..he)
-            .into_par_iter()
-            .map(|h| {
-                let (a, b) = (tri[h / 3][h % 3], tri[h / 3][(h % 3 + 1) % 3]);
-                outs[out_start[b]..out_start[b + 1]]
-                    .iter()
-                    .copied()
-                    .find(|&g| tri[g / 3][(g % 3 + 1) % 3] == a)
-                    .unwrap_or(NONE)
+        drop(fill);
+        let twin = tri
+            .par_iter()
+            .flat_map_iter(|corners| {
+                let (start, leaving) = (&start, &leaving);
+                (0..3).map(move |k| {
+                    let (a, b) = (corners[k], corners[(k + 1) % 3]);
+                    leaving[start[b]..start[b + 1]]
+                        .iter()
+                        .find(|e| e.0 == a)
+                        .map_or(NONE, |e| e.1)
+                })
             })
             .collect();
         let out = (0..n)
             .map(|s| {
-                if out_start[s] < out_start[s + 1] {
-                    outs[out_start[s]]
+                if start[s] < start[s + 1] {
+                    leaving[start[s]].1
                 } else {
                     NONE
                 }
