@@ -157,6 +157,7 @@ pub fn planarize(
         Neighbourhood::Global(t) => {
             let mut triangles = t.triangles;
             let mut tri_v = solve_all(&ctx, &triangles);
+            let mut mesh_fans = None;
             stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v);
             if matches!(
                 spec.neighbours,
@@ -174,8 +175,10 @@ pub fn planarize(
                     triangles: &triangles,
                     known: &known,
                 };
-                let (changed, phase) = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
-                neighbour_stats.push_phase(phase);
+                let untangled = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
+                let changed = untangled.changed;
+                mesh_fans = untangled.fans;
+                neighbour_stats.push_phase(untangled.phase);
                 if !changed.is_empty() {
                     // The changed slots get their new triangle and vertex (in place: a large
                     // shell keeps one copy), the peeled ones go, and the hull is peeled again.
@@ -194,8 +197,12 @@ pub fn planarize(
                 }
             }
             stats.triangles = triangles.len();
-            let fans = tpi::global_fans(n, &triangles)
-                .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?;
+            // The untangle pass's fans when it left the triangles as they were, else listed.
+            let fans = match mesh_fans {
+                Some(fans) => fans,
+                None => tpi::global_fans(n, &triangles)
+                    .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?,
+            };
             let tri_key = |t_idx: usize| VKey::Planes(triangle_refs(triangles[t_idx]));
             let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
                 .into_par_iter()

@@ -48,6 +48,20 @@ pub struct SeedFan {
     pub closed: bool,
 }
 
+/// A seed's fan in a global triangulation: ring neighbours in uv-ccw order, the triangle
+/// slot between consecutive ones, and whether the ring closes. An open fan runs from its
+/// clockwise-most to its counter-clockwise-most neighbour and has one more ring neighbour than
+/// triangles.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TriangleFan {
+    /// Ring neighbours (seed indices).
+    pub ring: Vec<usize>,
+    /// Triangle slots between ring[k] and ring[k + 1].
+    pub tris: Vec<usize>,
+    /// Whether the ring closes around the seed.
+    pub closed: bool,
+}
+
 /// The result of a neighbour strategy.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Neighbourhood {
@@ -235,11 +249,22 @@ pub(crate) fn build_on(
 /// where it was peeled).
 pub type ChangedSlot = (usize, Option<[usize; 3]>);
 
+/// What the `untangle` pass did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Untangled {
+    /// The slots of the triangles it started from that changed, in slot order.
+    pub changed: Vec<ChangedSlot>,
+    /// Its flips, peels and rounds.
+    pub phase: PhaseStats,
+    /// Every seed's fan in the triangles it started from, read off its half-edges, when it
+    /// made no move (the triangles are then unchanged and the fans are those of
+    /// [`tpi::global_fans`](super::tpi)); `None` after a move.
+    pub fans: Option<Vec<TriangleFan>>,
+}
+
 /// The `untangle` pass ([`untangle`]) on a finished (possibly peeled) triangulation of
 /// `seeds`, `geometry.triangles`: flips and hull peels that make self-intersecting or
-/// clockwise panels simple. Returns the slots of `geometry.triangles` that changed, in slot
-/// order, with their new triangle (`None` where a hull triangle was peeled), and what the
-/// pass did.
+/// clockwise panels simple.
 ///
 /// `geometry` gives the TPI vertex of a triangle and the finished panel of an open fan exactly
 /// as the panels will get them, `None` when flagged; the pass never trades a bad panel for an
@@ -248,12 +273,17 @@ pub fn untangle(
     seeds: &[SeedPoint],
     geometry: PanelGeometry<'_>,
     max_flip_rounds: usize,
-) -> (Vec<ChangedSlot>, PhaseStats) {
+) -> Untangled {
     let before = geometry.triangles;
     let mut mesh = halfedge::Mesh::from_triangles(before.to_vec(), seeds.len());
     let orient = flips::orientation(seeds, &mesh);
     let phase = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
-    (mesh.changed_slots(before), phase)
+    let moved = phase.flips + phase.peeled > 0;
+    Untangled {
+        changed: mesh.changed_slots(before),
+        fans: if moved { None } else { untangle::fans(&mesh) },
+        phase,
+    }
 }
 
 impl NeighbourStats {

@@ -11,6 +11,7 @@
 
 use super::error::PlanarizeError;
 use super::mesh::{PlaneRef, SeedPoint};
+use super::neighbours::TriangleFan;
 use crate::geom::{intersect_three_planes, Plane};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -265,17 +266,6 @@ pub(crate) fn sorted(mut r: [PlaneRef; 3]) -> [PlaneRef; 3] {
     r
 }
 
-/// Each seed's fan in a global triangulation: ring neighbours in uv-ccw order, the triangle
-/// between consecutive ones, and whether the ring closes.
-pub(crate) struct Fan {
-    /// Ring neighbours (seed indices); for an open fan one more than triangles.
-    pub ring: Vec<usize>,
-    /// Triangle indices between ring[k] and ring[k+1].
-    pub tris: Vec<usize>,
-    /// Whether the ring closes around the seed.
-    pub closed: bool,
-}
-
 /// Offsets of a per-seed table of triangle corners: the corners of seed a are at
 /// `offsets[a]..offsets[a + 1]` (compressed sparse rows over `n` seeds).
 pub(crate) fn corner_offsets(n: usize, tris: &[[usize; 3]]) -> Vec<usize> {
@@ -292,7 +282,7 @@ pub(crate) fn corner_offsets(n: usize, tris: &[[usize; 3]]) -> Vec<usize> {
 }
 
 /// Fans of every seed of a triangulation (ccw in uv). A seed in no triangle gets an empty fan.
-pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usize> {
+pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<TriangleFan>, usize> {
     // CSR of (b, c, t) per corner a: in a's fan, triangle t runs from neighbour b to c (ccw).
     let count = corner_offsets(n, tris);
     let mut fill = count.clone();
@@ -309,7 +299,7 @@ pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usi
         .map(|i| {
             let es = &entries[count[i]..count[i + 1]];
             if es.is_empty() {
-                return Ok(Fan {
+                return Ok(TriangleFan {
                     ring: Vec::new(),
                     tris: Vec::new(),
                     closed: false,
@@ -339,7 +329,7 @@ pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<Fan>, usi
             if tri_list.len() != es.len() || (closed && ring.len() != tri_list.len()) {
                 return Err(i);
             }
-            Ok(Fan {
+            Ok(TriangleFan {
                 ring,
                 tris: tri_list,
                 closed,

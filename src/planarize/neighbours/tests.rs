@@ -682,3 +682,32 @@ fn spade_edges_give_the_half_edges_the_triangle_list_gives() {
         assert!(mesh.twin.iter().filter(|&&g| g == halfedge::NONE).count() > 3);
     }
 }
+
+#[test]
+fn fans_read_off_the_half_edges_are_the_listed_fans() {
+    use crate::planarize::tpi::global_fans;
+    let mut rng = Pcg64::seed_from_u64(12);
+    let uv: Vec<DVec2> = (0..2000)
+        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect();
+    let full = Mesh::try_delaunay(&uv).expect("triangulable");
+    // The same triangles with every peelable hull triangle at the first hull seeds taken
+    // out, so some fans open at a new place.
+    let peeled: Vec<usize> = (0..uv.len())
+        .filter(|&s| !full.is_interior(s))
+        .flat_map(|s| full.peelable_at(s).into_iter().map(|(t, _)| t))
+        .take(40)
+        .collect();
+    let kept: Vec<[usize; 3]> = (0..full.tri.len())
+        .filter(|t| !peeled.contains(t))
+        .map(|t| full.tri[t])
+        .collect();
+    assert!(kept.len() + 10 < full.tri.len());
+    for tri in [full.tri.clone(), kept] {
+        let mesh = Mesh::from_triangles(tri.clone(), uv.len());
+        let read = untangle::fans(&mesh).expect("fans close or reach the hull");
+        let listed = global_fans(uv.len(), &tri).expect("a disk");
+        assert_eq!(read, listed);
+        assert!(read.iter().any(|f| !f.closed) && read.iter().any(|f| f.closed));
+    }
+}

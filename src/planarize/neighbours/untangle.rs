@@ -25,7 +25,7 @@
 
 use super::flips::strictly_convex;
 use super::halfedge::{Mesh, Removed, Unflip, NONE};
-use super::PhaseStats;
+use super::{PhaseStats, TriangleFan};
 use crate::geom::{is_simple, signed_area};
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
@@ -48,55 +48,54 @@ pub type VertexFn<'a> = dyn Fn(usize, usize, usize) -> Option<DVec3> + Sync + 'a
 /// where the shorter ones found nothing.
 const MAX_MOVES: usize = 3;
 
-/// The seeds counter-clockwise around `s` (in uv), the triangle slot of each consecutive pair
-/// (s, ring[i], ring[i + 1]), and whether they close around it; an open fan runs from its
-/// clockwise-most to its counter-clockwise-most neighbour.
-struct Fan {
-    ring: Vec<usize>,
-    tris: Vec<usize>,
-    closed: bool,
-}
-
 /// A fan's initial capacity: a seed has six neighbours on average, rarely more than eight.
 const FAN_CAPACITY: usize = 9;
 
-/// Seed `s`'s fan, or `None` when it has no triangle.
-fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
+/// Seed `s`'s fan, or `None` when it has no triangle. A closed fan starts at the seed's
+/// outgoing half-edge, an open one at its clockwise-most.
+fn fan(mesh: &Mesh, s: usize) -> Option<TriangleFan> {
     let start = *mesh.out.get(s)?;
     if start == NONE {
         return None;
     }
-    let limit = mesh.tri.len() + 1;
-    // Clockwise to the first outgoing half-edge of an open fan (or once round a closed one).
+    // Counter-clockwise from the outgoing half-edge: an interior seed (most) is done in one
+    // turn; a hull seed's walk meets the hull and starts again from its clockwise-most edge.
+    let fan = walk_counter_clockwise(mesh, start)?;
+    if fan.closed {
+        return Some(fan);
+    }
     let mut h = start;
-    for _ in 0..limit {
+    for _ in 0..mesh.tri.len() {
         let t = mesh.twin[h];
         if t == NONE {
             break;
         }
         h = Mesh::next(t);
-        if h == start {
-            break;
-        }
     }
-    let first = h;
+    walk_counter_clockwise(mesh, h)
+}
+
+/// The fan from half-edge `first` counter-clockwise to the hull or round to `first` again
+/// (`None` if neither comes within as many steps as there are triangles).
+fn walk_counter_clockwise(mesh: &Mesh, first: usize) -> Option<TriangleFan> {
     // Room for the usual valence (six, up to eight), so the ring is allocated once.
     let mut ring = Vec::with_capacity(FAN_CAPACITY);
     let mut tris = Vec::with_capacity(FAN_CAPACITY);
-    for _ in 0..limit {
+    let mut h = first;
+    for _ in 0..=mesh.tri.len() {
         ring.push(mesh.to(h));
         tris.push(h / 3);
         let g = mesh.twin[Mesh::prev(h)];
         if g == NONE {
             ring.push(mesh.from(Mesh::prev(h)));
-            return Some(Fan {
+            return Some(TriangleFan {
                 ring,
                 tris,
                 closed: false,
             });
         }
         if g == first {
-            return Some(Fan {
+            return Some(TriangleFan {
                 ring,
                 tris,
                 closed: true,
@@ -105,6 +104,22 @@ fn fan(mesh: &Mesh, s: usize) -> Option<Fan> {
         h = g;
     }
     None
+}
+
+/// Every seed's fan (an empty one for a seed in no triangle), in parallel; `None` if one
+/// does not close or reach the hull.
+pub(super) fn fans(mesh: &Mesh) -> Option<Vec<TriangleFan>> {
+    (0..mesh.out.len())
+        .into_par_iter()
+        .map(|s| match mesh.out[s] {
+            NONE => Some(TriangleFan {
+                ring: Vec::new(),
+                tris: Vec::new(),
+                closed: false,
+            }),
+            _ => fan(mesh, s),
+        })
+        .collect()
 }
 
 /// The finished polygon of a hull seed's panel from its open fan (s, ring, the TPI vertex of
@@ -133,7 +148,7 @@ pub struct PanelGeometry<'a> {
 /// (`orient` as in [`super::flips::orientation`]), `None` when one of its vertices is
 /// unusable. A closed fan is judged by its TPI polygon, an open one by the panel the boundary
 /// cuts finish from it.
-fn panel_is_good(judge: &Judge<'_>, mesh: &Mesh, s: usize, fan: &Fan) -> Option<bool> {
+fn panel_is_good(judge: &Judge<'_>, mesh: &Mesh, s: usize, fan: &TriangleFan) -> Option<bool> {
     let seeds = judge.seeds;
     let ring = &fan.ring;
     // Filled in a loop at its final size: collecting into an Option<Vec> grows it step by step.
