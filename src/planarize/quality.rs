@@ -326,27 +326,37 @@ pub fn measure(
             }
         })
         .count();
+    // The groups side by side, each summed in panel order (the figures do not depend on the
+    // thread count).
+    let of_class = |c: CurvatureClass| group(&|f| f.class == c);
+    let ((all, elliptic), (hyperbolic, parabolic)) = rayon::join(
+        || rayon::join(|| group(&|_| true), || of_class(CurvatureClass::Elliptic)),
+        || {
+            rayon::join(
+                || of_class(CurvatureClass::Hyperbolic),
+                || of_class(CurvatureClass::Parabolic),
+            )
+        },
+    );
+    let flagged = |flag: VertexFlag| {
+        mesh.vertices
+            .par_iter()
+            .filter(|v| v.flags.contains(&flag))
+            .count()
+    };
     Quality {
-        all: group(&|_| true),
-        elliptic: group(&|f| f.class == CurvatureClass::Elliptic),
-        hyperbolic: group(&|f| f.class == CurvatureClass::Hyperbolic),
-        parabolic: group(&|f| f.class == CurvatureClass::Parabolic),
+        all,
+        elliptic,
+        hyperbolic,
+        parabolic,
         folded_edges,
-        far_vertices: mesh
-            .vertices
-            .iter()
-            .filter(|v| v.flags.contains(&VertexFlag::Far))
-            .count(),
-        degenerate_vertices: mesh
-            .vertices
-            .iter()
-            .filter(|v| v.flags.contains(&VertexFlag::Degenerate))
-            .count(),
+        far_vertices: flagged(VertexFlag::Far),
+        degenerate_vertices: flagged(VertexFlag::Degenerate),
         one_sided_pairs: stats.one_sided_pairs,
         unmatched_sides: stats.unmatched_sides,
         fold_deg: Spread::of(
             mesh.edges
-                .iter()
+                .par_iter()
                 .filter(|e| e.panels.len() == 2)
                 .map(|e| e.fold_deg)
                 .collect(),
