@@ -6,7 +6,7 @@
 //! and the quad is strictly convex in uv (exact orient2d), which keeps every triangle
 //! counter-clockwise in uv.
 
-use super::halfedge::{Mesh, Quad};
+use super::halfedge::{Mesh, Quad, NONE};
 use super::PhaseStats;
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
@@ -68,11 +68,12 @@ pub(super) fn run(
     phase: &str,
     predicate: impl Fn(Quad) -> Decision + Sync,
 ) -> PhaseStats {
-    let start = mesh.interior_edges();
+    let start = mesh.interior_half_edges();
     run_from(mesh, seeds, start, max_rounds, phase, predicate)
 }
 
-/// Runs flip rounds from the given sorted candidate edges.
+/// Runs flip rounds from the given sorted candidate edges, each with its half-edge min → max
+/// in `mesh` as it is now (the first round's quads are read off it) or [`NONE`] (looked up).
 ///
 /// Each round decides every candidate's quad in parallel on the mesh as the round found it
 /// and keeps the ones that are not `Keep`. The serial walk then visits, in candidate order,
@@ -85,11 +86,13 @@ pub(super) fn run(
 pub(super) fn run_from(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
-    mut current: Vec<[usize; 2]>,
+    start: Vec<([usize; 2], usize)>,
     max_rounds: usize,
     phase: &str,
     predicate: impl Fn(Quad) -> Decision + Sync,
 ) -> PhaseStats {
+    let (mut current, mut known_half_edges): (Vec<[usize; 2]>, Vec<usize>) =
+        start.into_iter().unzip();
     let mut stats = PhaseStats {
         phase: phase.to_string(),
         flips: 0,
@@ -103,16 +106,22 @@ pub(super) fn run_from(
         stats.rounds += 1;
         let early: Vec<(usize, Quad, Decision)> = {
             let mesh = &*mesh;
+            let half_edges = &known_half_edges;
             current
                 .par_iter()
                 .enumerate()
                 .filter_map(|(i, &[a, b])| {
-                    let q = mesh.quad(a, b)?;
+                    let q = match half_edges.get(i) {
+                        Some(&h) if h != NONE => mesh.quad_of(h)?,
+                        _ => mesh.quad(a, b)?,
+                    };
                     let d = predicate(q);
                     (d != Decision::Keep).then_some((i, q, d))
                 })
                 .collect()
         };
+        // The walk below changes the mesh: later rounds look their half-edges up.
+        known_half_edges = Vec::new();
         let mut early = early.into_iter().peekable();
         // Candidates after the walk's position whose quad a flip changed, smallest first.
         let mut changed: BinaryHeap<Reverse<usize>> = BinaryHeap::new();

@@ -84,10 +84,10 @@ pub(super) fn run(
     orient: f64,
     max_rounds: usize,
 ) -> PhaseStats {
-    let start: Vec<[usize; 2]> = mesh
-        .interior_edges()
+    let start: Vec<([usize; 2], usize)> = mesh
+        .interior_half_edges()
         .into_iter()
-        .filter(|&[a, b]| elliptic(&seeds[a]) && elliptic(&seeds[b]))
+        .filter(|&([a, b], _)| elliptic(&seeds[a]) && elliptic(&seeds[b]))
         .collect();
     run_from(mesh, seeds, start, max_rounds, "folded", |q| {
         if !(elliptic(&seeds[q.a]) && elliptic(&seeds[q.b])) {

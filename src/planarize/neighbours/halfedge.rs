@@ -339,13 +339,23 @@ impl Mesh {
         3 * (h / 3) + (h % 3 + 1) % 3
     }
 
-    /// Every interior edge once as [min, max], sorted: seed by seed, each seed's larger
-    /// neighbours across shared sides sorted, so no sort of the whole edge list. Blocks of
-    /// seeds are listed in parallel, each into one buffer.
+    /// [`Mesh::interior_half_edges`] without the half-edges (tests compare edge sets).
+    #[cfg(test)]
     pub fn interior_edges(&self) -> Vec<[usize; 2]> {
+        self.interior_half_edges()
+            .into_iter()
+            .map(|e| e.0)
+            .collect()
+    }
+
+    /// Every interior edge once as [min, max], sorted, each with its half-edge min → max
+    /// (valid until the mesh changes), so a first flip round need not look it up: seed by
+    /// seed, each seed's larger neighbours across shared sides sorted, so no sort of the whole
+    /// edge list. Blocks of seeds are listed in parallel, each into one buffer.
+    pub fn interior_half_edges(&self) -> Vec<([usize; 2], usize)> {
         const BLOCK: usize = 4096;
         let seeds = self.out.len();
-        let blocks: Vec<Vec<[usize; 2]>> = (0..seeds.div_ceil(BLOCK))
+        let blocks: Vec<Vec<([usize; 2], usize)>> = (0..seeds.div_ceil(BLOCK))
             .into_par_iter()
             .map(|k| {
                 let mut edges = Vec::with_capacity(3 * BLOCK);
@@ -354,7 +364,7 @@ impl Mesh {
                     edges.extend(
                         self.outgoing(a)
                             .filter(|&h| self.twin[h] != NONE && self.to(h) > a)
-                            .map(|h| [a, self.to(h)]),
+                            .map(|h| ([a, self.to(h)], h)),
                     );
                     edges[first..].sort_unstable();
                 }
@@ -383,14 +393,18 @@ impl Mesh {
     /// The quad of the interior edge {a, b}, oriented a → b with a < b; `None` on the hull or
     /// if the edge no longer exists.
     pub fn quad(&self, a: usize, b: usize) -> Option<Quad> {
-        let h = self.find(a, b)?;
+        self.quad_of(self.find(a, b)?)
+    }
+
+    /// The quad of the edge of half-edge `h`, oriented as `h`; `None` on the hull.
+    pub fn quad_of(&self, h: usize) -> Option<Quad> {
         let g = self.twin[h];
         if g == NONE {
             return None;
         }
         Some(Quad {
-            a,
-            b,
+            a: self.from(h),
+            b: self.to(h),
             c: self.opposite(h),
             d: self.opposite(g),
             h,

@@ -508,11 +508,11 @@ fn a_hull_triangle_peels_and_restores() {
     assert_eq!(exact.out, before.out);
 }
 
-/// What the parallel flip rounds rely on: `interior_edges` lists exactly the edges with two
-/// triangles, sorted, and `still_has` says whether a quad found earlier is the quad its edge
+/// What the parallel flip rounds rely on: `interior_half_edges` lists exactly the edges with
+/// two triangles, sorted, each with its half-edge min → max, and `still_has` says whether a quad found earlier is the quad its edge
 /// has now, flip after flip.
 #[test]
-fn interior_edges_and_still_has_agree_with_the_half_edges() {
+fn interior_half_edges_and_still_has_agree_with_the_half_edges() {
     let mut rng = Pcg64::seed_from_u64(11);
     let pts: Vec<Point2<f64>> = (0..400)
         .map(|_| Point2::new(rng.random::<f64>(), rng.random::<f64>()))
@@ -535,9 +535,16 @@ fn interior_edges_and_still_has_agree_with_the_half_edges() {
     let uv = |i: usize| DVec2::new(pts[i].x, pts[i].y);
     let mut flips = 0;
     for step in 0..200 {
-        let edges = m.interior_edges();
+        let listed = m.interior_half_edges();
+        let edges: Vec<[usize; 2]> = listed.iter().map(|e| e.0).collect();
         assert_eq!(edges, brute(&m), "step {step}");
         let quads: Vec<_> = edges.iter().filter_map(|&[a, b]| m.quad(a, b)).collect();
+        // Each listed half-edge runs min → max and has the quad the lookup finds.
+        for (&([a, b], h), q) in listed.iter().zip(&quads) {
+            assert_eq!((m.from(h), m.to(h)), (a, b), "step {step}");
+            assert_eq!(m.quad_of(h), Some(*q), "step {step}");
+        }
+        assert_eq!(quads.len(), listed.len());
         let pick = quads[rng.random_range(0..quads.len())];
         if !super::flips::strictly_convex(uv(pick.a), uv(pick.b), uv(pick.c), uv(pick.d)) {
             continue;
@@ -634,9 +641,10 @@ fn parallel_flip_rounds_make_the_serial_walks_flips() {
                    pred: &(dyn Fn(Quad) -> Decision + Sync)| {
         let mut parallel = Mesh::from_triangles(base.to_vec(), uv.len());
         let mut serial = parallel.clone();
-        let start = parallel.interior_edges();
-        let got = run_from(&mut parallel, &seeds, start.clone(), rounds, name, pred);
-        let want = serial_flip_walk(&mut serial, &seeds, start, rounds, pred);
+        let start = parallel.interior_half_edges();
+        let edges = start.iter().map(|e| e.0).collect();
+        let got = run_from(&mut parallel, &seeds, start, rounds, name, pred);
+        let want = serial_flip_walk(&mut serial, &seeds, edges, rounds, pred);
         assert_eq!(
             (got.flips, got.skipped_degenerate),
             want,
