@@ -76,17 +76,18 @@ pub(crate) fn assemble(
         vertices: &vertices,
         leaving: &leaving,
     };
-    let (edges, mut neighbours) = shell.edges(&rows, &mut stats);
+    let (edges, neighbours) = shell.edges(&rows, &mut stats);
     drop(rows);
     let panels: Vec<Panel> = kept
-        .iter()
+        .par_iter()
+        .zip(neighbours)
         .enumerate()
-        .map(|(p, &i)| Panel {
+        .map(|(p, (&i, neighbours))| Panel {
             id: p,
             seed: seeds[i].id,
             plane: tangents[i],
             vertices: vid_of[p].iter().map(|&v| v as usize).collect(),
-            neighbours: std::mem::take(&mut neighbours[p]),
+            neighbours,
             boundary: leaving[p]
                 .iter()
                 .any(|side| matches!(side, Some(PlaneRef::Cut(_)))),
@@ -180,16 +181,15 @@ fn number_vertices(
         .into_par_iter()
         .filter(|&k| k == 0 || key(k) != key(k - 1))
         .collect();
-    let made: Vec<(Vertex, bool)> = firsts
+    let (vertices, orphans): (Vec<Vertex>, Vec<bool>) = firsts
         .par_iter()
         .enumerate()
         .map(|(id, &k)| {
             let (p0, c0) = (occ[k].2 as usize, occ[k].3 as usize);
             vertex(id, &oriented[p0][c0], kept[p0], p0, panel_of)
         })
-        .collect();
-    stats.orphan_vertices += made.iter().filter(|v| v.1).count();
-    let vertices = made.into_iter().map(|v| v.0).collect();
+        .unzip();
+    stats.orphan_vertices += orphans.into_iter().filter(|&o| o).count();
     let mut vid_of: Vec<Vec<u32>> = oriented.iter().map(|p| vec![0; p.len()]).collect();
     let mut id = 0;
     for (k, &(_, _, p, c)) in occ.iter().enumerate() {
@@ -261,8 +261,8 @@ type EdgeRow = (u32, u32, Option<(u32, u32)>);
 /// than two sides share.
 ///
 /// Linear: the sides are bucketed by their lower vertex id (a counting sort, each bucket in
-/// (panel, side) order) and paired within their bucket; the rows then come out in (panel,
-/// side) order, each pair at its first side.
+/// (panel, side) order), and each side finds its partner in its bucket, panel by panel in
+/// parallel; the rows come out in (panel, side) order, each pair at its first side.
 fn edge_rows(vid_of: &[Vec<u32>], vertex_count: usize) -> Vec<EdgeRow> {
     let ends = |ids: &[u32], s: usize| (ids[s], ids[(s + 1) % ids.len()]);
     let mut start = vec![0usize; vertex_count + 1];
@@ -286,34 +286,34 @@ fn edge_rows(vid_of: &[Vec<u32>], vertex_count: usize) -> Vec<EdgeRow> {
         }
     }
     drop(fill);
-    let mut partner: Vec<Vec<Option<(u32, u32)>>> =
-        vid_of.iter().map(|ids| vec![None; ids.len()]).collect();
     let dir = |p: u32, s: u32| vid_of[p as usize][s as usize];
-    for w in start.windows(2) {
-        let group = &bucket[w[0]..w[1]];
-        for (i, &(hi, p, s)) in group.iter().enumerate() {
-            let mut same = group
-                .iter()
-                .enumerate()
-                .filter(|&(j, g)| j != i && g.0 == hi);
-            if let (Some((_, &(_, q, t))), None) = (same.next(), same.next()) {
-                if p != q && dir(p, s) != dir(q, t) {
-                    partner[p as usize][s as usize] = Some((q, t));
+    // Side s of p and the one other side on its vertex pair, if there is exactly one and it
+    // runs the other way in another panel.
+    let partner = |p: u32, s: u32| {
+        let (a, b) = ends(&vid_of[p as usize], s as usize);
+        let (lo, hi) = (a.min(b) as usize, a.max(b));
+        let mut same = bucket[start[lo]..start[lo + 1]]
+            .iter()
+            .filter(|g| g.0 == hi && (g.1, g.2) != (p, s));
+        match (same.next(), same.next()) {
+            (Some(&(_, q, t)), None) if p != q && dir(p, s) != dir(q, t) => Some((q, t)),
+            _ => None,
+        }
+    };
+    vid_of
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(p, ids)| {
+            let p = p as u32;
+            (0..ids.len() as u32).filter_map(move |s| {
+                let other = partner(p, s);
+                match other {
+                    Some(o) if o < (p, s) => None,
+                    _ => Some((p, s, other)),
                 }
-            }
-        }
-    }
-    let mut rows: Vec<EdgeRow> = Vec::with_capacity(start[vertex_count] / 2 + vid_of.len());
-    for (p, sides) in partner.iter().enumerate() {
-        for (s, &other) in sides.iter().enumerate() {
-            let here = (p as u32, s as u32);
-            match other {
-                Some(o) if o < here => {}
-                _ => rows.push((here.0, here.1, other)),
-            }
-        }
-    }
-    rows
+            })
+        })
+        .collect()
 }
 
 /// What the edge table is made from: the panels' planes, vertex cycles and leaving sides.
