@@ -277,11 +277,10 @@ pub fn untangle(
     let before = geometry.triangles;
     let mut mesh = halfedge::Mesh::from_triangles(before.to_vec(), seeds.len());
     let orient = flips::orientation(seeds, &mesh);
-    let phase = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
-    let moved = phase.flips + phase.peeled > 0;
+    let (phase, fans) = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
     Untangled {
         changed: mesh.changed_slots(before),
-        fans: if moved { None } else { untangle::fans(&mesh) },
+        fans,
         phase,
     }
 }

@@ -216,13 +216,17 @@ impl Judge<'_> {
 
     /// The verdict on seed `s`'s panel, or `None` when its fan is broken (or it has none).
     fn verdict(&self, mesh: &Mesh, s: usize) -> Option<Verdict> {
-        let fan = fan(mesh, s)?;
-        let good = panel_is_good(self, mesh, s, &fan);
-        Some(Verdict {
+        Some(self.verdict_on(mesh, s, &fan(mesh, s)?))
+    }
+
+    /// The verdict on seed `s`'s panel from its fan `fan` in `mesh`.
+    fn verdict_on(&self, mesh: &Mesh, s: usize, fan: &TriangleFan) -> Verdict {
+        let good = panel_is_good(self, mesh, s, fan);
+        Verdict {
             bad: good != Some(true),
             unusable: good.is_none(),
             closed: fan.closed,
-        })
+        }
     }
 
     /// How many fewer bad interior panels `set` has than `before` ([closed fans, open fans,
@@ -390,14 +394,16 @@ fn is_bad_interior(v: Option<Verdict>) -> bool {
     v.is_some_and(|v| v.bad && v.closed)
 }
 
-/// Runs the untangle pass over every bad interior panel.
+/// Runs the untangle pass over every bad interior panel. Returns what it did and, when it
+/// made no move, every seed's fan in the mesh (as [`fans`] reads them; the pass judged the
+/// panels on them).
 pub(super) fn run(
     mesh: &mut Mesh,
     seeds: &[SeedPoint],
     orient: f64,
     geometry: PanelGeometry<'_>,
     max_rounds: usize,
-) -> PhaseStats {
+) -> (PhaseStats, Option<Vec<TriangleFan>>) {
     let judge = Judge {
         seeds,
         orient,
@@ -412,10 +418,18 @@ pub(super) fn run(
         peeled: 0,
     };
     let shared: &Mesh = mesh;
-    let mut status: Vec<Option<Verdict>> = (0..seeds.len())
-        .into_par_iter()
-        .map(|s| judge.verdict(shared, s))
-        .collect();
+    let mut unmoved = fans(shared);
+    let mut status: Vec<Option<Verdict>> = match &unmoved {
+        Some(fans) => fans
+            .par_iter()
+            .enumerate()
+            .map(|(s, fan)| (!fan.tris.is_empty()).then(|| judge.verdict_on(shared, s, fan)))
+            .collect(),
+        None => (0..seeds.len())
+            .into_par_iter()
+            .map(|s| judge.verdict(shared, s))
+            .collect(),
+    };
     let mut current: Vec<usize> = (0..seeds.len())
         .filter(|&s| is_bad_interior(status[s]))
         .collect();
@@ -431,6 +445,7 @@ pub(super) fn run(
             };
             for m in moves {
                 if let Some((_, changed)) = make(mesh, m) {
+                    unmoved = None;
                     match m {
                         Move::Flip(_) => stats.flips += 1,
                         Move::Peel(_) => stats.peeled += 1,
@@ -448,5 +463,5 @@ pub(super) fn run(
         current = next;
     }
     stats.round_cap_hit = !current.is_empty() && stats.rounds == max_rounds;
-    stats
+    (stats, unmoved)
 }
