@@ -199,4 +199,66 @@ mod tests {
         assert_eq!(keep.iter().filter(|&&k| !k).count(), 1);
         assert!(!keep[0]);
     }
+
+    /// Hull sides of a triangle list: a → b with no b → a.
+    fn hull_sides(tris: &[[usize; 3]]) -> std::collections::BTreeSet<(usize, usize)> {
+        let sides: std::collections::BTreeSet<(usize, usize)> = tris
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+            .collect();
+        sides
+            .iter()
+            .copied()
+            .filter(|&(a, b)| !sides.contains(&(b, a)))
+            .collect()
+    }
+
+    proptest::proptest! {
+        /// Over random Delaunay triangulations with random flagged triangles: only flagged
+        /// triangles go, the rest is still a disk (every seed kept, one fan each, Euler), and
+        /// no flagged triangle is left that could go (one hull side, both hull seeds in
+        /// another triangle, the third seed interior).
+        #[test]
+        fn peeling_leaves_a_disk_and_no_peelable_flagged_triangle(
+            pts in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0), 20..150),
+            flags in proptest::collection::vec(proptest::bool::weighted(0.6), 400),
+        ) {
+            use spade::{DelaunayTriangulation, Point2, Triangulation as _};
+            let uv: Vec<glam::DVec2> = pts.iter().map(|&(x, y)| glam::DVec2::new(x, y)).collect();
+            let sites: Vec<Point2<f64>> = pts.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+            let Ok(dt) = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(sites) else {
+                return Ok(());
+            };
+            if dt.num_vertices() < uv.len() || dt.num_inner_faces() == 0 {
+                return Ok(());
+            }
+            let tris: Vec<[usize; 3]> = dt
+                .inner_faces()
+                .map(|f| f.vertices().map(|v| v.fix().index()))
+                .collect();
+            let bad: Vec<bool> = (0..tris.len()).map(|t| flags[t % flags.len()]).collect();
+            let keep = peel_hull(uv.len(), &tris, &bad);
+            for t in 0..tris.len() {
+                proptest::prop_assert!(keep[t] || bad[t], "good triangle {} peeled", t);
+            }
+            let kept: Vec<[usize; 3]> = (0..tris.len()).filter(|&t| keep[t]).map(|t| tris[t]).collect();
+            let disk = crate::planarize::Triangulation { triangles: kept.clone() }.sanity_check(&uv);
+            proptest::prop_assert!(disk.is_ok(), "{:?}", disk);
+            let hull = hull_sides(&kept);
+            let on_hull = |s: usize| hull.iter().any(|&(a, b)| a == s || b == s);
+            let at = |s: usize| kept.iter().filter(|t| t.contains(&s)).count();
+            for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| keep[t] && bad[t]) {
+                let sides: Vec<usize> = (0..3)
+                    .filter(|&k| hull.contains(&(tri[k], tri[(k + 1) % 3])))
+                    .collect();
+                if let [k] = sides[..] {
+                    let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
+                    proptest::prop_assert!(
+                        on_hull(c) || at(a) < 2 || at(b) < 2,
+                        "flagged triangle {} could still go", t
+                    );
+                }
+            }
+        }
+    }
 }
