@@ -51,8 +51,8 @@ pub struct SeedFan {
 /// A seed's fan in a global triangulation: ring neighbours in uv-ccw order, the triangle
 /// slot between consecutive ones, and whether the ring closes. An open fan runs from its
 /// clockwise-most to its counter-clockwise-most neighbour and has one more ring neighbour than
-/// triangles.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// triangles. The default, empty fan is that of a seed in no triangle.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct TriangleFan {
     /// Ring neighbours (seed indices).
     pub ring: Vec<usize>,
@@ -257,8 +257,8 @@ pub struct Untangled {
     /// Its flips, peels and rounds.
     pub phase: PhaseStats,
     /// Every seed's fan in the triangles it started from, read off its half-edges, when it
-    /// made no move (the triangles are then unchanged and the fans are those of
-    /// [`tpi::global_fans`](super::tpi)); `None` after a move.
+    /// made no move (the triangles are then unchanged, and the fans are those the panels
+    /// would list from them); `None` after a move.
     pub fans: Option<Vec<TriangleFan>>,
 }
 

@@ -299,11 +299,7 @@ pub(crate) fn global_fans(n: usize, tris: &[[usize; 3]]) -> Result<Vec<TriangleF
         .map(|i| {
             let es = &entries[count[i]..count[i + 1]];
             if es.is_empty() {
-                return Ok(TriangleFan {
-                    ring: Vec::new(),
-                    tris: Vec::new(),
-                    closed: false,
-                });
+                return Ok(TriangleFan::default());
             }
             // Start at an entry whose b is no entry's c (the hull start), else anywhere.
             let start = es

@@ -4,6 +4,7 @@
 //! `tri[h / 3][(h % 3 + 1) % 3]`. `twin[h]` is the reverse half-edge or [`NONE`] on the hull.
 
 use super::{NeighbourError, Triangulation};
+use crate::planarize::tpi::corner_offsets;
 use crate::planarize::SeedPoint;
 use glam::DVec2;
 use rayon::prelude::*;
@@ -267,15 +268,7 @@ impl Mesh {
     /// The half-edges leaving each seed are listed with the seed they reach (a counting sort
     /// in half-edge order), so the twin of a → b is found by scanning b's short list alone.
     pub fn from_triangles(tri: Vec<[usize; 3]>, n: usize) -> Mesh {
-        let mut start = vec![0usize; n + 1];
-        for t in &tri {
-            for &s in t {
-                start[s + 1] += 1;
-            }
-        }
-        for s in 0..n {
-            start[s + 1] += start[s];
-        }
+        let start = corner_offsets(n, &tri);
         let mut fill = start.clone();
         // (seed reached, half-edge) per half-edge, by seed left.
         let mut leaving = vec![(0usize, 0usize); tri.len() * 3];

@@ -509,8 +509,8 @@ fn a_hull_triangle_peels_and_restores() {
 }
 
 /// What the parallel flip rounds rely on: `interior_half_edges` lists exactly the edges with
-/// two triangles, sorted, each with its half-edge min → max, and `still_has` says whether a quad found earlier is the quad its edge
-/// has now, flip after flip.
+/// two triangles, sorted, each with its half-edge min → max, and `still_has` says whether a
+/// quad found earlier is the quad its edge has now, flip after flip.
 #[test]
 fn interior_half_edges_and_still_has_agree_with_the_half_edges() {
     let mut rng = Pcg64::seed_from_u64(11);

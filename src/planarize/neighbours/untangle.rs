@@ -112,11 +112,7 @@ pub(super) fn fans(mesh: &Mesh) -> Option<Vec<TriangleFan>> {
     (0..mesh.out.len())
         .into_par_iter()
         .map(|s| match mesh.out[s] {
-            NONE => Some(TriangleFan {
-                ring: Vec::new(),
-                tris: Vec::new(),
-                closed: false,
-            }),
+            NONE => Some(TriangleFan::default()),
             _ => fan(mesh, s),
         })
         .collect()
