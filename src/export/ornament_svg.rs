@@ -5,6 +5,7 @@
 //! The drawing is 200 mm wide; u runs right and v up, both at the same scale. Numbers have
 //! fixed decimals and elements come in seed order, so the same job gives the same bytes.
 
+use super::num::{fixed, push_fixed};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
 use std::io::{self, Write};
@@ -19,14 +20,13 @@ const PALETTE: [&str; 12] = [
 ];
 const ADDED: &str = "#d9d9d9";
 
-/// A number with three decimals, never "-0.000".
+/// Decimals of every number in the drawing (mm): a micron, far below what a screen or printer
+/// shows.
+const DECIMALS: usize = 3;
+
+/// A number with [`DECIMALS`] decimals, never "-0.000".
 fn num(x: f64) -> String {
-    let s = format!("{x:.3}");
-    if s == "-0.000" {
-        "0.000".to_string()
-    } else {
-        s
-    }
+    fixed(x, DECIMALS)
 }
 
 /// Writes `flat` as a standalone SVG document.
@@ -39,7 +39,20 @@ pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result
         1.0
     };
     let (wmm, hmm) = (du * s, dv * s);
-    let at = |p: DVec2| format!("{},{}", num((p.x - d.u[0]) * s), num((d.v[1] - p.y) * s));
+    // `x,y x,y …` in drawing coordinates.
+    let points = |ps: &[DVec2]| {
+        let mut out = Vec::with_capacity(ps.len() * 20);
+        for (i, p) in ps.iter().enumerate() {
+            if i > 0 {
+                out.push(b' ');
+            }
+            push_fixed(&mut out, (p.x - d.u[0]) * s, DECIMALS);
+            out.push(b',');
+            push_fixed(&mut out, (d.v[1] - p.y) * s, DECIMALS);
+        }
+        // Digits, signs, points, commas and spaces only.
+        String::from_utf8(out).unwrap_or_default()
+    };
     // Dot and label size from the mean seed spacing in the drawing.
     let n = flat.seeds.len().max(1) as f64;
     let h = (wmm * hmm / n).sqrt();
@@ -76,26 +89,24 @@ pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result
         } else {
             PALETTE[c.copy % PALETTE.len()]
         };
-        let pts: Vec<String> = c.polygon.iter().map(|&p| at(p)).collect();
         writeln!(
             w,
             r#"<polygon id="cell-{}" data-copy="{}" fill="{}" points="{}"/>"#,
             c.seed,
             c.copy,
             fill,
-            pts.join(" ")
+            points(&c.polygon)
         )?;
     }
     writeln!(w, "</g>")?;
     if let Some(border) = &flat.region {
-        let pts: Vec<String> = border.iter().map(|&p| at(p)).collect();
         writeln!(
             w,
             r##"<polygon id="region" fill="none" stroke="#d62728" stroke-width="{}" stroke-dasharray="{} {}" points="{}"/>"##,
             num(2.0 * stroke),
             num(4.0 * stroke),
             num(2.0 * stroke),
-            pts.join(" ")
+            points(border)
         )?;
     }
     writeln!(

@@ -10,6 +10,7 @@ use super::canvas::{
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
 use super::{AssemblyInput, Frame, PageDraft};
 use crate::export::labels::{panel_label, sheet_label};
+use crate::export::num::fixed;
 use crate::fabricate::Plates;
 use crate::nest::{sheet_drawings, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
@@ -567,7 +568,7 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
         c.text(
             mid + out * 2.6 - lift,
             EDGE_TEXT_MM,
-            &format!("{length:.0}"),
+            &fixed(length, 0),
             Align::Centre,
             false,
         );
@@ -578,7 +579,7 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
             .flatten()
             .map_or("cut".to_string(), panel_label);
         let bevel = plate.bevels.get(i).copied().unwrap_or(0.0);
-        let inside = format!("{nb} {bevel:+.1}°");
+        let inside = format!("{nb} {}°", signed(bevel, 1));
         let shift = (text_width(&inside, EDGE_TEXT_MM) * 0.5 * out.x.abs()).max(2.8);
         c.text(
             mid - out * shift - lift,
@@ -598,10 +599,10 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
     let rows: [(&str, String); DATA_ROWS] = [
         ("Panel", label.clone()),
         ("Sheet", sheet),
-        ("Area", format!("{:.3} m²", plate.area_outer * 1e-6)),
-        ("Mass", format!("{:.1} kg", plate.volume * 1e-9 * density)),
-        ("Thickness", format!("{:.0} mm", plates.thickness)),
-        ("Max bevel", format!("{max_bevel:.1}°")),
+        ("Area", fixed(plate.area_outer * 1e-6, 3) + " m²"),
+        ("Mass", fixed(plate.volume * 1e-9 * density, 1) + " kg"),
+        ("Thickness", fixed(plates.thickness, 0) + " mm"),
+        ("Max bevel", fixed(max_bevel, 1) + "°"),
     ];
     let mut y = at.y + cell.y - 6.0;
     let size = data_size(cell);
@@ -618,6 +619,16 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
     }
     if let Some(l) = &cells.locator {
         l.draw(c, plates, id, DVec2::new(col.x, at.y + 2.0));
+    }
+}
+
+/// `x` with `decimals` decimals and its sign, `+` for zero too: `+0.1`, `-2.5`, `+0.0`.
+fn signed(x: f64, decimals: usize) -> String {
+    let digits = fixed(x, decimals);
+    if digits.starts_with('-') {
+        digits
+    } else {
+        "+".to_string() + &digits
     }
 }
 
