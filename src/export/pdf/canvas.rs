@@ -2,8 +2,9 @@
 //! polygons, lines, text in the builtin Helvetica (with an approximate width table so labels
 //! can be centred), and the fit-to-box scales with their standard ratios.
 //!
-//! The operators are written straight into the stream's bytes, one per line, with every number
-//! an `f32` in its shortest round-trip decimal form (what lopdf writes for a real).
+//! The operators are written straight into the stream's bytes, one per line. A colour, line
+//! width, dash or font is set only when it differs from the one in force, and every number is
+//! written to [`DECIMALS`] places with trailing zeros dropped.
 
 use glam::DVec2;
 
@@ -22,9 +23,13 @@ pub const BACK_FILL: Rgb3 = [0.78, 0.74, 0.68];
 pub const HIGHLIGHT: Rgb3 = [0.84, 0.15, 0.16];
 
 /// Points per millimetre (72 pt per inch).
-const PT_PER_MM: f64 = 72.0 / 25.4;
-/// Points per millimetre in `f32`, for text positions and the page size.
-pub const PT_PER_MM_F32: f32 = 2.834_646;
+pub const PT_PER_MM: f64 = 72.0 / 25.4;
+
+/// Decimal places of every number in the content streams. 0.001 pt is 0.35 µm on paper, a
+/// hundredth of a 600 dpi printer dot and invisible even at a viewer's 6400 % zoom; the PDF
+/// reference (Annex C) counts on about five fraction digits of a real, so three are read
+/// exactly by every viewer.
+pub const DECIMALS: u32 = 3;
 
 /// The resource name of Helvetica in the page resources.
 pub const FONT_REGULAR: &str = "F1";
@@ -65,14 +70,33 @@ pub enum Align {
     Right,
 }
 
-/// Appends `x`: the shortest decimal that reads back as the same `f32`, never in exponent
-/// form (`0`, `0.45`, `1190.5513`).
-pub fn write_real(out: &mut Vec<u8>, x: f32) {
-    crate::export::num::push(out, x);
+/// Appends `x` rounded to [`DECIMALS`] places, trailing zeros and a zero's sign dropped, never
+/// in exponent form (`0`, `0.45`, `-3.2`, `1190.551`). Beyond ±9·10¹⁵ the value saturates
+/// (nothing on a page is that far out) and a NaN writes `0`.
+pub fn write_real(out: &mut Vec<u8>, x: f64) {
+    let scale = 10u64.pow(DECIMALS);
+    // `as` saturates at the i64 range and turns NaN into 0.
+    let units = (x * scale as f64).round() as i64;
+    if units < 0 {
+        out.push(b'-');
+    }
+    let units = units.unsigned_abs();
+    out.extend_from_slice(itoa::Buffer::new().format(units / scale).as_bytes());
+    let mut fraction = units % scale;
+    if fraction == 0 {
+        return;
+    }
+    out.push(b'.');
+    let mut place = scale / 10;
+    while fraction > 0 {
+        out.push(b'0' + (fraction / place) as u8);
+        fraction %= place;
+        place /= 10;
+    }
 }
 
 /// Appends a line with the operands `xs` and then `operator`.
-fn op(out: &mut Vec<u8>, xs: &[f32], operator: &str) {
+fn op(out: &mut Vec<u8>, xs: &[f64], operator: &str) {
     for &x in xs {
         write_real(out, x);
         out.push(b' ');
@@ -81,9 +105,14 @@ fn op(out: &mut Vec<u8>, xs: &[f32], operator: &str) {
     out.push(b'\n');
 }
 
+/// The operands of a colour.
+fn rgb(c: Rgb3) -> [f64; 3] {
+    c.map(f64::from)
+}
+
 /// A point in PDF points.
-fn point(p: DVec2) -> [f32; 2] {
-    [(p.x * PT_PER_MM) as f32, (p.y * PT_PER_MM) as f32]
+fn point(p: DVec2) -> [f64; 2] {
+    [p.x * PT_PER_MM, p.y * PT_PER_MM]
 }
 
 /// Appends a path through `points` (`m`, then `l` per further point).
@@ -93,43 +122,43 @@ fn path(out: &mut Vec<u8>, points: &[DVec2]) {
     }
 }
 
-/// The bytes of `text` in WinAnsiEncoding (the builtin fonts' encoding); a character outside
-/// it becomes `?`. [`Canvas::text`] only passes characters that have one byte there.
-fn win_ansi(text: &str) -> Vec<u8> {
-    text.chars()
-        .map(|c| match c as u32 {
-            cp @ (0x20..=0x7E | 0xA0..=0xFF) => cp as u8,
-            _ => b'?',
-        })
-        .collect()
+/// The byte of `c` in WinAnsiEncoding (the builtin fonts' encoding), which for the characters
+/// Helvetica can show ([`crate::job::pdf_printable`]) is its Latin-1 code; anything else is
+/// `?`.
+fn win_ansi(c: char) -> u8 {
+    if crate::job::pdf_printable(c) {
+        c as u8
+    } else {
+        b'?'
+    }
 }
 
-/// Appends `bytes` as a PDF string: literal `(…)` when plain printable ASCII without
-/// delimiters, else hexadecimal `<…>`.
-fn string(out: &mut Vec<u8>, bytes: &[u8]) {
-    let plain = bytes
-        .iter()
-        .all(|&b| (32..=126).contains(&b) && !b"()\\%".contains(&b));
-    if plain {
-        out.push(b'(');
-        out.extend_from_slice(bytes);
-        out.push(b')');
-    } else {
-        const HEX: &[u8; 16] = b"0123456789ABCDEF";
-        out.push(b'<');
-        for &b in bytes {
-            out.push(HEX[usize::from(b >> 4)]);
-            out.push(HEX[usize::from(b & 15)]);
+/// Appends `text` in WinAnsiEncoding as a literal PDF string: `(`, `)` and `\` escaped with a
+/// backslash, bytes outside printable ASCII as three-digit octal escapes (`°` is `\260`).
+fn string(out: &mut Vec<u8>, text: &str) {
+    out.push(b'(');
+    for b in text.chars().map(win_ansi) {
+        match b {
+            b'(' | b')' | b'\\' => out.extend_from_slice(&[b'\\', b]),
+            32..=126 => out.push(b),
+            _ => out.extend_from_slice(&[
+                b'\\',
+                b'0' + (b >> 6),
+                b'0' + ((b >> 3) & 7),
+                b'0' + (b & 7),
+            ]),
         }
-        out.push(b'>');
     }
+    out.push(b')');
 }
 
 /// One page's content stream.
 #[derive(Debug, Default)]
 pub struct Canvas {
     /// The stream's bytes so far, one operator per line.
-    pub content: Vec<u8>,
+    content: Vec<u8>,
+    /// What the stream has set so far.
+    state: State,
 }
 
 /// How a shape's outline is stroked.
@@ -161,22 +190,77 @@ impl Stroke {
             dash: Some([dash, gap]),
         }
     }
+}
 
-    /// Appends the colour (`RG`), width (`w`) and dash (`d`) operators of this stroke.
-    fn set(&self, out: &mut Vec<u8>) {
-        op(out, &self.colour, "RG");
-        op(out, &[(self.width_mm * PT_PER_MM) as f32], "w");
-        out.push(b'[');
-        if let Some([d, g]) = self.dash {
-            write_real(out, (d * PT_PER_MM) as f32);
-            out.push(b' ');
-            write_real(out, (g * PT_PER_MM) as f32);
+/// The part of the graphics state a content stream sets: each entry is what the stream last
+/// set, `None` before it first sets it (so the first use is always written, whatever the
+/// reader's default). [`Canvas::place`] brackets its form with `q … Q`, which restores the
+/// state, so the entries stay true across a placed form.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+struct State {
+    /// The fill colour (`rg`).
+    fill: Option<Rgb3>,
+    /// The stroke colour (`RG`).
+    stroke_colour: Option<Rgb3>,
+    /// The line width (`w`), mm.
+    width_mm: Option<f64>,
+    /// The dash (`d`), mm; `Some(None)` for solid.
+    dash: Option<Option<[f64; 2]>>,
+    /// The font (`Tf`): bold or not, and the size in mm.
+    font: Option<(bool, f64)>,
+}
+
+impl State {
+    /// Sets the fill colour to `c`, writing `rg` only when it changes.
+    fn fill(&mut self, out: &mut Vec<u8>, c: Rgb3) {
+        if self.fill != Some(c) {
+            op(out, &rgb(c), "rg");
+            self.fill = Some(c);
         }
-        out.extend_from_slice(b"] 0 d\n");
+    }
+
+    /// Sets the stroke colour (`RG`), width (`w`) and dash (`d`) of `s`, writing only the
+    /// operators whose values change.
+    fn stroke(&mut self, out: &mut Vec<u8>, s: &Stroke) {
+        if self.stroke_colour != Some(s.colour) {
+            op(out, &rgb(s.colour), "RG");
+            self.stroke_colour = Some(s.colour);
+        }
+        if self.width_mm != Some(s.width_mm) {
+            op(out, &[s.width_mm * PT_PER_MM], "w");
+            self.width_mm = Some(s.width_mm);
+        }
+        if self.dash != Some(s.dash) {
+            out.push(b'[');
+            if let Some([d, g]) = s.dash {
+                write_real(out, d * PT_PER_MM);
+                out.push(b' ');
+                write_real(out, g * PT_PER_MM);
+            }
+            out.extend_from_slice(b"] 0 d\n");
+            self.dash = Some(s.dash);
+        }
+    }
+
+    /// Sets the font (inside a text object), writing `Tf` only when it changes; text state
+    /// lasts from one text object to the next.
+    fn font(&mut self, out: &mut Vec<u8>, bold: bool, size_mm: f64) {
+        if self.font != Some((bold, size_mm)) {
+            out.push(b'/');
+            out.extend_from_slice(if bold { FONT_BOLD } else { FONT_REGULAR }.as_bytes());
+            out.push(b' ');
+            op(out, &[size_mm * PT_PER_MM], "Tf");
+            self.font = Some((bold, size_mm));
+        }
     }
 }
 
 impl Canvas {
+    /// The content stream's bytes.
+    pub fn into_content(self) -> Vec<u8> {
+        self.content
+    }
+
     /// A closed polygon, filled and/or stroked. Fewer than three points draw nothing.
     pub fn polygon(&mut self, points: &[DVec2], fill: Option<Rgb3>, stroke: Option<Stroke>) {
         if points.len() < 3 || (fill.is_none() && stroke.is_none()) {
@@ -184,10 +268,10 @@ impl Canvas {
         }
         let out = &mut self.content;
         if let Some(f) = fill {
-            op(out, &f, "rg");
+            self.state.fill(out, f);
         }
         if let Some(s) = &stroke {
-            s.set(out);
+            self.state.stroke(out, s);
         }
         path(out, points);
         out.extend_from_slice(b"h\n");
@@ -203,7 +287,7 @@ impl Canvas {
         if points.len() < 2 {
             return;
         }
-        stroke.set(&mut self.content);
+        self.state.stroke(&mut self.content, &stroke);
         path(&mut self.content, points);
         self.content.extend_from_slice(b"S\n");
     }
@@ -231,34 +315,28 @@ impl Canvas {
     }
 
     /// Text in Helvetica (`bold` for Helvetica-Bold) with its baseline at `at.y`. Characters
-    /// Helvetica cannot show become `?`.
+    /// Helvetica cannot show become `?`. A text whose size rounds to 0 pt in the stream (a
+    /// label fitted into a degenerate outline) draws nothing: a zero font size makes the
+    /// text matrix singular.
     pub fn text(&mut self, at: DVec2, size_mm: f64, text: &str, align: Align, bold: bool) {
-        if text.is_empty() {
+        let written = size_mm * PT_PER_MM >= 0.5 / 10f64.powi(DECIMALS as i32);
+        if text.is_empty() || !written {
             return;
         }
-        let shown: String = text
-            .chars()
-            .map(|c| if crate::job::pdf_printable(c) { c } else { '?' })
-            .collect();
-        let w = text_width(&shown, size_mm);
+        // A character Helvetica cannot show is written `?`, which is as wide as the unknown
+        // characters of the width table.
+        let w = text_width(text, size_mm);
         let x = match align {
             Align::Left => at.x,
             Align::Centre => at.x - w / 2.0,
             Align::Right => at.x - w,
         };
-        let font = if bold { FONT_BOLD } else { FONT_REGULAR };
         let out = &mut self.content;
-        op(out, &BLACK, "rg");
-        out.extend_from_slice(b"BT\n/");
-        out.extend_from_slice(font.as_bytes());
-        out.push(b' ');
-        op(out, &[(size_mm * PT_PER_MM) as f32], "Tf");
-        op(
-            out,
-            &[x as f32 * PT_PER_MM_F32, at.y as f32 * PT_PER_MM_F32],
-            "Td",
-        );
-        string(out, &win_ansi(&shown));
+        self.state.fill(out, BLACK);
+        out.extend_from_slice(b"BT\n");
+        self.state.font(out, bold, size_mm);
+        op(out, &point(DVec2::new(x, at.y)), "Td");
+        string(out, text);
         out.extend_from_slice(b" Tj\nET\n");
     }
 }
@@ -267,7 +345,7 @@ impl Canvas {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Form {
     /// The bounding box, points: lower-left x, y, upper-right x, y.
-    pub bbox: [f32; 4],
+    pub bbox: [f64; 4],
     /// The content stream.
     pub content: Vec<u8>,
 }
@@ -276,16 +354,16 @@ pub struct Form {
 /// path: drawn once in the document and placed many times with [`Canvas::place`].
 pub fn stroke_form(paths: &[Vec<DVec2>], stroke: Stroke, size: DVec2) -> Form {
     let mut out = Vec::new();
-    // A form inherits the graphics state where it is placed: set the dash, not only the
-    // colour and width; round caps and joins.
-    stroke.set(&mut out);
+    // A form inherits the graphics state where it is placed: set all of the stroke, the dash
+    // too, from an unknown state; round caps and joins.
+    State::default().stroke(&mut out, &stroke);
     out.extend_from_slice(b"1 J\n1 j\n");
     for p in paths.iter().filter(|p| p.len() >= 2) {
         path(&mut out, p);
     }
     out.extend_from_slice(b"S\n");
     let pad = stroke.width_mm;
-    let bbox = [-pad, -pad, size.x + pad, size.y + pad].map(|x| (x * PT_PER_MM) as f32);
+    let bbox = [-pad, -pad, size.x + pad, size.y + pad].map(|x| x * PT_PER_MM);
     Form { bbox, content: out }
 }
 
@@ -374,6 +452,73 @@ mod tests {
             1.0
         );
         assert_eq!(scale_text(50.0), "1:50");
+    }
+
+    #[test]
+    fn strings_escape_delimiters_and_latin_1() {
+        let mut out = Vec::new();
+        string(&mut out, "P-0001 +0.5° (a\\b) 100%");
+        assert_eq!(out, b"(P-0001 +0.5\\260 \\(a\\\\b\\) 100%)".to_vec());
+        out.clear();
+        // Outside Latin-1: shown as `?`.
+        string(&mut out, "αé");
+        assert_eq!(out, b"(?\\351)".to_vec());
+    }
+
+    /// How often each operator occurs in `c`'s content stream.
+    fn operator_counts(c: Canvas) -> std::collections::HashMap<String, usize> {
+        let content = String::from_utf8(c.into_content()).expect("ascii");
+        let mut counts = std::collections::HashMap::new();
+        for line in content.lines() {
+            let op = line.rsplit(' ').next().unwrap_or("").to_string();
+            *counts.entry(op).or_insert(0) += 1;
+        }
+        counts
+    }
+
+    #[test]
+    fn state_operators_are_written_only_when_they_change() {
+        let mut c = Canvas::default();
+        let square = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        let line = Stroke::solid(BLACK, 0.35);
+        c.polygon(&square, Some(FRONT_FILL), Some(line));
+        c.polygon(&square, Some(FRONT_FILL), Some(line));
+        // A placed form is bracketed by q … Q and leaves the state as it was.
+        c.place("Rim", DVec2::ONE);
+        c.polygon(
+            &square,
+            Some(BACK_FILL),
+            Some(Stroke::dashed(BLACK, 0.35, 1.0, 1.0)),
+        );
+        c.text(DVec2::ONE, 3.0, "a", Align::Left, false);
+        c.text(DVec2::ONE, 3.0, "b", Align::Left, false);
+        c.text(DVec2::ONE, 3.0, "c", Align::Left, true);
+        // Too small to have a size in the stream: not drawn.
+        c.text(DVec2::ONE, 1e-5, "d", Align::Left, true);
+        let n = operator_counts(c);
+        let count = |op: &str| n.get(op).copied().unwrap_or(0);
+        // Fill: front, back, black for the texts; one stroke colour and width; solid, dashed.
+        assert_eq!(count("rg"), 3);
+        assert_eq!((count("RG"), count("w"), count("d")), (1, 1, 2));
+        // Regular 3 mm, then bold: the second regular text keeps the font.
+        assert_eq!((count("Tf"), count("BT"), count("Tj")), (2, 3, 3));
+    }
+
+    #[test]
+    fn reals_have_three_decimals_at_most() {
+        let text = |x: f64| {
+            let mut out = Vec::new();
+            write_real(&mut out, x);
+            String::from_utf8(out).expect("ascii")
+        };
+        assert_eq!(text(0.0), "0");
+        assert_eq!(text(-0.0001), "0");
+        assert_eq!(text(0.45), "0.45");
+        assert_eq!(text(-3.2), "-3.2");
+        assert_eq!(text(1190.5512), "1190.551");
+        assert_eq!(text(2.0004999), "2");
+        assert_eq!(text(-12.0625), "-12.063");
+        assert_eq!(text(f64::NAN), "0");
     }
 
     #[test]

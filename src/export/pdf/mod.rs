@@ -210,9 +210,9 @@ pub fn write_assembly_pdf(w: &mut dyn Write, input: &AssemblyInput) -> io::Resul
     let media_box = {
         let mut b = Vec::new();
         b.extend_from_slice(b"[0 0 ");
-        canvas::write_real(&mut b, frame.size.x as f32 * canvas::PT_PER_MM_F32);
+        canvas::write_real(&mut b, frame.size.x * canvas::PT_PER_MM);
         b.push(b' ');
-        canvas::write_real(&mut b, frame.size.y as f32 * canvas::PT_PER_MM_F32);
+        canvas::write_real(&mut b, frame.size.y * canvas::PT_PER_MM);
         b.push(b']');
         b
     };
@@ -239,7 +239,7 @@ pub fn write_assembly_pdf(w: &mut dyn Write, input: &AssemblyInput) -> io::Resul
                 format!("/Resources {RESOURCES} 0 R/Contents {} 0 R>>", id + 1).as_bytes(),
             );
             page.object(id, &dict);
-            page.stream(id + 1, "", draft.canvas.content);
+            page.stream(id + 1, "", draft.canvas.into_content());
             page.seal();
             page
         })
@@ -370,16 +370,16 @@ impl Chunk {
             Some(packed) => (packed, "/Filter/FlateDecode"),
             None => (content, ""),
         };
-        self.starts.push((id, self.bytes.len()));
-        self.bytes.extend_from_slice(
-            format!(
-                "{id} 0 obj\n<<{dict}/Length {}{filter}>>stream\n",
-                data.len()
-            )
-            .as_bytes(),
+        let head = format!(
+            "{id} 0 obj\n<<{dict}/Length {}{filter}>>stream\n",
+            data.len()
         );
+        const TAIL: &[u8] = b"\nendstream\nendobj\n";
+        self.bytes.reserve(head.len() + data.len() + TAIL.len());
+        self.starts.push((id, self.bytes.len()));
+        self.bytes.extend_from_slice(head.as_bytes());
         self.bytes.extend_from_slice(&data);
-        self.bytes.extend_from_slice(b"\nendstream\nendobj\n");
+        self.bytes.extend_from_slice(TAIL);
     }
 
     /// Computes the digest (once every object is in).
