@@ -11,11 +11,13 @@
 //! and is part of the contract (README "Bill of materials").
 
 use crate::export::labels::{edge_label, panel_label, sheet_label};
+use crate::export::num;
 use crate::fabricate::Plates;
 use crate::geom::{min_area_rect, REL_LENGTH_TOL};
 use crate::job::Joint;
 use crate::nest::{footprints, Layout};
 use glam::DVec2;
+use rayon::prelude::*;
 use serde::{Serialize, Serializer};
 use std::io::{self, Write};
 
@@ -50,11 +52,7 @@ impl<const D: usize> Fixed<D> {
         if !self.0.is_finite() {
             return String::new();
         }
-        let s = format!("{:.*}", D, self.0);
-        match s.strip_prefix('-') {
-            Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
-            _ => s,
-        }
+        num::fixed(self.0, D)
     }
 }
 
@@ -249,65 +247,13 @@ impl Bom {
     /// `gross_area_step_mm` (> 0, `[output] gross_area_step_mm`) is the step both sides of each
     /// panel's minimum rectangle are rounded up to.
     pub fn new(plates: &Plates, layout: Option<&Layout>, gross_area_step_mm: f64) -> Bom {
-        let feet = footprints(plates);
         let side_cuts = side_cuts(plates);
-        let mut figures = Vec::with_capacity(plates.plates.len());
-        let panels: Vec<PanelRow> = plates
-            .plates
-            .iter()
-            .enumerate()
-            .map(|(id, plate)| {
-                let mut f = PanelFigures::default();
-                let mut max_bevel: f64 = 0.0;
-                for &(length, bevel) in &side_cuts[id] {
-                    f.perimeter_mm += length;
-                    f.by_class_mm[bevel_class(bevel)] += length;
-                    if bevel.abs() > SQUARE_CUT_TOL_DEG {
-                        f.bevel_mm += length;
-                    }
-                    max_bevel = max_bevel.max(bevel.abs());
-                }
-                let rect = min_area_rect(&feet[id]);
-                let (length, width) = rect.map_or((f64::NAN, f64::NAN), |r| (r.length, r.width));
-                f.gross_mm2 =
-                    round_up(length, gross_area_step_mm) * round_up(width, gross_area_step_mm);
-                figures.push(f);
-                let placed = layout.and_then(|l| l.placements.get(id).copied().flatten());
-                let spec = &plates.spec;
-                let g = plate.frame.x;
-                PanelRow {
-                    label: panel_label(id),
-                    sides: plate.outline.len(),
-                    material: spec.material_name.clone(),
-                    layup: layup(&spec.material.layers_mm),
-                    thickness_mm: Fixed(plates.thickness),
-                    grain: grain_name(spec.grain).to_string(),
-                    grain_x: Fixed(g.x),
-                    grain_y: Fixed(g.y),
-                    grain_z: Fixed(g.z),
-                    area_top_m2: Fixed(plate.area_outer / MM2_PER_M2),
-                    area_bottom_m2: Fixed(plate.area_inner / MM2_PER_M2),
-                    bbox_length_mm: Fixed(length),
-                    bbox_width_mm: Fixed(width),
-                    gross_area_m2: Fixed(f.gross_mm2 / MM2_PER_M2),
-                    volume_m3: Fixed(plate.volume / MM3_PER_M3),
-                    mass_kg: Fixed(plate.volume / MM3_PER_M3 * spec.material.density_kg_m3),
-                    perimeter_m: Fixed(f.perimeter_mm / MM_PER_M),
-                    bevel_edge_m: Fixed(f.bevel_mm / MM_PER_M),
-                    max_bevel_deg: Fixed(max_bevel),
-                    sheet: placed.map(|p| sheet_label(p.sheet)).unwrap_or_default(),
-                    x_mm: placed.map(|p| Fixed(p.x)),
-                    y_mm: placed.map(|p| Fixed(p.y)),
-                    rotation_deg: placed.map(|p| Fixed(p.rotation_deg)),
-                    mirrored: placed
-                        .map(|p| if p.mirrored { "yes" } else { "no" })
-                        .unwrap_or_default()
-                        .to_string(),
-                }
-            })
-            .collect();
+        let (panels, figures): (Vec<PanelRow>, Vec<PanelFigures>) = (0..plates.plates.len())
+            .into_par_iter()
+            .map(|id| panel_row(plates, layout, id, &side_cuts[id], gross_area_step_mm))
+            .unzip();
         let edges = edge_rows(plates);
-        let sheets = layout.map_or_else(Vec::new, |l| sheet_rows(l, &feet));
+        let sheets = layout.map_or_else(Vec::new, |l| sheet_rows(l, &footprints(plates)));
         let summary = summary_rows(plates, layout, &figures, &sheets);
         Bom {
             panels,
@@ -316,6 +262,72 @@ impl Bom {
             summary,
         }
     }
+}
+
+/// The row of panel `id` and its figures for the summary; `sides` are its (outer-face length,
+/// cut bevel) pairs.
+fn panel_row(
+    plates: &Plates,
+    layout: Option<&Layout>,
+    id: usize,
+    sides: &[(f64, f64)],
+    gross_area_step_mm: f64,
+) -> (PanelRow, PanelFigures) {
+    let plate = &plates.plates[id];
+    let mut f = PanelFigures::default();
+    let mut max_bevel: f64 = 0.0;
+    for &(length, bevel) in sides {
+        f.perimeter_mm += length;
+        f.by_class_mm[bevel_class(bevel)] += length;
+        if bevel.abs() > SQUARE_CUT_TOL_DEG {
+            f.bevel_mm += length;
+        }
+        max_bevel = max_bevel.max(bevel.abs());
+    }
+    // The blank must hold the footprint, the union of both faces; that union has the same
+    // convex hull as the faces' corners, hence the same minimum rectangle.
+    let corners: Vec<DVec2> = plate
+        .outline
+        .iter()
+        .chain(&plate.inner_outline)
+        .copied()
+        .collect();
+    let rect = min_area_rect(&corners);
+    let (length, width) = rect.map_or((f64::NAN, f64::NAN), |r| (r.length, r.width));
+    f.gross_mm2 = round_up(length, gross_area_step_mm) * round_up(width, gross_area_step_mm);
+    let placed = layout.and_then(|l| l.placements.get(id).copied().flatten());
+    let spec = &plates.spec;
+    let g = plate.frame.x;
+    let row = PanelRow {
+        label: panel_label(id),
+        sides: plate.outline.len(),
+        material: spec.material_name.clone(),
+        layup: layup(&spec.material.layers_mm),
+        thickness_mm: Fixed(plates.thickness),
+        grain: grain_name(spec.grain).to_string(),
+        grain_x: Fixed(g.x),
+        grain_y: Fixed(g.y),
+        grain_z: Fixed(g.z),
+        area_top_m2: Fixed(plate.area_outer / MM2_PER_M2),
+        area_bottom_m2: Fixed(plate.area_inner / MM2_PER_M2),
+        bbox_length_mm: Fixed(length),
+        bbox_width_mm: Fixed(width),
+        gross_area_m2: Fixed(f.gross_mm2 / MM2_PER_M2),
+        volume_m3: Fixed(plate.volume / MM3_PER_M3),
+        mass_kg: Fixed(plate.volume / MM3_PER_M3 * spec.material.density_kg_m3),
+        perimeter_m: Fixed(f.perimeter_mm / MM_PER_M),
+        bevel_edge_m: Fixed(f.bevel_mm / MM_PER_M),
+        max_bevel_deg: Fixed(max_bevel),
+        sheet: placed.map(|p| sheet_label(p.sheet)).unwrap_or_default(),
+        x_mm: placed.map(|p| Fixed(p.x)),
+        y_mm: placed.map(|p| Fixed(p.y)),
+        rotation_deg: placed.map(|p| Fixed(p.rotation_deg)),
+        mirrored: placed
+            .map(|p| if p.mirrored { "yes" } else { "no" })
+            .unwrap_or_default()
+            .to_string(),
+    };
+    (row, f)
 }
 
 /// The bevel a plate's edge is actually cut with: the mitre bevel, or 0 for square joints
@@ -389,7 +401,7 @@ fn edge_rows(plates: &Plates) -> Vec<EdgeRow> {
     plates
         .mesh
         .edges
-        .iter()
+        .par_iter()
         .map(|e| {
             let other = e.panels.get(1).copied();
             EdgeRow {

@@ -274,11 +274,15 @@ struct LeafArrays {
 
 impl LeafArrays {
     fn newline<W: ?Sized + Write>(&self, w: &mut W) -> io::Result<()> {
-        w.write_all(b"\n")?;
-        for _ in 0..self.indent {
-            w.write_all(b"  ")?;
+        /// A newline and 16 levels of indentation, far deeper than model.json nests.
+        const LINE: &[u8] = b"\n                                ";
+        match LINE.get(..1 + 2 * self.indent) {
+            Some(line) => w.write_all(line),
+            None => {
+                w.write_all(b"\n")?;
+                w.write_all(&b"  ".repeat(self.indent))
+            }
         }
-        Ok(())
     }
 
     /// Lays out the pending array item now that it is known to be an object or not.
