@@ -74,9 +74,18 @@ pub enum Align {
 /// in exponent form (`0`, `0.45`, `-3.2`, `1190.551`). Beyond ±9·10¹⁵ the value saturates
 /// (nothing on a page is that far out) and a NaN writes `0`.
 pub fn write_real(out: &mut Vec<u8>, x: f64) {
+    write_units(out, units(x));
+}
+
+/// `x` in units of the last decimal place, rounded; `as` saturates at the i64 range and turns
+/// NaN into 0.
+fn units(x: f64) -> i64 {
+    (x * 10f64.powi(DECIMALS as i32)).round() as i64
+}
+
+/// Appends `units` of the last decimal place as [`write_real`] writes the number.
+fn write_units(out: &mut Vec<u8>, units: i64) {
     let scale = 10u64.pow(DECIMALS);
-    // `as` saturates at the i64 range and turns NaN into 0.
-    let units = (x * scale as f64).round() as i64;
     if units < 0 {
         out.push(b'-');
     }
@@ -159,6 +168,10 @@ pub struct Canvas {
     content: Vec<u8>,
     /// What the stream has set so far.
     state: State,
+    /// Inside a text object (`BT`): where the current line starts, in units of the last
+    /// decimal place of points. Consecutive texts share one text object, each placed relative
+    /// to the one before.
+    line_start: Option<[i64; 2]>,
 }
 
 /// How a shape's outline is stroked.
@@ -257,8 +270,16 @@ impl State {
 
 impl Canvas {
     /// The content stream's bytes.
-    pub fn into_content(self) -> Vec<u8> {
+    pub fn into_content(mut self) -> Vec<u8> {
+        self.end_text();
         self.content
+    }
+
+    /// Closes the open text object, if any: paths and forms are drawn outside text objects.
+    fn end_text(&mut self) {
+        if self.line_start.take().is_some() {
+            self.content.extend_from_slice(b"ET\n");
+        }
     }
 
     /// A closed polygon, filled and/or stroked. Fewer than three points draw nothing.
@@ -266,6 +287,7 @@ impl Canvas {
         if points.len() < 3 || (fill.is_none() && stroke.is_none()) {
             return;
         }
+        self.end_text();
         let out = &mut self.content;
         if let Some(f) = fill {
             self.state.fill(out, f);
@@ -287,6 +309,7 @@ impl Canvas {
         if points.len() < 2 {
             return;
         }
+        self.end_text();
         self.state.stroke(&mut self.content, &stroke);
         path(&mut self.content, points);
         self.content.extend_from_slice(b"S\n");
@@ -306,6 +329,7 @@ impl Canvas {
     /// Places the form XObject `name` (see [`stroke_form`]) with its origin at `at`.
     pub fn place(&mut self, name: &str, at: DVec2) {
         let [x, y] = point(at);
+        self.end_text();
         let out = &mut self.content;
         out.extend_from_slice(b"q\n");
         op(out, &[1.0, 0.0, 0.0, 1.0, x, y], "cm");
@@ -332,12 +356,22 @@ impl Canvas {
             Align::Right => at.x - w,
         };
         let out = &mut self.content;
+        let start = point(DVec2::new(x, at.y)).map(units);
+        // A text object starts with its line at the origin; `Td` moves the line start by its
+        // operands.
+        let from = self.line_start.unwrap_or_else(|| {
+            out.extend_from_slice(b"BT\n");
+            [0, 0]
+        });
         self.state.fill(out, BLACK);
-        out.extend_from_slice(b"BT\n");
         self.state.font(out, bold, size_mm);
-        op(out, &point(DVec2::new(x, at.y)), "Td");
+        write_units(out, start[0] - from[0]);
+        out.push(b' ');
+        write_units(out, start[1] - from[1]);
+        out.extend_from_slice(b" Td\n");
         string(out, text);
-        out.extend_from_slice(b" Tj\nET\n");
+        out.extend_from_slice(b" Tj\n");
+        self.line_start = Some(start);
     }
 }
 
@@ -500,8 +534,53 @@ mod tests {
         // Fill: front, back, black for the texts; one stroke colour and width; solid, dashed.
         assert_eq!(count("rg"), 3);
         assert_eq!((count("RG"), count("w"), count("d")), (1, 1, 2));
-        // Regular 3 mm, then bold: the second regular text keeps the font.
-        assert_eq!((count("Tf"), count("BT"), count("Tj")), (2, 3, 3));
+        // Regular 3 mm, then bold: the second regular text keeps the font; the three share
+        // one text object.
+        assert_eq!((count("Tf"), count("Tj")), (2, 3));
+        assert_eq!((count("BT"), count("ET")), (1, 1));
+    }
+
+    #[test]
+    fn texts_in_one_object_are_placed_where_asked() {
+        let mut c = Canvas::default();
+        let at = [
+            DVec2::new(10.0, 20.0),
+            DVec2::new(12.5, 14.25),
+            DVec2::new(3.0001, 90.0),
+        ];
+        for p in at {
+            c.text(p, 2.0, "x", Align::Left, false);
+        }
+        c.polyline(&[DVec2::ZERO, DVec2::ONE], Stroke::solid(BLACK, 0.1));
+        c.text(at[0], 2.0, "y", Align::Left, false);
+        let content = String::from_utf8(c.into_content()).expect("ascii");
+        // Each `Td` moves the line start from the previous one; a new text object starts at 0.
+        let mut line = [0.0, 0.0];
+        let mut placed = Vec::new();
+        for l in content.lines() {
+            if l == "BT" {
+                line = [0.0, 0.0];
+            }
+            if let Some(operands) = l.strip_suffix(" Td") {
+                let d: Vec<f64> = operands
+                    .split(' ')
+                    .map(|t| t.parse().expect("a number"))
+                    .collect();
+                line = [line[0] + d[0], line[1] + d[1]];
+                placed.push(line);
+            }
+        }
+        assert_eq!(content.matches("BT").count(), 2, "{content}");
+        assert_eq!(content.matches("ET").count(), 2, "{content}");
+        assert!(content.find("ET").unwrap_or(0) < content.find(" l\n").unwrap_or(0));
+        // Within half the last decimal place of where they were asked: rounding does not add
+        // up along the object.
+        let near = |a: f64, b: f64| (a - b).abs() <= 0.5e-3 + 1e-9;
+        for (p, want) in placed.iter().zip(at.iter().chain([&at[0]])) {
+            let want = point(*want);
+            assert!(near(p[0], want[0]) && near(p[1], want[1]), "{p:?} {want:?}");
+        }
+        assert_eq!(placed.len(), 4);
     }
 
     #[test]
