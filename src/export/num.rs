@@ -10,51 +10,21 @@
 
 use std::fmt::Write as _;
 
-/// A float the writers format: `f32` or `f64`.
-pub trait Real: Copy + std::fmt::Display + zmij::Float {
-    /// (mantissa, binary exponent) with `|x| = mantissa · 2^exponent` exactly.
-    fn parts(self) -> (u64, i32);
-    /// Whether `self` is finite.
-    fn finite(self) -> bool;
-}
-
-impl Real for f64 {
-    fn parts(self) -> (u64, i32) {
-        let bits = self.to_bits();
-        let exp = ((bits >> 52) & 0x7ff) as i32;
-        let frac = bits & ((1 << 52) - 1);
-        if exp == 0 {
-            (frac, -1074)
-        } else {
-            (frac | (1 << 52), exp - 1075)
-        }
-    }
-
-    fn finite(self) -> bool {
-        self.is_finite()
-    }
-}
-
-impl Real for f32 {
-    fn parts(self) -> (u64, i32) {
-        let bits = self.to_bits();
-        let exp = ((bits >> 23) & 0xff) as i32;
-        let frac = u64::from(bits & ((1 << 23) - 1));
-        if exp == 0 {
-            (frac, -149)
-        } else {
-            (frac | (1 << 23), exp - 150)
-        }
-    }
-
-    fn finite(self) -> bool {
-        self.is_finite()
+/// (mantissa, binary exponent) with `|x| = mantissa · 2^exponent` exactly.
+fn parts(x: f64) -> (u64, i32) {
+    let bits = x.to_bits();
+    let exp = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1 << 52) - 1);
+    if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1 << 52), exp - 1075)
     }
 }
 
 /// Appends `x` as `Display` writes it.
-pub fn push<T: Real>(out: &mut Vec<u8>, x: T) {
-    if x.finite() && fast(out, x) {
+pub fn push(out: &mut Vec<u8>, x: f64) {
+    if x.is_finite() && fast(out, x) {
         return;
     }
     let mut s = String::new();
@@ -65,7 +35,7 @@ pub fn push<T: Real>(out: &mut Vec<u8>, x: T) {
 
 /// Appends `x` from zmij's digits when they are `Display`'s; false (nothing appended) when
 /// `Display` has to write it.
-fn fast<T: Real>(out: &mut Vec<u8>, x: T) -> bool {
+fn fast(out: &mut Vec<u8>, x: f64) -> bool {
     let mut buffer = zmij::Buffer::new();
     let s = buffer.format_finite(x).as_bytes();
     if s.contains(&b'e') {
@@ -77,7 +47,7 @@ fn fast<T: Real>(out: &mut Vec<u8>, x: T) -> bool {
         .iter()
         .position(|&b| b == b'.')
         .map_or(0, |p| s.len() - p - 1);
-    let (mantissa, exp) = x.parts();
+    let (mantissa, exp) = parts(x);
     // |x| = odd · 2^-f has exactly f fraction digits, the last a 5; a tie, (10·D + 5) /
     // 10^(k+1), needs f = k + 1. Otherwise zmij's digits are Display's.
     let f = -(exp + mantissa.trailing_zeros() as i32);
@@ -162,7 +132,7 @@ fn fixed_units(x: f64, decimals: usize) -> Option<u64> {
     {
         return None;
     }
-    let (mantissa, exp) = x.parts();
+    let (mantissa, exp) = parts(x);
     // |x| · 10^d = mantissa · 10^d · 2^exp with mantissa < 2^53 and 10^d < 2^30: exact in u128.
     let scaled = u128::from(mantissa) * 10u128.pow(decimals as u32);
     if exp >= 0 {
@@ -210,12 +180,6 @@ fn is_tie(odd: u64, f: u32, digits: u128, k: u32) -> Option<bool> {
 mod tests {
     use super::*;
 
-    fn fast_f32(x: f32) -> String {
-        let mut v = Vec::new();
-        push(&mut v, x);
-        String::from_utf8(v).expect("ascii")
-    }
-
     fn fast_f64(x: f64) -> String {
         let mut v = Vec::new();
         push(&mut v, x);
@@ -224,23 +188,12 @@ mod tests {
 
     #[test]
     fn ties_and_special_values_match_display() {
-        // 0.423828125 is an f32: 0.42382812 and 0.42382813 are equally near, Display takes
-        // the upper one, zmij the even one.
-        for x in [
-            0.423_828_13_f32,
-            0.0,
-            -0.0,
-            1.0,
-            -2.5,
-            100.0,
-            1e-7,
-            3.4e38,
-            f32::MIN_POSITIVE,
-            f32::NAN,
-            f32::INFINITY,
-            1190.5513,
-        ] {
-            assert_eq!(fast_f32(x), format!("{x}"), "{x:?}");
+        // 2^50 + 1/4 lies halfway between the two shortest decimals that read back as it,
+        // …624.2 and …624.3 (its neighbours are 1/4 away): Display takes the upper one, zmij
+        // the even one.
+        let two_50 = (1u64 << 50) as f64;
+        for x in [two_50 + 0.25, two_50 + 0.75, -(two_50 + 1.25)] {
+            assert_eq!(fast_f64(x), format!("{x}"), "{x:?}");
         }
         for x in [
             0.0_f64,
@@ -324,11 +277,12 @@ mod tests {
     }
 
     #[test]
-    fn a_spread_of_f32_and_f64_values_match_display() {
-        // Every 4099th f32 bit pattern, and f64 patterns from a fixed LCG.
-        for bits in (0..u32::MAX).step_by(4099) {
-            let x = f32::from_bits(bits);
-            assert_eq!(fast_f32(x), format!("{x}"), "{bits:#x}");
+    fn a_spread_of_f64_values_match_display() {
+        // Quarters between 2^50 and 2^51, where every odd quarter is a tie, and f64 patterns
+        // from a fixed LCG.
+        for k in (0..4_000_000_u64).step_by(97) {
+            let x = (1u64 << 50) as f64 + k as f64 * 0.25;
+            assert_eq!(fast_f64(x), format!("{x}"), "{x:?}");
         }
         let mut state = 0x853c_49e6_748f_ea9b_u64;
         for _ in 0..200_000 {
