@@ -343,8 +343,7 @@ impl Canvas {
     /// label fitted into a degenerate outline) draws nothing: a zero font size makes the
     /// text matrix singular.
     pub fn text(&mut self, at: DVec2, size_mm: f64, text: &str, align: Align, bold: bool) {
-        let written = size_mm * PT_PER_MM >= 0.5 / 10f64.powi(DECIMALS as i32);
-        if text.is_empty() || !written {
+        if text.is_empty() || units(size_mm * PT_PER_MM) <= 0 {
             return;
         }
         // A character Helvetica cannot show is written `?`, which is as wide as the unknown

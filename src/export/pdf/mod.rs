@@ -327,9 +327,9 @@ fn form_dict(form: &Form) -> String {
     )
 }
 
-/// Flate level for the content streams. Measured on a 10 000-panel document (37 MB of
-/// streams): level 3 takes a third of the time of level 6 for a file 13 % larger, a fifth of
-/// level 9's for 15 % larger.
+/// Flate level for the content streams. Measured on the 100k-panel document (254 MB of
+/// streams, one thread): level 3 gives 64.6 MB in 2.6–3.0 s, level 6 60.6 MB in 4.2–4.4 s,
+/// level 2 70 MB in 2.4 s and level 1 101 MB in 1.3 s.
 const FLATE_LEVEL: u32 = 3;
 
 /// `content` deflated at [`FLATE_LEVEL`], when that makes it smaller.
