@@ -102,7 +102,7 @@ pub fn planarize(
     drop((raw, uv));
     let seeds = seeds?;
     let n = seeds.len();
-    let (hood, mut neighbour_stats) = neighbours::build_on(
+    let (hood, mut neighbour_stats, mut twins) = neighbours::build_on(
         &seeds,
         early,
         spec.neighbours,
@@ -158,7 +158,7 @@ pub fn planarize(
             let mut triangles = t.triangles;
             let mut tri_v = solve_all(&ctx, &triangles);
             let mut mesh_fans = None;
-            stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v);
+            stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v, twins.as_mut());
             if matches!(
                 spec.neighbours,
                 NeighbourStrategy::Curvature | NeighbourStrategy::Exact
@@ -175,7 +175,8 @@ pub fn planarize(
                     triangles: &triangles,
                     known: &known,
                 };
-                let untangled = neighbours::untangle(&seeds, geometry, spec.max_flip_rounds);
+                let untangled =
+                    neighbours::untangle(&seeds, geometry, twins.take(), spec.max_flip_rounds);
                 let changed = untangled.changed;
                 mesh_fans = untangled.fans;
                 neighbour_stats.push_phase(untangled.phase);
@@ -193,7 +194,7 @@ pub fn planarize(
                         }
                     }
                     retain_slots(&mut triangles, &mut tri_v, &keep);
-                    stats.peeled += peel_slivers(&ctx, &mut triangles, &mut tri_v);
+                    stats.peeled += peel_slivers(&ctx, &mut triangles, &mut tri_v, None);
                 }
             }
             stats.triangles = triangles.len();
@@ -347,12 +348,20 @@ fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
 }
 
 /// Peels the hull slivers whose vertex is far or degenerate ([`peel::peel_hull`]) off the
-/// triangles and their vertices, in place; returns how many went.
-fn peel_slivers(ctx: &Ctx, triangles: &mut Vec<[usize; 3]>, tri_v: &mut Vec<(DVec3, u8)>) -> usize {
+/// triangles, their vertices and, when given, their twins, in place; returns how many went.
+fn peel_slivers(
+    ctx: &Ctx,
+    triangles: &mut Vec<[usize; 3]>,
+    tri_v: &mut Vec<(DVec3, u8)>,
+    twins: Option<&mut neighbours::Twins>,
+) -> usize {
     let bad: Vec<bool> = tri_v.iter().map(|&v| usable(v).is_none()).collect();
     let keep = peel::peel_hull(ctx.seeds.len(), triangles, &bad);
     let before = triangles.len();
     retain_slots(triangles, tri_v, &keep);
+    if let Some(twins) = twins {
+        twins.retain(&keep);
+    }
     before - triangles.len()
 }
 

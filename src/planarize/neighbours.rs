@@ -24,6 +24,7 @@ mod tests;
 mod untangle;
 
 pub use adjacency::Adjacency;
+pub use halfedge::Twins;
 pub use untangle::{KnownFn, OpenPanelFn, PanelGeometry, VertexFn};
 
 use crate::job::NeighbourStrategy;
@@ -171,6 +172,7 @@ pub fn build(
     max_flip_rounds: usize,
 ) -> Result<(Neighbourhood, NeighbourStats), NeighbourError> {
     build_on(seeds, None, strategy, anisotropy_clamp, max_flip_rounds)
+        .map(|(hood, stats, _)| (hood, stats))
 }
 
 /// The uv Delaunay triangulation of some points, made before their seeds' geometry (see
@@ -185,14 +187,15 @@ pub(crate) fn uv_delaunay(uv: &[glam::DVec2]) -> Option<UvDelaunay> {
 
 /// [`build`] starting from `early`, the uv Delaunay triangulation of these seeds' uv in this
 /// order, when it was made beforehand; it is used only when it has one point per seed (the
-/// caller made it from the same list), else the triangulation is made here.
+/// caller made it from the same list), else the triangulation is made here. A global
+/// triangulation comes with its twins, for [`untangle`].
 pub(crate) fn build_on(
     seeds: &[SeedPoint],
     early: Option<UvDelaunay>,
     strategy: NeighbourStrategy,
     anisotropy_clamp: f64,
     max_flip_rounds: usize,
-) -> Result<(Neighbourhood, NeighbourStats), NeighbourError> {
+) -> Result<(Neighbourhood, NeighbourStats, Option<Twins>), NeighbourError> {
     let mut mesh = match early {
         Some(UvDelaunay(mesh)) if mesh.out.len() == seeds.len() => {
             halfedge::Mesh::check_seeds(seeds)?;
@@ -237,12 +240,13 @@ pub(crate) fn build_on(
             let fans = paper::fans(seeds, &tri, clamp);
             stats.one_sided = paper::one_sided(&fans);
             stats.one_sided_pairs = stats.one_sided.len();
-            return Ok((Neighbourhood::PerSeed(fans), stats));
+            return Ok((Neighbourhood::PerSeed(fans), stats, None));
         }
     }
     stats.flips = stats.phases.iter().map(|p| p.flips).sum();
     stats.round_cap_hit = stats.phases.iter().any(|p| p.round_cap_hit);
-    Ok((Neighbourhood::Global(mesh.into_triangulation()), stats))
+    let (triangulation, twins) = mesh.into_parts();
+    Ok((Neighbourhood::Global(triangulation), stats, Some(twins)))
 }
 
 /// A triangle slot the `untangle` pass changed: its index and the triangle now there (`None`
@@ -269,13 +273,20 @@ pub struct Untangled {
 /// `geometry` gives the TPI vertex of a triangle and the finished panel of an open fan exactly
 /// as the panels will get them, `None` when flagged; the pass never trades a bad panel for an
 /// unusable vertex. Its `known` vertices spare solving the unchanged triangles again.
+/// `twins`, when given, are those of `geometry.triangles` (from [`build_on`], kept through
+/// any hull peel by [`Twins::retain`]).
 pub fn untangle(
     seeds: &[SeedPoint],
     geometry: PanelGeometry<'_>,
+    twins: Option<Twins>,
     max_flip_rounds: usize,
 ) -> Untangled {
     let before = geometry.triangles;
-    let mut mesh = halfedge::Mesh::from_triangles(before.to_vec(), seeds.len());
+    let n = seeds.len();
+    let mut mesh = match twins {
+        Some(twins) => halfedge::Mesh::with_twins(before.to_vec(), twins, n),
+        None => halfedge::Mesh::from_triangles(before.to_vec(), n),
+    };
     let orient = flips::orientation(seeds, &mesh);
     let (phase, fans) = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
     Untangled {

@@ -78,7 +78,7 @@ pub(super) struct Unflip {
 }
 
 /// A triangulation as half-edge arrays.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub(super) struct Mesh {
     /// Triangles, counter-clockwise in uv.
     pub tri: Vec<[usize; 3]>,
@@ -86,6 +86,51 @@ pub(super) struct Mesh {
     pub twin: Vec<usize>,
     /// One outgoing half-edge per seed.
     pub out: Vec<usize>,
+}
+
+/// Each of `n` seeds' lowest-numbered outgoing half-edge in `tri` ([`NONE`] for a seed in no
+/// triangle).
+fn lowest_outgoing(tri: &[[usize; 3]], n: usize) -> Vec<usize> {
+    let mut out = vec![NONE; n];
+    for (h, &s) in tri.as_flattened().iter().enumerate().rev() {
+        out[s] = h;
+    }
+    out
+}
+
+/// The twins of a triangulation's half-edges, as its flips left them: a later pass on the same
+/// triangles, or on those a hull peel kept, makes its half-edge mesh from them
+/// ([`Mesh::with_twins`]) instead of listing every seed's half-edges again.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Twins(Vec<usize>);
+
+impl Twins {
+    /// The twins of the triangles whose `keep` is set, renumbered as those triangles are when
+    /// the others are taken out and the rest close up in order; a side whose twin went is then
+    /// on the hull. In place: each kept half-edge moves to a slot no later than its own.
+    pub fn retain(&mut self, keep: &[bool]) {
+        let mut slot = vec![NONE; keep.len()];
+        let mut kept = 0;
+        for (t, &k) in keep.iter().enumerate() {
+            if k {
+                slot[t] = kept;
+                kept += 1;
+            }
+        }
+        let twin = &mut self.0;
+        for t in (0..keep.len()).filter(|&t| keep[t]) {
+            for k in 0..3 {
+                let g = twin[3 * t + k];
+                let moved = if g == NONE { NONE } else { slot[g / 3] };
+                twin[3 * slot[t] + k] = if moved == NONE {
+                    NONE
+                } else {
+                    3 * moved + g % 3
+                };
+            }
+        }
+        twin.truncate(3 * kept);
+    }
 }
 
 /// An interior edge a → b with its two opposite seeds: c in the triangle on the left of a → b,
@@ -222,10 +267,7 @@ impl Mesh {
             })
             .unzip();
         // The first half-edge leaving each seed, as `from_triangles` picks it.
-        let mut out = vec![NONE; n];
-        for (h, &s) in tri.as_flattened().iter().enumerate().rev() {
-            out[s] = h;
-        }
+        let out = lowest_outgoing(&tri, n);
         Mesh {
             tri,
             twin: twin.into_flattened(),
@@ -303,6 +345,28 @@ impl Mesh {
             })
             .collect();
         Mesh { tri, twin, out }
+    }
+
+    /// [`Mesh::from_triangles`] of `tri` when `twin` already holds its twins (those of a mesh
+    /// with these triangles, as [`Twins`] keeps them): only the outgoing half-edges are listed,
+    /// each seed's lowest-numbered one, as there.
+    pub fn with_twins(tri: Vec<[usize; 3]>, twin: Twins, n: usize) -> Mesh {
+        let out = lowest_outgoing(&tri, n);
+        Mesh {
+            tri,
+            twin: twin.0,
+            out,
+        }
+    }
+
+    /// The plain triangle list and the twins (the mesh's own, not copies).
+    pub fn into_parts(self) -> (Triangulation, Twins) {
+        (
+            Triangulation {
+                triangles: self.tri,
+            },
+            Twins(self.twin),
+        )
     }
 
     /// The plain triangle list (the mesh's own, not a copy: its twin and outgoing tables go).

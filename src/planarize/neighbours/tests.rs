@@ -691,6 +691,42 @@ fn spade_edges_give_the_half_edges_the_triangle_list_gives() {
     }
 }
 
+/// The twins the flips leave, carried through a removal of triangles, make the mesh that
+/// listing the kept triangles' half-edges makes.
+#[test]
+fn twins_kept_through_flips_and_a_peel_are_the_listed_twins() {
+    let mut rng = Pcg64::seed_from_u64(13);
+    let uv: Vec<DVec2> = (0..2000)
+        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect();
+    let seeds = seeds_on(paraboloid(1.0, -0.5), &uv);
+    let (hood, stats, twins) =
+        build_on(&seeds, None, NeighbourStrategy::Exact, 0.1, ROUNDS).expect("neighbours");
+    let (Neighbourhood::Global(t), Some(mut twins)) = (hood, twins) else {
+        panic!("exact gives a global triangulation and its twins");
+    };
+    assert!(stats.flips > 50, "{} flips", stats.flips);
+    let n = uv.len();
+    let listed = |tri: &[[usize; 3]]| Mesh::from_triangles(tri.to_vec(), n);
+    assert_eq!(
+        Mesh::with_twins(t.triangles.clone(), twins.clone(), n),
+        listed(&t.triangles)
+    );
+    // Every seventh triangle goes, and the first and last, so sides of both kinds lose twins.
+    let keep: Vec<bool> = (0..t.triangles.len())
+        .map(|k| k % 7 != 3 && k != 0 && k + 1 != t.triangles.len())
+        .collect();
+    let kept: Vec<[usize; 3]> = t
+        .triangles
+        .iter()
+        .zip(&keep)
+        .filter(|(_, &k)| k)
+        .map(|(&tri, _)| tri)
+        .collect();
+    twins.retain(&keep);
+    assert_eq!(Mesh::with_twins(kept.clone(), twins, n), listed(&kept));
+}
+
 #[test]
 fn fans_read_off_the_half_edges_are_the_listed_fans() {
     use crate::planarize::tpi::global_fans;
