@@ -92,15 +92,29 @@ pub fn planarize(
 ) -> Result<Planarized, PlanarizeError> {
     let mut diags: Vec<Diagnostic> = Vec::new();
     let raw = checked_seeds(input)?;
-    // spade is serial: it triangulates the seeds' uv beside their (parallel) geometry, in the
-    // same order, and is used when no seed was dropped.
+    // spade is serial: it triangulates the seeds' uv beside their (parallel) geometry and the
+    // boundary cuts (which need only the seeds' centroid), in the same order, and is used when
+    // no seed was dropped. Errors are reported in stage order all the same: seeds, neighbours,
+    // cuts.
     let uv: Vec<DVec2> = raw.iter().map(|s| s.1).collect();
-    let (seeds, early) = rayon::join(
-        || seed_geometry(surface, input.flip_normal, &raw, &mut diags),
+    let (geometry, early) = rayon::join(
+        || {
+            let seeds = seed_geometry(surface, input.flip_normal, &raw, &mut diags)?;
+            let centroid = seeds.iter().map(|s| s.geo.point).sum::<DVec3>() / seeds.len() as f64;
+            let cuts = boundary::build_cuts(
+                surface,
+                &input.domain,
+                input.flip_normal,
+                input.region_border.as_deref(),
+                &spec.cut,
+                centroid,
+            );
+            Ok::<_, PlanarizeError>((seeds, centroid, cuts))
+        },
         || neighbours::uv_delaunay(&uv),
     );
     drop((raw, uv));
-    let seeds = seeds?;
+    let (seeds, centroid, cuts) = geometry?;
     let n = seeds.len();
     let (hood, mut neighbour_stats, mut twins) = neighbours::build_on(
         &seeds,
@@ -122,15 +136,7 @@ pub fn planarize(
         hi = hi.max(s.geo.point);
     }
     let extent = (hi - lo).length();
-    let centroid = seeds.iter().map(|s| s.geo.point).sum::<DVec3>() / n as f64;
-    let (cuts, cut_diags) = boundary::build_cuts(
-        surface,
-        &input.domain,
-        input.flip_normal,
-        input.region_border.as_deref(),
-        &spec.cut,
-        centroid,
-    )?;
+    let (cuts, cut_diags) = cuts?;
     diags.extend(cut_diags);
     if cuts.len() >= tpi::MAX_SEEDS {
         return Err(PlanarizeError::BadCut {
