@@ -66,6 +66,14 @@ fn hex(lo: DVec2, hi: DVec2, h: f64, jitter: f64, seed: u64) -> Vec<DVec2> {
     pts
 }
 
+/// `n` uniformly random points of the unit square, from `seed`.
+fn uniform_uv(seed: u64, n: usize) -> Vec<DVec2> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    (0..n)
+        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
+        .collect()
+}
+
 fn seeds_on(surface: impl Fn(DVec2) -> Derivatives, uv: &[DVec2]) -> Vec<SeedPoint> {
     uv.iter()
         .enumerate()
@@ -608,10 +616,7 @@ fn serial_flip_walk(
 fn parallel_flip_rounds_make_the_serial_walks_flips() {
     use super::flips::{delaunay_decision, run_from, Decision};
     use super::halfedge::Quad;
-    let mut rng = Pcg64::seed_from_u64(5);
-    let uv: Vec<DVec2> = (0..2000)
-        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
-        .collect();
+    let uv = uniform_uv(5, 2000);
     let seeds = seeds_on(paraboloid(1.0, 0.5), &uv);
     let pts: Vec<Point2<f64>> = uv.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(pts).expect("points");
@@ -695,10 +700,7 @@ fn spade_edges_give_the_half_edges_the_triangle_list_gives() {
 /// listing the kept triangles' half-edges makes.
 #[test]
 fn twins_kept_through_flips_and_a_peel_are_the_listed_twins() {
-    let mut rng = Pcg64::seed_from_u64(13);
-    let uv: Vec<DVec2> = (0..2000)
-        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
-        .collect();
+    let uv = uniform_uv(13, 2000);
     let seeds = seeds_on(paraboloid(1.0, -0.5), &uv);
     let (hood, stats, twins) =
         build_on(&seeds, None, NeighbourStrategy::Exact, 0.1, ROUNDS).expect("neighbours");
@@ -730,10 +732,7 @@ fn twins_kept_through_flips_and_a_peel_are_the_listed_twins() {
 #[test]
 fn fans_read_off_the_half_edges_are_the_listed_fans() {
     use crate::planarize::tpi::global_fans;
-    let mut rng = Pcg64::seed_from_u64(12);
-    let uv: Vec<DVec2> = (0..2000)
-        .map(|_| DVec2::new(rng.random::<f64>(), rng.random::<f64>()))
-        .collect();
+    let uv = uniform_uv(12, 2000);
     let full = Mesh::try_delaunay(&uv).expect("triangulable");
     // The same triangles with every peelable hull triangle at the first hull seeds taken
     // out, so some fans open at a new place.
