@@ -274,7 +274,7 @@ pub struct Untangled {
 /// as the panels will get them, `None` when flagged; the pass never trades a bad panel for an
 /// unusable vertex. Its `known` vertices spare solving the unchanged triangles again.
 /// `twins`, when given, are those of `geometry.triangles` (from [`build_on`], kept through
-/// any hull peel by [`Twins::retain`]).
+/// any hull peel by [`Twins::retain`]); twins of another count of triangles are not used.
 pub fn untangle(
     seeds: &[SeedPoint],
     geometry: PanelGeometry<'_>,
@@ -284,8 +284,10 @@ pub fn untangle(
     let before = geometry.triangles;
     let n = seeds.len();
     let mut mesh = match twins {
-        Some(twins) => halfedge::Mesh::with_twins(before.to_vec(), twins, n),
-        None => halfedge::Mesh::from_triangles(before.to_vec(), n),
+        Some(twins) if twins.half_edges() == 3 * before.len() => {
+            halfedge::Mesh::with_twins(before.to_vec(), twins, n)
+        }
+        _ => halfedge::Mesh::from_triangles(before.to_vec(), n),
     };
     let orient = flips::orientation(seeds, &mesh);
     let (phase, fans) = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));

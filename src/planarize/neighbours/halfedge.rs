@@ -105,6 +105,11 @@ fn lowest_outgoing(tri: &[[usize; 3]], n: usize) -> Vec<usize> {
 pub struct Twins(Vec<usize>);
 
 impl Twins {
+    /// How many half-edges they are the twins of: three per triangle.
+    pub fn half_edges(&self) -> usize {
+        self.0.len()
+    }
+
     /// The twins of the triangles whose `keep` is set, renumbered as those triangles are when
     /// the others are taken out and the rest close up in order; a side whose twin went is then
     /// on the hull. In place: each kept half-edge moves to a slot no later than its own.
