@@ -1,5 +1,6 @@
 //! assembly.pdf end to end: the ellipsoid-cap sample runs, the PDF is a valid document with the
-//! expected page count, names every panel, and is byte-identical on a second write.
+//! expected page count, names every panel, sets its fonts a few times per panel cell, and is
+//! byte-identical on a second write.
 
 use plateshell::export::pdf::{page_count, write_assembly_pdf, AssemblyInput, TitleBlock};
 use plateshell::job::{self, PdfSpec};
@@ -56,6 +57,16 @@ fn assembly_pdf_pages_labels_and_determinism() {
         let label = plateshell::export::labels::panel_label(p);
         assert!(text.contains(&label), "{label} missing from the PDF text");
     }
+    // The first panel page sets a font a few times per cell (title, edge labels, the data
+    // keys, the data values), not once per text.
+    let page = doc.get_pages()[&4];
+    let content = doc.get_page_content(page);
+    let fonts = content.windows(4).filter(|w| w == b" Tf\n").count();
+    let cells = panels.min(per_page);
+    assert!(
+        fonts <= 6 * cells,
+        "{fonts} font changes for {cells} panel cells"
+    );
 }
 
 #[test]

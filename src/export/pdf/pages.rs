@@ -604,18 +604,15 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
         ("Thickness", fixed(plates.thickness, 0) + " mm"),
         ("Max bevel", fixed(max_bevel, 1) + "°"),
     ];
-    let mut y = at.y + cell.y - 6.0;
     let size = data_size(cell);
-    for (key, value) in &rows {
-        c.text(DVec2::new(col.x, y), size, key, Align::Left, false);
-        c.text(
-            DVec2::new(at.x + cell.x - 1.5, y),
-            size,
-            value,
-            Align::Right,
-            true,
-        );
-        y -= DATA_LINE_MM * size / 2.4;
+    let row_y = |k: usize| at.y + cell.y - 6.0 - k as f64 * DATA_LINE_MM * size / 2.4;
+    // The keys, then the values: two font changes per panel instead of two per row.
+    for (k, (key, _)) in rows.iter().enumerate() {
+        c.text(DVec2::new(col.x, row_y(k)), size, key, Align::Left, false);
+    }
+    for (k, (_, value)) in rows.iter().enumerate() {
+        let at = DVec2::new(at.x + cell.x - 1.5, row_y(k));
+        c.text(at, size, value, Align::Right, true);
     }
     if let Some(l) = &cells.locator {
         l.draw(c, plates, id, DVec2::new(col.x, at.y + 2.0));
