@@ -251,10 +251,17 @@ pub fn write_model(
             .collect(),
         diagnostics: &mesh.diagnostics,
     };
-    let mut ser = serde_json::Serializer::with_formatter(&mut *w, LeafArrays::default());
+    // The serializer writes token by token: into a buffer of its own, a concrete writer whose
+    // small writes inline, rather than through `w`'s dynamic calls.
+    let mut buffered = io::BufWriter::with_capacity(MODEL_BUFFER_BYTES, &mut *w);
+    let mut ser = serde_json::Serializer::with_formatter(&mut buffered, LeafArrays::default());
     out.serialize(&mut ser)?;
-    w.write_all(b"\n")
+    buffered.write_all(b"\n")?;
+    buffered.flush()
 }
+
+/// The serializer's own buffer: large enough that `w` sees few, large writes.
+const MODEL_BUFFER_BYTES: usize = 1 << 16;
 
 /// Pretty JSON (two-space indent, as `to_writer_pretty`) except that an array of scalars or of
 /// such arrays stays on one line: `"point": [1.5, 2.0, 3.25]`, `"outline": [[0.0, 1.0], …]`.
