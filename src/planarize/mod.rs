@@ -92,10 +92,10 @@ pub fn planarize(
 ) -> Result<Planarized, PlanarizeError> {
     let mut diags: Vec<Diagnostic> = Vec::new();
     let raw = checked_seeds(input)?;
-    // spade is serial: it triangulates the seeds' uv beside their (parallel) geometry and the
-    // boundary cuts (which need only the seeds' centroid), in the same order, and is used when
-    // no seed was dropped. Errors are reported in stage order all the same: seeds, neighbours,
-    // cuts.
+    // spade is serial: it triangulates the seeds' uv (in seed order; used when no seed was
+    // dropped) while the other core evaluates their geometry and then the boundary cuts, which
+    // need only the seeds' centroid. Errors are still reported in stage order: seeds,
+    // neighbours, cuts.
     let uv: Vec<DVec2> = raw.iter().map(|s| s.1).collect();
     let (geometry, early) = rayon::join(
         || {
