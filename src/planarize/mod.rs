@@ -116,7 +116,7 @@ pub fn planarize(
     drop((raw, uv));
     let (seeds, centroid, cuts) = geometry?;
     let n = seeds.len();
-    let (hood, mut neighbour_stats, mut twins) = neighbours::build_on(
+    let (hood, mut neighbour_stats, twins) = neighbours::build_on(
         &seeds,
         early,
         spec.neighbours,
@@ -164,11 +164,14 @@ pub fn planarize(
             let mut triangles = t.triangles;
             let mut tri_v = solve_all(&ctx, &triangles);
             let mut mesh_fans = None;
-            stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v, twins.as_mut());
-            if matches!(
+            let untangles = matches!(
                 spec.neighbours,
                 NeighbourStrategy::Curvature | NeighbourStrategy::Exact
-            ) {
+            );
+            // Only the `untangle` pass uses the twins: they are kept through the peel for it.
+            let mut twins = twins.filter(|_| untangles);
+            stats.peeled = peel_slivers(&ctx, &mut triangles, &mut tri_v, twins.as_mut());
+            if untangles {
                 let vertex =
                     |a: usize, b: usize, c: usize| usable(ctx.solve(triangle_refs([a, b, c])));
                 let finish_open = |s: usize, ring: &[usize], verts: &[DVec3]| {

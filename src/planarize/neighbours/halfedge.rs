@@ -340,15 +340,7 @@ impl Mesh {
                 })
             })
             .collect();
-        let out = (0..n)
-            .map(|s| {
-                if start[s] < start[s + 1] {
-                    leaving[start[s]].1
-                } else {
-                    NONE
-                }
-            })
-            .collect();
+        let out = lowest_outgoing(&tri, n);
         Mesh { tri, twin, out }
     }
 
