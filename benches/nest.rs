@@ -214,11 +214,12 @@ fn main() {
         let layout = nest_parts(&ps, &spec, &|_| {});
         let s = &layout.summary;
         println!(
-            "clt {set} {} panels: {} sheets, lower bound {}, utilization {:.3}, {} iterations, \
-             {:.1} s",
+            "clt {set} {} panels: {} sheets, lower bound {} (area {}), utilization {:.3}, \
+             {} iterations, {:.1} s",
             ps.len(),
             s.sheets_used,
             s.lower_bound,
+            s.area_lower_bound,
             s.utilization,
             s.iterations,
             t.elapsed().as_secs_f64()

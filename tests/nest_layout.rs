@@ -266,3 +266,39 @@ fn an_exact_fit_is_reported_not_overlapped() {
     check(&layout, &[fits], &spec);
     assert!(layout.placements[0].is_some());
 }
+
+#[test]
+fn panels_wider_than_half_the_sheet_prove_their_layout_optimal() {
+    // 12 CLT panels 2000 long and 1500 across, grain along the sheet, on 2950 × 8000 stock:
+    // two never fit side by side across the 2890 mm usable width and three fit in its length,
+    // so 4 sheets are needed although their area would fit on 2. The chord bound proves 4,
+    // the layout reaches it, and the improvement stops at once.
+    let panel = vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(2000.0, 0.0),
+        DVec2::new(2000.0, 1500.0),
+        DVec2::new(0.0, 1500.0),
+    ];
+    let ps = vec![panel; 12];
+    let spec = Nesting {
+        sheets: vec![Sheet {
+            name: "master".into(),
+            width_mm: 2950.0,
+            length_mm: 8000.0,
+            count: None,
+        }],
+        spacing_mm: 25.0,
+        edge_margin_mm: 30.0,
+        rotation: Rotation::Grain,
+        mirror: false,
+        time_limit_s: 20.0,
+        random_seed: 1,
+        max_iterations: 30,
+    };
+    let layout = nest_parts(&ps, &spec, &|_| {});
+    check(&layout, &ps, &spec);
+    let s = &layout.summary;
+    assert_eq!((s.area_lower_bound, s.lower_bound), (2, 4));
+    assert_eq!(s.sheets_used, 4);
+    assert_eq!(s.iterations, 0);
+}

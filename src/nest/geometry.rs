@@ -26,12 +26,6 @@ pub fn ccw(mut poly: Vec<DVec2>) -> Vec<DVec2> {
     poly
 }
 
-/// Area of `poly` grown by `d` on every side (Steiner: A + P·d + π·d², exact for convex parts
-/// and a close estimate otherwise), mm². The lower bound uses it for the spacing each part needs.
-pub fn inflated_area(poly: &[DVec2], d: f64) -> f64 {
-    signed_area(poly).abs() + perimeter(poly) * d + std::f64::consts::PI * d * d
-}
-
 /// The union of a plate's outer and inner faces: what must be cut from the blank. Falls back to
 /// the convex hull of both (a superset) if the boolean operation yields no single polygon.
 pub fn footprint(outer: &[DVec2], inner: &[DVec2]) -> Vec<DVec2> {

@@ -310,6 +310,7 @@ pub fn nest_instance_within(
         bins,
         separation: spacing + clearance,
         clearance,
+        min_bins: 0,
     };
     let solved = search::solve(
         &problem,

@@ -4,7 +4,8 @@
 //! This module owns the parts (each plate's footprint in its frame: the union of its outer and
 //! inner outlines), the allowed orientations (`free`, `steps`, `grain`, optionally mirrored),
 //! the search ([`search`]: jagua-rs for collision detection only; construction and improvement
-//! are ours), the [`Layout`] it returns and the drawings of the used sheets.
+//! are ours), the proven lower bounds on the sheets (`bound`), the [`Layout`] it returns and the
+//! drawings of the used sheets.
 //!
 //! Sheet coordinates: x along the sheet's length, y along its width, origin at a corner, mm.
 //! A placement maps the panel frame to the sheet: mirror y → −y first when `mirrored`, then
@@ -14,11 +15,12 @@
 //! (`max_iterations`); the time limit only caps it. The same job therefore gives the same layout
 //! on any machine fast enough to finish the iterations within the limit.
 
+mod bound;
 mod geometry;
 mod instance;
 pub mod search;
 
-pub use geometry::{footprint, inflated_area, Pose};
+pub use geometry::{footprint, Pose};
 pub use instance::{
     nest_instance, nest_instance_within, parse_instance, InstanceResult, NestError,
     INSTANCE_MAX_ITERATIONS,
@@ -87,8 +89,12 @@ pub struct SheetUse {
 pub struct NestSummary {
     /// Sheets used.
     pub sheets_used: usize,
-    /// ceil(Σ footprint area inflated by half the spacing / largest usable sheet area).
+    /// The best proven lower bound on the sheets: the larger of [`Self::area_lower_bound`]
+    /// and the bound from the parts' chords across the sheet (README, "Lower bounds").
     pub lower_bound: usize,
+    /// ⌈Σ footprint area grown by half the spacing ÷ the largest usable sheet area grown
+    /// likewise⌉.
+    pub area_lower_bound: usize,
     /// Σ footprint area / Σ used sheet area.
     pub utilization: f64,
     /// Per used sheet, in sheet order.
@@ -243,29 +249,21 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             }
         })
         .collect();
+    let part_types: Vec<PartType> = parts
+        .iter()
+        .map(|p| PartType {
+            shape: geometry::ccw(p.clone()),
+            orientations: orientations(spec, p),
+            demand: 1,
+        })
+        .collect();
+    let bounds = sheet_bounds(&part_types, spec);
     let problem = Problem {
-        parts: parts
-            .iter()
-            .map(|p| PartType {
-                shape: geometry::ccw(p.clone()),
-                orientations: orientations(spec, p),
-                demand: 1,
-            })
-            .collect(),
+        parts: part_types,
         bins,
         separation,
         clearance,
-    };
-    let usable = spec
-        .sheets
-        .iter()
-        .map(|sh| (sh.length_mm - 2.0 * m) * (sh.width_mm - 2.0 * m))
-        .fold(0.0, f64::max);
-    let needed: f64 = parts.iter().map(|p| inflated_area(p, 0.5 * s)).sum();
-    let lower_bound = if parts.is_empty() {
-        0
-    } else {
-        (needed / usable).ceil() as usize
+        min_bins: bounds.best(),
     };
     let budget = Budget {
         max_iterations: spec.max_iterations,
@@ -346,7 +344,8 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
     Layout {
         summary: NestSummary {
             sheets_used: sheets.len(),
-            lower_bound,
+            lower_bound: bounds.best(),
+            area_lower_bound: bounds.area,
             utilization: if sheet_area > 0.0 {
                 placed_area / sheet_area
             } else {
@@ -364,6 +363,37 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
         placements,
         diagnostics,
     }
+}
+
+/// The lower bounds on the sheets for the parts in their allowed orientations on the stock
+/// sizes of `spec`, less the edge margin.
+fn sheet_bounds(parts: &[PartType], spec: &Nesting) -> bound::SheetBounds {
+    let oriented: Vec<Vec<Vec<DVec2>>> = parts
+        .iter()
+        .map(|p| {
+            p.orientations
+                .iter()
+                .map(|o| {
+                    let pose = Pose {
+                        rotation_deg: o.rotation_deg,
+                        mirrored: o.mirrored,
+                        translation: DVec2::ZERO,
+                    };
+                    pose.apply_polygon(&p.shape)
+                })
+                .collect()
+        })
+        .collect();
+    let m = spec.edge_margin_mm;
+    let stock: Vec<bound::Usable> = spec
+        .sheets
+        .iter()
+        .map(|sh| bound::Usable {
+            length: sh.length_mm - 2.0 * m,
+            width: sh.width_mm - 2.0 * m,
+        })
+        .collect();
+    bound::sheet_bounds(&oriented, &stock, spec.spacing_mm)
 }
 
 /// The error for a panel that fits no sheet, with its size and, if it would fit exactly

@@ -151,6 +151,9 @@ pub struct Problem {
     pub separation: f64,
     /// Push resolution, mm.
     pub clearance: f64,
+    /// A proven lower bound on the bins (0 if none is known): the improvement stops when it
+    /// is reached.
+    pub min_bins: usize,
 }
 
 /// The search budget.
@@ -1411,14 +1414,20 @@ pub fn solve(
         let _ = solver;
     };
     report(0, &sheets, &solver);
-    // Fewer sheets than Σ part area / the largest bin's area are impossible: the search stops
-    // there (deterministically: it depends on the solution, not the clock).
+    // Fewer sheets than Σ part area / the largest bin's area, or the problem's own bound, are
+    // impossible: the search stops there (deterministically: it depends on the solution, not
+    // the clock). The problem's bound counts every part, so it holds only if all can be placed.
     let total_area: f64 = copies.iter().map(|&(p, _)| solver.parts[p].area).sum();
     let largest = problem.bins.iter().map(|b| b.area).fold(0.0, f64::max);
-    let lower_bound = if largest > 0.0 {
+    let area_bound = if largest > 0.0 {
         (total_area / largest).ceil() as usize
     } else {
         0
+    };
+    let lower_bound = if fits_nowhere.is_empty() {
+        area_bound.max(problem.min_bins)
+    } else {
+        area_bound
     };
     let mut iterations = 0;
     while iterations < budget.max_iterations
