@@ -302,3 +302,23 @@ fn panels_wider_than_half_the_sheet_prove_their_layout_optimal() {
     assert_eq!(s.sheets_used, 4);
     assert_eq!(s.iterations, 0);
 }
+
+#[test]
+fn one_thread_and_many_give_the_same_layout() {
+    // The candidates' checks and values are made in parallel, ahead of the serial choice; the
+    // choice must not depend on how many threads made them.
+    let ps = parts(40, 110.0, 3);
+    let spec = spec(Rotation::Free, true);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool")
+        .install(|| nest_parts(&ps, &spec, &|_| {}));
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .expect("a four-thread pool")
+        .install(|| nest_parts(&ps, &spec, &|_| {}));
+    assert_eq!(one.placements, many.placements);
+    assert_eq!(one.summary.iterations, many.summary.iterations);
+}

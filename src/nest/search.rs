@@ -30,6 +30,7 @@ use jagua_rs::geometry::geo_traits::Transformable;
 use jagua_rs::geometry::DTransformation;
 use jagua_rs::io::ext_repr::{ExtContainer, ExtItem, ExtOrientation, ExtRotation, ExtShape};
 use jagua_rs::io::import::Importer;
+use rayon::prelude::*;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -98,6 +99,14 @@ const LOCK_WEIGHT: f64 = 0.5;
 /// step's work on large jobs (1,000 panels) and leaves the choice unchanged on small ones (the
 /// jigsaw's 75 pieces: all of them).
 const GREEDY_WINDOW: usize = 96;
+/// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
+/// about as long.
+const VALUE_CHUNK: usize = 16;
+/// Candidates checked at once when the search pops one to check: it and those next in line,
+/// in parallel. Most popped candidates collide, so most checks made ahead are used (96 % on
+/// the 960 dome panels of the nest bench); fewer per batch and waking the other thread costs
+/// more than the checks save.
+const LOOK_AHEAD: usize = 32;
 /// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
 /// factor in [1 − BIAS, 1 + BIAS] drawn per iteration.
 const BIAS: f64 = 0.25;
@@ -1002,6 +1011,87 @@ impl<'a> Solver<'a> {
         None
     }
 
+    /// The free pose a docked or re-checked candidate settles at (orientation, translation), or
+    /// `None` if it collides: a pure function of the sheet and the candidate.
+    fn check(&self, sheet: &SheetState, c: &Cand) -> Option<(usize, DVec2)> {
+        let t = match c.kind {
+            CandKind::Dock {
+                slide,
+                max_slide,
+                exact: true,
+            } => self.settle(sheet, c.part, c.orient, c.translation, slide, max_slide),
+            CandKind::Dock { .. } | CandKind::Recheck => self
+                .is_free(
+                    sheet,
+                    c.part,
+                    &self.pose_of(c.part, c.orient, c.translation),
+                )
+                .then_some(c.translation),
+            CandKind::Free | CandKind::Fallback => None,
+        };
+        t.map(|t| (c.orient, t))
+    }
+
+    /// Up to LOOK_AHEAD − 1 of the live docked or re-checked candidates next in `heap`, best
+    /// first, stopping at one of another kind; the heap is left as it was, but for dead entries
+    /// dropped from its top (the search skips those anyway).
+    fn look_ahead(
+        &self,
+        heap: &mut std::collections::BinaryHeap<Key>,
+        cands: &[Cand],
+        alive: &[bool],
+        count: &[usize],
+    ) -> Vec<usize> {
+        let mut next = Vec::new();
+        let mut popped = Vec::new();
+        while next.len() + 1 < LOOK_AHEAD {
+            let Some(key) = heap.pop() else { break };
+            let j = key.1 .0;
+            if !alive[j] {
+                continue;
+            }
+            let c = &cands[j];
+            popped.push(key);
+            if count[c.part] == 0 || !matches!(c.kind, CandKind::Recheck | CandKind::Dock { .. }) {
+                break;
+            }
+            next.push(j);
+        }
+        heap.extend(popped);
+        next
+    }
+
+    /// The docks of each of `types` in every orientation against the obstacle edges from
+    /// `new_from` on, valued, in the order [`Solver::docks`] lists them. The types are worked
+    /// on in parallel, and so are the values of one type's docks; the result does not depend on
+    /// the thread count.
+    fn valued_docks(
+        &self,
+        sheet: &SheetState,
+        types: &[usize],
+        new_from: usize,
+        bias: &[f64],
+        base: &(impl Fn(&Self, usize) -> f64 + Sync),
+    ) -> Vec<Vec<Cand>> {
+        types
+            .par_iter()
+            .map(|&p| {
+                let mut docks = Vec::new();
+                for oi in 0..self.problem.parts[p].orientations.len() {
+                    self.docks(sheet, p, oi, new_from, &mut docks);
+                }
+                let b = base(self, p);
+                docks
+                    .par_iter_mut()
+                    .with_min_len(VALUE_CHUNK)
+                    .for_each(|c| {
+                        c.value = bias[p] * self.value(sheet, p, c.orient, c.translation, b);
+                    });
+                docks
+            })
+            .collect()
+    }
+
     /// Fills `sheet` greedily from `left`: at each step the free pose of highest value over the
     /// part types in the window (docked candidates, and each part's bottom-left pose), until
     /// none fits. `bias` scales each part type's values.
@@ -1073,18 +1163,17 @@ impl<'a> Solver<'a> {
         let mut scratch: Vec<Cand> = Vec::new();
         loop {
             // Admit the next types into the window.
+            let mut admitted = Vec::new();
             while in_window < GREEDY_WINDOW && next < order.len() {
                 let p = order[next];
                 next += 1;
                 active[p] = true;
                 in_window += 1;
-                scratch.clear();
-                for oi in 0..self.problem.parts[p].orientations.len() {
-                    self.docks(sheet, p, oi, 0, &mut scratch);
-                }
-                for mut c in scratch.drain(..) {
-                    c.value =
-                        bias[p] * self.value(sheet, p, c.orient, c.translation, base(self, p));
+                admitted.push(p);
+            }
+            let valued = self.valued_docks(sheet, &admitted, 0, bias, &base);
+            for (&p, docks) in admitted.iter().zip(valued) {
+                for c in docks {
                     push(c, &mut cands, &mut alive, &mut live, &mut heap);
                 }
                 push(
@@ -1097,6 +1186,9 @@ impl<'a> Solver<'a> {
             }
             let mut chosen = None;
             let mut admit = false;
+            // Checks of the candidates next in line, made beside the one popped (the sheet does
+            // not change until a part is placed): (candidate, result).
+            let mut ahead: Vec<(usize, Option<(usize, DVec2)>)> = Vec::new();
             while let Some(Key(_, std::cmp::Reverse(i))) = heap.pop() {
                 if !alive[i] {
                     continue;
@@ -1107,17 +1199,31 @@ impl<'a> Solver<'a> {
                     continue;
                 }
                 let b = base(self, c.part);
+                let checked = if matches!(c.kind, CandKind::Recheck | CandKind::Dock { .. }) {
+                    match ahead.iter().position(|&(j, _)| j == i) {
+                        Some(k) => ahead.swap_remove(k).1,
+                        None => {
+                            let next = self.look_ahead(&mut heap, &cands, &alive, &count);
+                            let mut batch: Vec<(usize, Option<(usize, DVec2)>)> =
+                                std::iter::once(i).chain(next).map(|j| (j, None)).collect();
+                            batch
+                                .par_iter_mut()
+                                .for_each(|(j, r)| *r = self.check(sheet, &cands[*j]));
+                            let first = batch.swap_remove(0).1;
+                            ahead.extend(batch);
+                            first
+                        }
+                    }
+                } else {
+                    None
+                };
                 let settled = match c.kind {
                     CandKind::Free => {
                         chosen = Some(c);
                         break;
                     }
                     CandKind::Recheck => {
-                        if self.is_free(
-                            sheet,
-                            c.part,
-                            &self.pose_of(c.part, c.orient, c.translation),
-                        ) {
+                        if checked.is_some() {
                             chosen = Some(c);
                             break;
                         }
@@ -1132,21 +1238,7 @@ impl<'a> Solver<'a> {
                         }
                         None
                     }
-                    CandKind::Dock {
-                        slide,
-                        max_slide,
-                        exact,
-                    } => if exact {
-                        self.settle(sheet, c.part, c.orient, c.translation, slide, max_slide)
-                    } else {
-                        self.is_free(
-                            sheet,
-                            c.part,
-                            &self.pose_of(c.part, c.orient, c.translation),
-                        )
-                        .then_some(c.translation)
-                    }
-                    .map(|t| (c.orient, t)),
+                    CandKind::Dock { .. } => checked,
                     CandKind::Fallback => match self.best_pose(sheet, c.part) {
                         Some((_, oi, pose)) => Some((oi, pose.translation)),
                         None => {
@@ -1237,28 +1329,27 @@ impl<'a> Solver<'a> {
                     CandKind::Free | CandKind::Recheck => CandKind::Recheck,
                     k => k,
                 };
-                let v = bias[c.part]
-                    * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
-                scratch.push(Cand {
-                    value: v,
-                    kind,
-                    ..c
-                });
+                scratch.push(Cand { kind, ..c });
             }
             live = kept;
+            scratch
+                .par_iter_mut()
+                .with_min_len(VALUE_CHUNK)
+                .for_each(|c| {
+                    c.value = bias[c.part]
+                        * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
+                });
             for c in scratch.drain(..) {
                 push(c, &mut cands, &mut alive, &mut live, &mut heap);
             }
             // Docks against the new part's edges.
-            for p in (0..n).filter(|&p| active[p]) {
-                for oi in 0..self.problem.parts[p].orientations.len() {
-                    self.docks(sheet, p, oi, e0, &mut scratch);
-                }
-                for mut c in scratch.drain(..) {
-                    c.value =
-                        bias[p] * self.value(sheet, p, c.orient, c.translation, base(self, p));
-                    push(c, &mut cands, &mut alive, &mut live, &mut heap);
-                }
+            let window: Vec<usize> = (0..n).filter(|&p| active[p]).collect();
+            for c in self
+                .valued_docks(sheet, &window, e0, bias, &base)
+                .into_iter()
+                .flatten()
+            {
+                push(c, &mut cands, &mut alive, &mut live, &mut heap);
             }
         }
     }
