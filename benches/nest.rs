@@ -1,5 +1,5 @@
 //! Nesting benches: construction plus a fixed improvement budget on star-shaped parts, sweeping
-//! the number of parts; and CLT panels on 2950 × 16000 master panels (issue 11: 1,000 panels
+//! the number of parts; and CLT panels on 2950 × 16000 master panels (the goal: 1,000 panels
 //! within 2 sheets of the area lower bound in at most 60 s), in two sets:
 //!
 //! - `hex`: random hexagons of 1–3 m across, 100 and 1,000 of them — a stress case: most are
@@ -9,10 +9,10 @@
 //!   edge): similar-sized convex panels of about 2.2 × 1.4 m, as real plate shells have.
 //!
 //! `NEST_ONCE=1000 cargo bench --bench nest` nests that many hexagons once and prints the
-//! sheets, the lower bound and the time instead of benchmarking; `NEST_SET=dome` nests the
-//! dome's plates instead (`NEST_ONCE` then only switches to the single run). `NEST_ITERATIONS=k`
-//! sets the improvement budget (the bench uses the construction only); `NEST_DUMP=path` writes
-//! the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
+//! sheets, the lower bounds (the best and the area's) and the time instead of benchmarking;
+//! `NEST_SET=dome` nests the dome's plates instead (`NEST_ONCE` then only switches to the single
+//! run). `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the construction only);
+//! `NEST_DUMP=path` writes the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
 use glam::DVec2;

@@ -242,6 +242,10 @@ pub fn sheet_bounds(parts: &[Vec<Vec<DVec2>>], stock: &[Usable], spacing: f64) -
     let shares: Vec<Vec<f64>> = parts
         .par_iter()
         .map(|orientations| {
+            if orientations.is_empty() {
+                // Placed in no orientation: it takes no room.
+                return vec![0.0; 2 * family.len()];
+            }
             let across: Vec<Vec<Stretch>> = orientations.iter().map(|p| profile(p)).collect();
             let along: Vec<Vec<Stretch>> = orientations
                 .iter()
