@@ -18,10 +18,10 @@
 //! Integrating along the sheet's length, Σ over a sheet's parts of ∫ f(a(x)) dx ≤ L′, so the
 //! sheets number at least Σ over parts of min over orientations of ∫ f(a(x)) dx ÷ L′. With
 //! f(a) = a this is the area bound again; the functions below count wide parts fully where
-//! they are more than half the width, which the area bound cannot: two rows of panels a little
-//! wider than half the sheet leave a strip empty that no other panel can use. The same holds
-//! for lines across the length (chords along x, integrated over y). With several stock sizes
-//! each part counts with its smallest share of any size's capacity.
+//! they are more than half the width, which the area bound cannot: a row of panels a little
+//! wider than half the sheet leaves a strip beside it that no other such panel can use. The
+//! same holds for lines across the length (chords along x, integrated over y). With several
+//! stock sizes each part counts with its smallest share of any size's capacity.
 //!
 //! The functions (Fekete and Schepers): f_ε(a) = 1 above 1 − ε, a between ε and 1 − ε and 0
 //! below ε (ε ≤ ½), and u⁽ᵏ⁾(a) = ⌊(k + 1)a⌋ ÷ k (a itself where (k + 1)a is whole). All
