@@ -31,6 +31,7 @@ use jagua_rs::geometry::DTransformation;
 use jagua_rs::io::ext_repr::{ExtContainer, ExtItem, ExtOrientation, ExtRotation, ExtShape};
 use jagua_rs::io::import::Importer;
 use rayon::prelude::*;
+use std::collections::{BinaryHeap, VecDeque};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -102,6 +103,8 @@ const GREEDY_WINDOW: usize = 96;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
+/// Bottom-left anchors checked per parallel task: a collision test takes about a microsecond.
+const ANCHOR_CHUNK: usize = 8;
 /// Candidates checked at once when the search pops one to check: it and those next in line,
 /// in parallel. Most popped candidates collide, so most checks made ahead are used (96 % on
 /// the 960 dome panels of the nest bench); fewer per batch and waking the other thread costs
@@ -458,6 +461,36 @@ impl Ord for Key {
     }
 }
 
+/// The candidates waiting to be tried, best first: a heap, and before it the entries a
+/// look-ahead took from it, still in order. Popping takes the better of the two fronts, so the
+/// order is the heap's alone; putting the look-ahead's entries back costs nothing.
+#[derive(Default)]
+struct Queue {
+    heap: BinaryHeap<Key>,
+    front: VecDeque<Key>,
+}
+
+impl Queue {
+    fn push(&mut self, key: Key) {
+        self.heap.push(key);
+    }
+
+    fn pop(&mut self) -> Option<Key> {
+        match (self.front.front(), self.heap.peek()) {
+            (Some(f), Some(h)) if h > f => self.heap.pop(),
+            (Some(_), _) => self.front.pop_front(),
+            (None, _) => self.heap.pop(),
+        }
+    }
+
+    /// Puts back entries just taken by [`Queue::pop`], in the order they were taken.
+    fn unpop(&mut self, taken: Vec<Key>) {
+        for key in taken.into_iter().rev() {
+            self.front.push_front(key);
+        }
+    }
+}
+
 struct Solver<'a> {
     problem: &'a Problem,
     parts: Vec<PartData>,
@@ -637,20 +670,67 @@ impl<'a> Solver<'a> {
     }
 
     /// The best bottom-left free pose of `part` on `sheet`, if any: (score, orientation, pose).
+    /// The anchors (random ones included) are drawn first, in order, and then checked and pushed
+    /// in parallel; the result does not depend on the thread count.
     fn best_pose(&mut self, sheet: &SheetState, part: usize) -> Option<(f64, usize, Pose)> {
+        let anchors = self.anchors(sheet, part);
+        let this = &*self;
+        let mut starts: Vec<(usize, Pose)> = Vec::new();
+        for (oi, anchors) in anchors {
+            let o = this.problem.parts[part].orientations[oi];
+            let lo = this.parts[part].oriented[oi].0;
+            let mut free: Vec<(f64, Pose)> = anchors
+                .par_iter()
+                .with_min_len(ANCHOR_CHUNK)
+                .filter_map(|&a| {
+                    let pose = Pose {
+                        rotation_deg: o.rotation_deg,
+                        mirrored: o.mirrored,
+                        translation: a - lo,
+                    };
+                    let (lo, hi) = this.parts[part].oriented[oi];
+                    this.is_free(sheet, part, &pose)
+                        .then(|| (score(&pose, lo, hi), pose))
+                })
+                .collect();
+            free.sort_by(|a, b| a.0.total_cmp(&b.0));
+            free.dedup_by(|a, b| {
+                a.1.translation.distance(b.1.translation) < this.problem.clearance
+            });
+            starts.extend(free.iter().take(PUSHED_CANDIDATES).map(|&(_, p)| (oi, p)));
+        }
+        let pushed: Vec<(f64, usize, Pose)> = starts
+            .par_iter()
+            .map(|&(oi, start)| {
+                let pose = this.pushed_bottom_left(sheet, part, oi, start);
+                let (lo, hi) = this.parts[part].oriented[oi];
+                (score(&pose, lo, hi), oi, pose)
+            })
+            .collect();
+        pushed.into_iter().fold(None, |best, (s, oi, pose)| {
+            if best.is_none_or(|(b, _, _)| s < b) {
+                Some((s, oi, pose))
+            } else {
+                best
+            }
+        })
+    }
+
+    /// The anchors of the bottom-left search for each orientation of `part` that fits the
+    /// sheet: candidate places of its oriented bounding box's lower-left corner (the sheet's
+    /// corner, beside and above each placed part's box, and RANDOM_CANDIDATES seeded samples),
+    /// those that keep the box on the sheet.
+    fn anchors(&mut self, sheet: &SheetState, part: usize) -> Vec<(usize, Vec<DVec2>)> {
         let bin = &self.bins[sheet.bin];
         let (ulo, uhi) = (bin.lo, bin.hi);
         let gap = self.problem.separation + 2.0 * self.problem.clearance;
-        let mut best: Option<(f64, usize, Pose)> = None;
-        let n_orient = self.problem.parts[part].orientations.len();
-        for oi in 0..n_orient {
-            let o = self.problem.parts[part].orientations[oi];
+        let mut all = Vec::new();
+        for oi in 0..self.problem.parts[part].orientations.len() {
             let (lo, hi) = self.parts[part].oriented[oi];
             let size = hi - lo;
             if size.x > uhi.x - ulo.x || size.y > uhi.y - ulo.y {
                 continue;
             }
-            // Anchors for the oriented bbox's lower-left corner.
             let mut anchors = vec![ulo];
             for &(a, b) in &sheet.boxes {
                 anchors.push(DVec2::new(b.x + gap, a.y));
@@ -664,43 +744,29 @@ impl<'a> Solver<'a> {
                     ulo.y + self.rng.unit() * (uhi.y - ulo.y - size.y),
                 ));
             }
-            let mut free: Vec<(f64, Pose)> = Vec::new();
-            for a in anchors {
-                if a.x + size.x > uhi.x || a.y + size.y > uhi.y {
-                    continue;
-                }
-                let pose = Pose {
-                    rotation_deg: o.rotation_deg,
-                    mirrored: o.mirrored,
-                    translation: a - lo,
-                };
-                if self.is_free(sheet, part, &pose) {
-                    free.push((score(&pose, lo, hi), pose));
-                }
-            }
-            free.sort_by(|a, b| a.0.total_cmp(&b.0));
-            free.dedup_by(|a, b| {
-                a.1.translation.distance(b.1.translation) < self.problem.clearance
-            });
-            for &(_, start) in free.iter().take(PUSHED_CANDIDATES) {
-                let mut pose = start;
-                for _ in 0..PUSH_ROUNDS {
-                    let before = pose.translation;
-                    let room_y = pose.translation.y + lo.y - ulo.y;
-                    pose = self.push(sheet, part, pose, DVec2::NEG_Y, room_y);
-                    let room_x = pose.translation.x + lo.x - ulo.x;
-                    pose = self.push(sheet, part, pose, DVec2::NEG_X, room_x);
-                    if pose.translation.distance(before) <= self.problem.clearance {
-                        break;
-                    }
-                }
-                let s = score(&pose, lo, hi);
-                if best.is_none_or(|(b, _, _)| s < b) {
-                    best = Some((s, oi, pose));
-                }
+            anchors.retain(|a| a.x + size.x <= uhi.x && a.y + size.y <= uhi.y);
+            all.push((oi, anchors));
+        }
+        all
+    }
+
+    /// A free pose pushed down and then left, as far as it stays free, for up to PUSH_ROUNDS
+    /// rounds or until it no longer moves.
+    fn pushed_bottom_left(&self, sheet: &SheetState, part: usize, oi: usize, start: Pose) -> Pose {
+        let ulo = self.bins[sheet.bin].lo;
+        let lo = self.parts[part].oriented[oi].0;
+        let mut pose = start;
+        for _ in 0..PUSH_ROUNDS {
+            let before = pose.translation;
+            let room_y = pose.translation.y + lo.y - ulo.y;
+            pose = self.push(sheet, part, pose, DVec2::NEG_Y, room_y);
+            let room_x = pose.translation.x + lo.x - ulo.x;
+            pose = self.push(sheet, part, pose, DVec2::NEG_X, room_x);
+            if pose.translation.distance(before) <= self.problem.clearance {
+                break;
             }
         }
-        best
+        pose
     }
 
     fn place(&self, sheet: &mut SheetState, part: usize, copy: usize, oi: usize, pose: Pose) {
@@ -828,19 +894,12 @@ impl<'a> Solver<'a> {
     /// Docking translations of `part` in orientation `oi`: each of its edges laid along an
     /// anti-parallel obstacle edge at the docking distance, one end at either end of it. Only
     /// docks that use an obstacle edge with index ≥ `new_from` (added since the last call).
-    fn docks(
-        &self,
-        sheet: &SheetState,
-        part: usize,
-        oi: usize,
-        new_from: usize,
-        out: &mut Vec<Cand>,
-    ) {
+    fn docks(&self, sheet: &SheetState, part: usize, oi: usize, new_from: usize) -> Vec<Cand> {
         let bin = &self.bins[sheet.bin];
         let (lo, hi) = self.parts[part].oriented[oi];
         let d = self.problem.separation + DOCK_SLACK * self.problem.clearance;
         let poly = &self.parts[part].polys[oi];
-        let start = out.len();
+        let mut out = Vec::new();
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
@@ -940,21 +999,22 @@ impl<'a> Solver<'a> {
         }
         // Docks that coincide (two edges giving the same pose) are tried once.
         let c = self.problem.clearance;
-        out[start..].sort_by(|a, b| {
+        out.sort_by(|a, b| {
             a.translation
                 .x
                 .total_cmp(&b.translation.x)
                 .then(a.translation.y.total_cmp(&b.translation.y))
         });
-        let mut kept = start;
-        for i in start..out.len() {
-            if kept > start && out[kept - 1].translation.distance(out[i].translation) < c {
+        let mut kept = 0;
+        for i in 0..out.len() {
+            if kept > 0 && out[kept - 1].translation.distance(out[i].translation) < c {
                 continue;
             }
             out[kept] = out[i];
             kept += 1;
         }
         out.truncate(kept);
+        out
     }
 
     /// A free translation at or near a docked one: as docked, or slid along the docking edge
@@ -1032,12 +1092,12 @@ impl<'a> Solver<'a> {
         t.map(|t| (c.orient, t))
     }
 
-    /// Up to LOOK_AHEAD − 1 of the live docked or re-checked candidates next in `heap`, best
-    /// first, stopping at one of another kind; the heap is left as it was, but for dead entries
+    /// Up to LOOK_AHEAD − 1 of the live docked or re-checked candidates next in `queue`, best
+    /// first, stopping at one of another kind; the queue is left as it was, but for dead entries
     /// dropped from its top (the search skips those anyway).
     fn look_ahead(
         &self,
-        heap: &mut std::collections::BinaryHeap<Key>,
+        queue: &mut Queue,
         cands: &[Cand],
         alive: &[bool],
         count: &[usize],
@@ -1045,7 +1105,7 @@ impl<'a> Solver<'a> {
         let mut next = Vec::new();
         let mut popped = Vec::new();
         while next.len() + 1 < LOOK_AHEAD {
-            let Some(key) = heap.pop() else { break };
+            let Some(key) = queue.pop() else { break };
             let j = key.1 .0;
             if !alive[j] {
                 continue;
@@ -1057,14 +1117,14 @@ impl<'a> Solver<'a> {
             }
             next.push(j);
         }
-        heap.extend(popped);
+        queue.unpop(popped);
         next
     }
 
     /// The docks of each of `types` in every orientation against the obstacle edges from
     /// `new_from` on, valued, in the order [`Solver::docks`] lists them. The types are worked
-    /// on in parallel, and so are the values of one type's docks; the result does not depend on
-    /// the thread count.
+    /// on in parallel, and so are their orientations and the values of one type's docks; the
+    /// result does not depend on the thread count.
     fn valued_docks(
         &self,
         sheet: &SheetState,
@@ -1076,10 +1136,10 @@ impl<'a> Solver<'a> {
         types
             .par_iter()
             .map(|&p| {
-                let mut docks = Vec::new();
-                for oi in 0..self.problem.parts[p].orientations.len() {
-                    self.docks(sheet, p, oi, new_from, &mut docks);
-                }
+                let mut docks: Vec<Cand> = (0..self.problem.parts[p].orientations.len())
+                    .into_par_iter()
+                    .flat_map_iter(|oi| self.docks(sheet, p, oi, new_from))
+                    .collect();
                 let b = base(self, p);
                 docks
                     .par_iter_mut()
@@ -1140,14 +1200,14 @@ impl<'a> Solver<'a> {
         let mut cands: Vec<Cand> = Vec::new();
         let mut alive: Vec<bool> = Vec::new();
         let mut live: Vec<usize> = Vec::new();
-        let mut heap: std::collections::BinaryHeap<Key> = std::collections::BinaryHeap::new();
+        let mut queue = Queue::default();
         let push = |c: Cand,
                     cands: &mut Vec<Cand>,
                     alive: &mut Vec<bool>,
                     live: &mut Vec<usize>,
-                    heap: &mut std::collections::BinaryHeap<Key>| {
+                    queue: &mut Queue| {
             let i = cands.len();
-            heap.push(Key(c.value, std::cmp::Reverse(i)));
+            queue.push(Key(c.value, std::cmp::Reverse(i)));
             cands.push(c);
             alive.push(true);
             live.push(i);
@@ -1174,14 +1234,14 @@ impl<'a> Solver<'a> {
             let valued = self.valued_docks(sheet, &admitted, 0, bias, &base);
             for (&p, docks) in admitted.iter().zip(valued) {
                 for c in docks {
-                    push(c, &mut cands, &mut alive, &mut live, &mut heap);
+                    push(c, &mut cands, &mut alive, &mut live, &mut queue);
                 }
                 push(
                     fallback(self, p),
                     &mut cands,
                     &mut alive,
                     &mut live,
-                    &mut heap,
+                    &mut queue,
                 );
             }
             let mut chosen = None;
@@ -1189,7 +1249,7 @@ impl<'a> Solver<'a> {
             // Checks of the candidates next in line, made beside the one popped (the sheet does
             // not change until a part is placed): (candidate, result).
             let mut ahead: Vec<(usize, Option<(usize, DVec2)>)> = Vec::new();
-            while let Some(Key(_, std::cmp::Reverse(i))) = heap.pop() {
+            while let Some(Key(_, std::cmp::Reverse(i))) = queue.pop() {
                 if !alive[i] {
                     continue;
                 }
@@ -1203,7 +1263,7 @@ impl<'a> Solver<'a> {
                     match ahead.iter().position(|&(j, _)| j == i) {
                         Some(k) => ahead.swap_remove(k).1,
                         None => {
-                            let next = self.look_ahead(&mut heap, &cands, &alive, &count);
+                            let next = self.look_ahead(&mut queue, &cands, &alive, &count);
                             let mut batch: Vec<(usize, Option<(usize, DVec2)>)> =
                                 std::iter::once(i).chain(next).map(|j| (j, None)).collect();
                             batch
@@ -1233,7 +1293,7 @@ impl<'a> Solver<'a> {
                                 &mut cands,
                                 &mut alive,
                                 &mut live,
-                                &mut heap,
+                                &mut queue,
                             );
                         }
                         None
@@ -1264,7 +1324,7 @@ impl<'a> Solver<'a> {
                         kind: CandKind::Free,
                         ..c
                     };
-                    push(free, &mut cands, &mut alive, &mut live, &mut heap);
+                    push(free, &mut cands, &mut alive, &mut live, &mut queue);
                 }
             }
             if admit {
@@ -1287,7 +1347,7 @@ impl<'a> Solver<'a> {
                         &mut cands,
                         &mut alive,
                         &mut live,
-                        &mut heap,
+                        &mut queue,
                     );
                 }
             }
@@ -1340,7 +1400,7 @@ impl<'a> Solver<'a> {
                         * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
                 });
             for c in scratch.drain(..) {
-                push(c, &mut cands, &mut alive, &mut live, &mut heap);
+                push(c, &mut cands, &mut alive, &mut live, &mut queue);
             }
             // Docks against the new part's edges.
             let window: Vec<usize> = (0..n).filter(|&p| active[p]).collect();
@@ -1349,7 +1409,7 @@ impl<'a> Solver<'a> {
                 .into_iter()
                 .flatten()
             {
-                push(c, &mut cands, &mut alive, &mut live, &mut heap);
+                push(c, &mut cands, &mut alive, &mut live, &mut queue);
             }
         }
     }
