@@ -289,6 +289,43 @@ struct PartData {
     reversed_buckets: Vec<Vec<usize>>,
 }
 
+impl PartData {
+    /// A part's data from its imported item and its problem part.
+    fn new(item: Arc<Item>, p: &PartType) -> PartData {
+        let (tx, ty) = item.shape_orig().pre_transform.translation();
+        let polys: Vec<Vec<DVec2>> = p
+            .orientations
+            .iter()
+            .map(|o| {
+                Pose {
+                    rotation_deg: o.rotation_deg,
+                    mirrored: o.mirrored,
+                    translation: DVec2::ZERO,
+                }
+                .apply_polygon(&p.shape)
+            })
+            .collect();
+        PartData {
+            item,
+            pre: DVec2::new(f64::from(tx), f64::from(ty)),
+            area: super::geometry::signed_area(&p.shape).abs(),
+            perimeter: super::geometry::perimeter(&p.shape),
+            oriented: polys.iter().map(|q| bbox(q)).collect(),
+            reversed_buckets: polys
+                .iter()
+                .map(|q| {
+                    (0..q.len())
+                        .map(|i| {
+                            Edge::new(q[i], q[(i + 1) % q.len()]).map_or(0, |e| bucket_of(-e.t))
+                        })
+                        .collect()
+                })
+                .collect(),
+            polys,
+        }
+    }
+}
+
 struct BinData {
     container: Container,
     /// Where a part's raw polygon may lie: the container's bbox less the separation.
@@ -518,55 +555,34 @@ impl<'a> Solver<'a> {
             bin: 0,
             why: e.to_string(),
         })?;
-        let mut parts = Vec::with_capacity(problem.parts.len());
-        for (i, p) in problem.parts.iter().enumerate() {
-            let ext = ExtItem {
-                id: i as u64,
-                orientation: ExtOrientation {
-                    rotation: ExtRotation::Continuous {},
-                    reflection_axes: vec![],
-                },
-                shape: ext_shape_of(&p.shape),
-                min_quality: None,
-            };
-            let item = importer
-                .import_item(&ext, i)
-                .map_err(|e| SetupError::Part {
-                    part: i,
-                    why: format!("{e:#}"),
-                })?;
-            let (tx, ty) = item.shape_orig().pre_transform.translation();
-            let polys: Vec<Vec<DVec2>> = p
-                .orientations
-                .iter()
-                .map(|o| {
-                    Pose {
-                        rotation_deg: o.rotation_deg,
-                        mirrored: o.mirrored,
-                        translation: DVec2::ZERO,
-                    }
-                    .apply_polygon(&p.shape)
-                })
-                .collect();
-            parts.push(PartData {
-                item,
-                pre: DVec2::new(f64::from(tx), f64::from(ty)),
-                area: super::geometry::signed_area(&p.shape).abs(),
-                perimeter: super::geometry::perimeter(&p.shape),
-                oriented: polys.iter().map(|q| bbox(q)).collect(),
-                reversed_buckets: polys
-                    .iter()
-                    .map(|q| {
-                        (0..q.len())
-                            .map(|i| {
-                                Edge::new(q[i], q[(i + 1) % q.len()]).map_or(0, |e| bucket_of(-e.t))
-                            })
-                            .collect()
-                    })
-                    .collect(),
-                polys,
-            });
-        }
+        // Importing a part (its inflated shape and what jagua-rs derives from it) is the slow
+        // part of the setup: the parts are imported in parallel, and the first error in part
+        // order is the one reported.
+        let parts = problem
+            .parts
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let ext = ExtItem {
+                    id: i as u64,
+                    orientation: ExtOrientation {
+                        rotation: ExtRotation::Continuous {},
+                        reflection_axes: vec![],
+                    },
+                    shape: ext_shape_of(&p.shape),
+                    min_quality: None,
+                };
+                let item = importer
+                    .import_item(&ext, i)
+                    .map_err(|e| SetupError::Part {
+                        part: i,
+                        why: format!("{e:#}"),
+                    })?;
+                Ok(PartData::new(item, p))
+            })
+            .collect::<Vec<Result<PartData, SetupError>>>()
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?;
         let mut bins = Vec::with_capacity(problem.bins.len());
         for (i, b) in problem.bins.iter().enumerate() {
             let container = importer
