@@ -856,6 +856,12 @@ impl<'a> Solver<'a> {
                 }
                 let n = f.normal();
                 let (d1, d2) = ((p - f.a).dot(n), (q - f.a).dot(n));
+                // Wholly behind f's line, or beyond both the band and the leaning gaps: neither
+                // touching nor leaning (most of the sheet's edges, skipped before the rest).
+                let near = d1.min(d2);
+                if d1.max(d2) < dmin || (near > dmax && near >= dmin + lean_gap) {
+                    continue;
+                }
                 let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
                 if self.parallel(&e, f) && d1.min(d2) >= dmin && d1.max(d2) <= dmax {
                     let lo = s1.min(s2).max(0.0);
