@@ -1487,6 +1487,14 @@ impl<'a> Solver<'a> {
 /// The mean touching weight of a leaning edge whose gap runs linearly from `ga` to `gb`: 1 at
 /// the separation `dmin`, falling linearly to 0 at `dmin + width`, 0 below `dmin` (the pose
 /// collides there).
+/// Runs `work` on a thread of rayon's pool. The search's parallel steps are many and short (a
+/// batch of collision tests, the values of one type's docks): started from a worker, each is
+/// shared with the other threads and the starting thread takes its part, instead of the pool
+/// being woken from outside and the caller sleeping until the step is done.
+fn in_pool<R: Send>(work: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| work())
+}
+
 fn lean_weight(ga: f64, gb: f64, dmin: f64, width: f64) -> f64 {
     // ∫ of the weight over the gap, from dmin: x − x²/(2·width) up to width, then width/2.
     let integral = |g: f64| {
@@ -1543,18 +1551,21 @@ pub fn solve(
     progress: &dyn Fn(Progress),
 ) -> Result<Solved, SetupError> {
     let start = Instant::now();
-    let mut solver = Solver::new(problem, budget.seed)?;
-    // Which part types fit an empty bin at all.
-    let mut fits_nowhere = Vec::new();
-    for part in 0..problem.parts.len() {
-        let fits = (0..solver.bins.len()).any(|b| {
-            let sheet = solver.empty_sheet(b);
-            solver.best_pose(&sheet, part).is_some()
-        });
-        if !fits {
-            fits_nowhere.push(part);
+    let (mut solver, fits_nowhere) = in_pool(|| {
+        let mut solver = Solver::new(problem, budget.seed)?;
+        // Which part types fit an empty bin at all.
+        let mut fits_nowhere = Vec::new();
+        for part in 0..problem.parts.len() {
+            let fits = (0..solver.bins.len()).any(|b| {
+                let sheet = solver.empty_sheet(b);
+                solver.best_pose(&sheet, part).is_some()
+            });
+            if !fits {
+                fits_nowhere.push(part);
+            }
         }
-    }
+        Ok::<_, SetupError>((solver, fits_nowhere))
+    })?;
     let mut copies: Vec<(usize, usize)> = problem
         .parts
         .iter()
@@ -1571,7 +1582,7 @@ pub fn solve(
     let mut used = vec![0usize; problem.bins.len()];
     let mut sheets = Vec::new();
     let unit_bias = vec![1.0; problem.parts.len()];
-    let mut unplaced = solver.insert(&mut sheets, &mut used, &copies, &unit_bias);
+    let mut unplaced = in_pool(|| solver.insert(&mut sheets, &mut used, &copies, &unit_bias));
     let mut best = (sheets.clone(), unplaced.clone());
     let mut best_obj = solver.objective(&sheets, unplaced.len());
     let report = |it: usize, sheets: &[SheetState], solver: &Solver| {
@@ -1652,7 +1663,7 @@ pub fn solve(
         removed.sort_unstable();
         let mut pool: Vec<SheetState> = reopened;
         pool.append(&mut trial);
-        let left = solver.insert(&mut pool, &mut trial_used, &removed, &bias);
+        let left = in_pool(|| solver.insert(&mut pool, &mut trial_used, &removed, &bias));
         pool.retain(|s| !s.placed.is_empty());
         let obj = solver.objective(&pool, left.len());
         let cur = solver.objective(&sheets, unplaced.len());
