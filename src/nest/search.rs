@@ -103,6 +103,15 @@ const GREEDY_WINDOW: usize = 96;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
+/// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles), up to 100
+/// until they cover 75 % of the part with 20 of them or 90 % with 10; those covering half its
+/// area are tested before the polygon. Most poses tested overlap a placed part deeply (99.5 %
+/// of the docks settled on the saddle-roof sample collide), and a pole shows it without the
+/// polygon being transformed and its edges tested.
+const SURROGATE: SPSurrogateConfig = SPSurrogateConfig {
+    n_pole_limits: [(100, 0.0), (20, 0.75), (10, 0.90)],
+    ff_pole_area_ratio: 0.5,
+};
 /// Bottom-left anchors checked per parallel task: a collision test takes about a microsecond.
 const ANCHOR_CHUNK: usize = 8;
 /// Candidates checked at once when the search pops one to check: it and those next in line,
@@ -545,7 +554,7 @@ impl<'a> Solver<'a> {
     fn new(problem: &'a Problem, seed: u64) -> Result<Self, SetupError> {
         let importer = Importer::new(
             CDEConfig {
-                item_surrogate_config: SPSurrogateConfig::none(),
+                item_surrogate_config: SURROGATE,
             },
             None,
             None,
@@ -651,13 +660,16 @@ impl<'a> Solver<'a> {
         .with_reflection(pose.mirrored)
     }
 
+    /// Whether `part` at `pose` stays clear of the sheet's border and its placed parts: its
+    /// fail-fast poles first (a hit proves a collision), then its polygon.
     fn is_free(&self, sheet: &SheetState, part: usize, pose: &Pose) -> bool {
-        let d = self.d_transf(part, pose);
-        let shape = self.parts[part]
-            .item
-            .shape_cd()
-            .transform_clone(&d.compose());
-        !sheet.layout.cde().detect_poly_collision(&shape, &NoFilter)
+        let t = self.d_transf(part, pose).compose();
+        let cd = self.parts[part].item.shape_cd();
+        let cde = sheet.layout.cde();
+        if cde.detect_surrogate_collision(cd.surrogate(), &t, &NoFilter) {
+            return false;
+        }
+        !cde.detect_poly_collision(&cd.transform_clone(&t), &NoFilter)
     }
 
     /// Pushes a free pose along `dir` (a unit axis, negative) as far as it stays free.
