@@ -103,13 +103,14 @@ const GREEDY_WINDOW: usize = 96;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
-/// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles), up to 100
-/// until they cover 75 % of the part with 20 of them or 90 % with 10; those covering half its
-/// area are tested before the polygon. Most poses tested overlap a placed part deeply (99.5 %
-/// of the docks settled on the saddle-roof sample collide), and a pole shows it without the
-/// polygon being transformed and its edges tested.
+/// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles, the largest
+/// first) until they cover half the part (the share tested before the polygon), at most 8.
+/// Most poses tested overlap a placed part deeply (99.5 % of the docks settled on the
+/// saddle-roof sample collide), and a pole shows it without the polygon being transformed and
+/// its edges tested. Each further pole is a search of its own, so none is made beyond what is
+/// tested (jagua-rs's example limits, up to 100 poles, took 5 s of CPU on the 960 dome panels).
 const SURROGATE: SPSurrogateConfig = SPSurrogateConfig {
-    n_pole_limits: [(100, 0.0), (20, 0.75), (10, 0.90)],
+    n_pole_limits: [(8, 0.0), (4, 0.25), (1, 0.5)],
     ff_pole_area_ratio: 0.5,
 };
 /// Bottom-left anchors checked per parallel task: a collision test takes about a microsecond.
