@@ -104,7 +104,8 @@ const GREEDY_WINDOW: usize = 96;
 /// about as long.
 const VALUE_CHUNK: usize = 16;
 /// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles, the largest
-/// first) until they cover half the part (the share tested before the polygon), at most 8.
+/// first) until they cover half the part (the share tested before the polygon), or 4 once they
+/// cover a quarter, 8 at most.
 /// Most poses tested overlap a placed part deeply (99.5 % of the docks settled on the
 /// saddle-roof sample collide), and a pole shows it without the polygon being transformed and
 /// its edges tested. Each further pole is a search of its own, so none is made beyond what is
