@@ -986,6 +986,10 @@ impl<'a> Solver<'a> {
                     .collect()
             })
             .collect();
+        let new_matches: Vec<Vec<(usize, Edge)>> = matches
+            .iter()
+            .map(|m| m.iter().filter(|(k, _)| *k >= new_from).copied().collect())
+            .collect();
         for i in 0..edges.len() {
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
@@ -993,10 +997,14 @@ impl<'a> Solver<'a> {
                     continue;
                 }
                 for (k1, f1) in &matches[i] {
-                    for (k2, f2) in &matches[j] {
-                        if *k1 < new_from && *k2 < new_from {
-                            continue;
-                        }
+                    // At least one of the two obstacle edges new: an old one pairs only with
+                    // the new ones (in the same order).
+                    let partners = if *k1 < new_from {
+                        &new_matches[j]
+                    } else {
+                        &matches[j]
+                    };
+                    for (_, f2) in partners {
                         let (n1, n2) = (f1.normal(), f2.normal());
                         let det = n1.perp_dot(n2);
                         if det.abs() <= LOCK_SINE {
