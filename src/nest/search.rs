@@ -1717,3 +1717,58 @@ pub fn solve(
         time_s: start.elapsed().as_secs_f64(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use std::cmp::Reverse;
+
+    /// One step on the candidates' queue: push a value (many equal, so the index breaks ties),
+    /// pop one, or take up to n and put them back as the look-ahead does.
+    #[derive(Debug, Clone)]
+    enum Step {
+        Push(i8),
+        Pop,
+        LookAhead(usize),
+    }
+
+    fn step() -> impl Strategy<Value = Step> {
+        prop_oneof![
+            any::<i8>().prop_map(Step::Push),
+            Just(Step::Pop),
+            (1usize..6).prop_map(Step::LookAhead),
+        ]
+    }
+
+    proptest! {
+        /// Entries a look-ahead took and put back wait in front of the heap; the queue still
+        /// pops exactly in the order a plain heap of the same pushes does.
+        #[test]
+        fn the_queue_pops_in_heap_order(steps in prop::collection::vec(step(), 0..200)) {
+            let mut queue = Queue::default();
+            let mut heap = BinaryHeap::new();
+            let mut next = 0;
+            for s in steps {
+                match s {
+                    Step::Push(v) => {
+                        queue.push(Key(f64::from(v), Reverse(next)));
+                        heap.push(Key(f64::from(v), Reverse(next)));
+                        next += 1;
+                    }
+                    Step::Pop => {
+                        prop_assert_eq!(queue.pop().map(|k| k.1 .0), heap.pop().map(|k| k.1 .0));
+                    }
+                    Step::LookAhead(n) => {
+                        let taken: Vec<Key> = (0..n).map_while(|_| queue.pop()).collect();
+                        queue.unpop(taken);
+                    }
+                }
+            }
+            while let Some(k) = heap.pop() {
+                prop_assert_eq!(queue.pop().map(|k| k.1 .0), Some(k.1 .0));
+            }
+            prop_assert!(queue.pop().is_none());
+        }
+    }
+}
