@@ -708,7 +708,7 @@ impl<'a> Solver<'a> {
         let mut starts: Vec<(usize, Pose)> = Vec::new();
         for (oi, anchors) in anchors {
             let o = this.problem.parts[part].orientations[oi];
-            let lo = this.parts[part].oriented[oi].0;
+            let (lo, hi) = this.parts[part].oriented[oi];
             let mut free: Vec<(f64, Pose)> = anchors
                 .par_iter()
                 .with_min_len(ANCHOR_CHUNK)
@@ -718,7 +718,6 @@ impl<'a> Solver<'a> {
                         mirrored: o.mirrored,
                         translation: a - lo,
                     };
-                    let (lo, hi) = this.parts[part].oriented[oi];
                     this.is_free(sheet, part, &pose)
                         .then(|| (score(&pose, lo, hi), pose))
                 })
