@@ -707,17 +707,12 @@ impl<'a> Solver<'a> {
         let this = &*self;
         let mut starts: Vec<(usize, Pose)> = Vec::new();
         for (oi, anchors) in anchors {
-            let o = this.problem.parts[part].orientations[oi];
             let (lo, hi) = this.parts[part].oriented[oi];
             let mut free: Vec<(f64, Pose)> = anchors
                 .par_iter()
                 .with_min_len(ANCHOR_CHUNK)
                 .filter_map(|&a| {
-                    let pose = Pose {
-                        rotation_deg: o.rotation_deg,
-                        mirrored: o.mirrored,
-                        translation: a - lo,
-                    };
+                    let pose = this.pose_of(part, oi, a - lo);
                     this.is_free(sheet, part, &pose)
                         .then(|| (score(&pose, lo, hi), pose))
                 })
@@ -1183,16 +1178,27 @@ impl<'a> Solver<'a> {
                     .into_par_iter()
                     .flat_map_iter(|oi| self.docks(sheet, p, oi, new_from))
                     .collect();
-                let b = base(self, p);
-                docks
-                    .par_iter_mut()
-                    .with_min_len(VALUE_CHUNK)
-                    .for_each(|c| {
-                        c.value = bias[p] * self.value(sheet, p, c.orient, c.translation, b);
-                    });
+                self.revalue(sheet, &mut docks, bias, base);
                 docks
             })
             .collect()
+    }
+
+    /// Sets each candidate's value on `sheet` (scaled by its type's `bias`), in parallel.
+    fn revalue(
+        &self,
+        sheet: &SheetState,
+        cands: &mut [Cand],
+        bias: &[f64],
+        base: &(impl Fn(&Self, usize) -> f64 + Sync),
+    ) {
+        cands
+            .par_iter_mut()
+            .with_min_len(VALUE_CHUNK)
+            .for_each(|c| {
+                c.value = bias[c.part]
+                    * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
+            });
     }
 
     /// Fills `sheet` greedily from `left`: at each step the free pose of highest value over the
@@ -1435,13 +1441,7 @@ impl<'a> Solver<'a> {
                 scratch.push(Cand { kind, ..c });
             }
             live = kept;
-            scratch
-                .par_iter_mut()
-                .with_min_len(VALUE_CHUNK)
-                .for_each(|c| {
-                    c.value = bias[c.part]
-                        * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
-                });
+            self.revalue(sheet, &mut scratch, bias, &base);
             for c in scratch.drain(..) {
                 push(c, &mut cands, &mut alive, &mut live, &mut queue);
             }
