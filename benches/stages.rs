@@ -1,11 +1,16 @@
 //! The pipeline's stages on the freeform pavilion surface (NURBS) at 10k and 100k seeds:
-//! seeds, planarize with uv / curvature / exact (TPI, cuts and quality included), plates — and
-//! a plain spade Delaunay triangulation of the same uv points as the reference the
-//! planarization is measured against (target: exact ≤ 8 × Delaunay).
+//! surface sampling (the report's summary grid, and the local geometry at every seed), seeds,
+//! planarize with uv / curvature / exact (TPI, cuts and quality included), the TPI vertices of
+//! the exact triangulation on their own, plates — and a plain spade Delaunay triangulation of
+//! the same uv points as the reference the planarization is measured against (target: exact
+//! ≤ 8 × Delaunay).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use plateshell::job::{self, Job, NeighbourStrategy};
-use plateshell::planarize::{planarize, PlanarizeInput};
+use plateshell::pipeline::SUMMARY_SAMPLES;
+use plateshell::planarize::neighbours::{self, Neighbourhood};
+use plateshell::planarize::tpi::triangle_vertices;
+use plateshell::planarize::{planarize, PlanarizeInput, SeedPoint};
 use plateshell::{fabricate, ornament, surface};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::path::Path;
@@ -33,8 +38,23 @@ fn bench(c: &mut Criterion) {
         let job = job(cells);
         let surf = surface::build(&job.surface);
         let domain = job.surface.domain;
+        if cells == [115, 87] {
+            g.bench_with_input(
+                BenchmarkId::new("surface-summary", SUMMARY_SAMPLES * SUMMARY_SAMPLES),
+                &domain,
+                |b, d| b.iter(|| surface::summary(surf.as_ref(), d, false, SUMMARY_SAMPLES)),
+            );
+        }
         let seeds = ornament::generate(&job.ornament, surf.as_ref(), &domain).expect("seeds");
         let n = seeds.seeds.len();
+        g.bench_with_input(BenchmarkId::new("surface-geometry", n), &seeds, |b, s| {
+            b.iter(|| {
+                s.seeds
+                    .iter()
+                    .filter_map(|s| surf.geometry(s.uv.x, s.uv.y, false).ok())
+                    .count()
+            })
+        });
         g.bench_with_input(BenchmarkId::new("seeds", n), &job, |b, job| {
             b.iter(|| ornament::generate(&job.ornament, surf.as_ref(), &domain))
         });
@@ -71,6 +91,32 @@ fn bench(c: &mut Criterion) {
         let mesh = planarize(surf.as_ref(), &input, &job.planarize)
             .expect("planarizes")
             .mesh;
+        let points: Vec<SeedPoint> = seeds
+            .seeds
+            .iter()
+            .filter_map(|s| {
+                let geo = surf.geometry(s.uv.x, s.uv.y, false).ok()?;
+                Some(SeedPoint {
+                    id: s.id,
+                    uv: s.uv,
+                    geo,
+                })
+            })
+            .collect();
+        let spec = &job.planarize;
+        let (hood, _) = neighbours::build(
+            &points,
+            NeighbourStrategy::Exact,
+            spec.anisotropy_clamp,
+            spec.max_flip_rounds,
+        )
+        .expect("the exact neighbours");
+        if let Neighbourhood::Global(t) = hood {
+            let far = spec.far_factor * mesh.spacing;
+            g.bench_with_input(BenchmarkId::new("tpi", n), &t.triangles, |b, tris| {
+                b.iter(|| triangle_vertices(&points, tris, far))
+            });
+        }
         let fab = job
             .fabricate
             .clone()

@@ -37,7 +37,7 @@ use glam::{DVec2, DVec3};
 
 use rayon::prelude::*;
 use std::sync::Arc;
-use tpi::{Corner, Ctx, VKey};
+use tpi::{solve_all, triangle_refs, usable, Corner, Ctx, VKey};
 
 /// What the planarization stage needs besides the surface and the `[planarize]` spec.
 #[derive(Debug, Clone, PartialEq)]
@@ -337,23 +337,6 @@ pub fn planarize(
         neighbour_stats,
         tpi_stats: stats,
     })
-}
-
-/// The sorted plane references of a triangle's TPI vertex.
-fn triangle_refs([a, b, c]: [usize; 3]) -> [PlaneRef; 3] {
-    tpi::sorted([PlaneRef::Panel(a), PlaneRef::Panel(b), PlaneRef::Panel(c)])
-}
-
-/// A solved vertex as the untangle pass sees it: `None` when flagged far or degenerate.
-fn usable((p, flags): (DVec3, u8)) -> Option<DVec3> {
-    (flags & (tpi::FLAG_FAR | tpi::FLAG_DEGENERATE) == 0).then_some(p)
-}
-
-/// The TPI vertex of every triangle.
-fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
-    all.par_iter()
-        .map(|&t| ctx.solve(triangle_refs(t)))
-        .collect()
 }
 
 /// Peels the hull slivers whose vertex is far or degenerate ([`peel::peel_hull`]) off the

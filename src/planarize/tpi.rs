@@ -260,6 +260,45 @@ impl Ctx<'_> {
     }
 }
 
+/// The TPI vertex of each triangle `[a, b, c]` of `seeds`: where the three seeds' tangent
+/// planes meet, solved about their centroid exactly as the planarization solves a global
+/// triangulation's vertices, or `None` where the planes are degenerate (|det| below
+/// [`TPI_MIN_DET`]) or meet farther than `far_dist` from that centroid (the planarization uses
+/// `far_factor` × the seed spacing). In parallel, in triangle order.
+pub fn triangle_vertices(
+    seeds: &[SeedPoint],
+    triangles: &[[usize; 3]],
+    far_dist: f64,
+) -> Vec<Option<DVec3>> {
+    let ctx = Ctx {
+        seeds,
+        tangents: seeds.iter().map(SeedPoint::tangent_plane).collect(),
+        cuts: Vec::new(),
+        far_dist,
+        // Only the far rays of open fans use these; a triangle's vertex does not.
+        ray_len: 0.0,
+        centre: DVec3::ZERO,
+    };
+    solve_all(&ctx, triangles).into_iter().map(usable).collect()
+}
+
+/// The sorted plane references of a triangle's TPI vertex.
+pub(crate) fn triangle_refs([a, b, c]: [usize; 3]) -> [PlaneRef; 3] {
+    sorted([PlaneRef::Panel(a), PlaneRef::Panel(b), PlaneRef::Panel(c)])
+}
+
+/// A solved vertex as the untangle pass sees it: `None` when flagged far or degenerate.
+pub(crate) fn usable((p, flags): (DVec3, u8)) -> Option<DVec3> {
+    (flags & (FLAG_FAR | FLAG_DEGENERATE) == 0).then_some(p)
+}
+
+/// The TPI vertex of every triangle.
+pub(crate) fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
+    all.par_iter()
+        .map(|&t| ctx.solve(triangle_refs(t)))
+        .collect()
+}
+
 /// Sorted triple of refs.
 pub(crate) fn sorted(mut r: [PlaneRef; 3]) -> [PlaneRef; 3] {
     r.sort_unstable();
@@ -531,6 +570,52 @@ mod tests {
             (index(), index()).prop_map(|(a, b)| VKey::Local(a, b)),
             (index(), index()).prop_map(|(a, b)| VKey::Arc(a, b)),
         ]
+    }
+
+    /// Seeds on a sphere of radius `r` about the origin at (longitude, latitude) in degrees.
+    fn sphere_seeds(r: f64, at: &[(f64, f64)]) -> Vec<SeedPoint> {
+        use crate::surface::{analytic::Sphere, Surface};
+        let sphere = Sphere::new(r, DVec3::ZERO);
+        at.iter()
+            .enumerate()
+            .map(|(id, &(u, v))| SeedPoint {
+                id,
+                uv: glam::DVec2::new(u, v),
+                geo: sphere.geometry(u, v, false).expect("off the poles"),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn three_tangent_planes_of_a_sphere_meet_on_its_axis() {
+        // Seeds at latitude φ, 120° apart: by symmetry the planes meet on the z axis, where
+        // the tangent plane n·x = R with n = (cos φ, 0, sin φ) gives z = R / sin φ.
+        let r = 1000.0;
+        let phi = 60f64;
+        let seeds = sphere_seeds(r, &[(0.0, phi), (120.0, phi), (240.0, phi)]);
+        let v = triangle_vertices(&seeds, &[[0, 1, 2], [2, 0, 1]], 10.0 * r);
+        let expected = DVec3::new(0.0, 0.0, r / phi.to_radians().sin());
+        for p in &v {
+            let p = p.expect("a usable vertex");
+            assert!((p - expected).length() < 1e-9 * r, "{p} against {expected}");
+        }
+        // The triple is solved in one canonical order, whichever way the triangle is listed.
+        assert_eq!(v[0], v[1]);
+    }
+
+    #[test]
+    fn far_and_degenerate_vertices_are_not_usable() {
+        let r = 1000.0;
+        // Near the equator the planes meet far up the axis (R / sin 1° ≈ 57 R).
+        let low = sphere_seeds(r, &[(0.0, 1.0), (120.0, 1.0), (240.0, 1.0)]);
+        assert_eq!(triangle_vertices(&low, &[[0, 1, 2]], 10.0 * r), vec![None]);
+        assert!(triangle_vertices(&low, &[[0, 1, 2]], 100.0 * r)[0].is_some());
+        // Three seeds on one meridian: their normals are coplanar, the planes share a line.
+        let meridian = sphere_seeds(r, &[(0.0, 10.0), (0.0, 20.0), (0.0, 30.0)]);
+        assert_eq!(
+            triangle_vertices(&meridian, &[[0, 1, 2]], 1e9 * r),
+            vec![None]
+        );
     }
 
     proptest! {
