@@ -400,6 +400,11 @@ struct SheetState {
     edges: Vec<Edge>,
     /// Edge indices per direction bucket.
     index: Vec<Vec<usize>>,
+    /// Per part type: every dock of it against the obstacle edges below this index was tried
+    /// and settles nowhere free. Placing parts only adds obstacles, so that stays true and a
+    /// later fill of the sheet makes the type's docks from there on: an improvement step offers
+    /// the removed parts to every unchanged sheet, most of them full.
+    docks_tried: Vec<usize>,
 }
 
 impl SheetState {
@@ -644,6 +649,7 @@ impl<'a> Solver<'a> {
             area: 0.0,
             edges: Vec::new(),
             index: vec![Vec::new(); n_buckets()],
+            docks_tried: vec![0; self.parts.len()],
         };
         for &w in &self.bins[bin].walls {
             sheet.add_edge(w);
@@ -1159,21 +1165,20 @@ impl<'a> Solver<'a> {
         next
     }
 
-    /// The docks of each of `types` in every orientation against the obstacle edges from
-    /// `new_from` on, valued, in the order [`Solver::docks`] lists them. The types are worked
+    /// The docks of each of `types` (part type, `new_from`) in every orientation against the
+    /// obstacle edges from its `new_from` on, valued, in the order [`Solver::docks`] lists them. The types are worked
     /// on in parallel, and so are their orientations and the values of one type's docks; the
     /// result does not depend on the thread count.
     fn valued_docks(
         &self,
         sheet: &SheetState,
-        types: &[usize],
-        new_from: usize,
+        types: &[(usize, usize)],
         bias: &[f64],
         base: &(impl Fn(&Self, usize) -> f64 + Sync),
     ) -> Vec<Vec<Cand>> {
         types
             .par_iter()
-            .map(|&p| {
+            .map(|&(p, new_from)| {
                 let mut docks: Vec<Cand> = (0..self.problem.parts[p].orientations.len())
                     .into_par_iter()
                     .flat_map_iter(|oi| self.docks(sheet, p, oi, new_from))
@@ -1246,6 +1251,8 @@ impl<'a> Solver<'a> {
         let mut next = 0;
         let mut in_window = 0;
         let mut active = vec![false; n];
+        // Per type: the docks made so far in this fill use the obstacle edges below this.
+        let mut made_to = vec![0usize; n];
         let mut cands: Vec<Cand> = Vec::new();
         let mut alive: Vec<bool> = Vec::new();
         let mut live: Vec<usize> = Vec::new();
@@ -1280,7 +1287,15 @@ impl<'a> Solver<'a> {
                 in_window += 1;
                 admitted.push(p);
             }
-            let valued = self.valued_docks(sheet, &admitted, 0, bias, &base);
+            // Each type's docks from the edges its earlier fills of this sheet have not tried.
+            let from: Vec<(usize, usize)> = admitted
+                .iter()
+                .map(|&p| (p, sheet.docks_tried[p]))
+                .collect();
+            let valued = self.valued_docks(sheet, &from, bias, &base);
+            for &p in &admitted {
+                made_to[p] = sheet.edges.len();
+            }
             for (&p, docks) in admitted.iter().zip(valued) {
                 for c in docks {
                     push(c, &mut cands, &mut alive, &mut live, &mut queue);
@@ -1379,7 +1394,14 @@ impl<'a> Solver<'a> {
             if admit {
                 continue;
             }
-            let Some(c) = chosen else { return };
+            let Some(c) = chosen else {
+                // Every candidate was popped: each type with copies left has tried all the docks
+                // made for it, and they settle nowhere free.
+                for p in (0..n).filter(|&p| count[p] > 0) {
+                    sheet.docks_tried[p] = sheet.docks_tried[p].max(made_to[p]);
+                }
+                return;
+            };
             let Some(k) = left.iter().position(|&(p, _)| p == c.part) else {
                 return;
             };
@@ -1446,9 +1468,13 @@ impl<'a> Solver<'a> {
                 push(c, &mut cands, &mut alive, &mut live, &mut queue);
             }
             // Docks against the new part's edges.
-            let window: Vec<usize> = (0..n).filter(|&p| active[p]).collect();
+            let window: Vec<(usize, usize)> =
+                (0..n).filter(|&p| active[p]).map(|p| (p, e0)).collect();
+            for &(p, _) in &window {
+                made_to[p] = sheet.edges.len();
+            }
             for c in self
-                .valued_docks(sheet, &window, e0, bias, &base)
+                .valued_docks(sheet, &window, bias, &base)
                 .into_iter()
                 .flatten()
             {
@@ -1738,6 +1764,93 @@ mod tests {
             Just(Step::Pop),
             (1usize..6).prop_map(Step::LookAhead),
         ]
+    }
+
+    /// A problem of `parts` (each in 0° and 180°) on 1000 × 600 bins, 2 mm apart.
+    fn problem(parts: Vec<Vec<DVec2>>) -> Problem {
+        let orientations = || {
+            [0.0, 180.0]
+                .map(|rotation_deg| Orientation {
+                    rotation_deg,
+                    mirrored: false,
+                })
+                .to_vec()
+        };
+        let bin = [(0.0, 0.0), (1000.0, 0.0), (1000.0, 600.0), (0.0, 600.0)].map(DVec2::from);
+        Problem {
+            parts: parts
+                .into_iter()
+                .map(|shape| PartType {
+                    shape,
+                    orientations: orientations(),
+                    demand: 8,
+                })
+                .collect(),
+            bins: vec![BinType {
+                shape: ext_shape_of(&bin),
+                stock: usize::MAX,
+                cost: 1,
+                area: 600_000.0,
+            }],
+            separation: 2.0,
+            clearance: clearance(2.0, 1000.0),
+            min_bins: 0,
+        }
+    }
+
+    /// Convex pentagons of circumradius 40–160 mm, corners jittered, from `seed`.
+    fn pentagons(seed: u64, n: usize) -> Vec<Vec<DVec2>> {
+        let mut rng = Rng(seed);
+        (0..n)
+            .map(|_| {
+                let r = 40.0 + 120.0 * rng.unit();
+                (0..5)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * (k as f64 + 0.3 * rng.unit()) / 5.0;
+                        DVec2::from_angle(a) * r
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(12))]
+        /// A fill of a sheet that earlier fills left full makes each type's docks only against
+        /// the edges they have not tried; it places exactly what a fill that makes every dock
+        /// again places, and draws the same random numbers.
+        #[test]
+        fn tried_docks_are_not_made_again(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 12));
+            let fill_twice = |forget: bool| {
+                let mut solver = Solver::new(&problem, seed).expect("valid parts");
+                let mut sheet = solver.empty_sheet(0);
+                let ones = vec![1.0; problem.parts.len()];
+                // The large half first (more than one sheet holds), then the rest with what
+                // did not fit, under another bias.
+                let mut left: Vec<(usize, usize)> =
+                    (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
+                solver.fill(&mut sheet, &mut left, &ones);
+                let overfull = !left.is_empty();
+                if forget {
+                    sheet.docks_tried.iter_mut().for_each(|d| *d = 0);
+                }
+                left.extend((6..12).flat_map(|p| [(p, 0), (p, 1)]));
+                let bias: Vec<f64> = (0..problem.parts.len())
+                    .map(|p| 0.8 + 0.03 * p as f64)
+                    .collect();
+                solver.fill(&mut sheet, &mut left, &bias);
+                let placed: Vec<(usize, usize, [u64; 2])> = sheet
+                    .placed
+                    .iter()
+                    .map(|p| (p.part, p.copy, p.pose.translation.to_array().map(f64::to_bits)))
+                    .collect();
+                (placed, left, solver.rng.0, overfull)
+            };
+            let (remembered, forgotten) = (fill_twice(false), fill_twice(true));
+            prop_assert!(remembered.3, "the first fill leaves copies, and tried docks");
+            prop_assert_eq!(remembered, forgotten);
+        }
     }
 
     proptest! {
