@@ -11,7 +11,8 @@
 //! `NEST_ONCE=1000 cargo bench --bench nest` nests that many hexagons once and prints the
 //! sheets, the lower bounds (the best and the area's) and the time instead of benchmarking;
 //! `NEST_SET=dome` nests the dome's plates instead (`NEST_ONCE` then only switches to the single
-//! run). `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the construction only);
+//! run). `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the construction only),
+//! `NEST_SEED=s` the search's seed (1);
 //! `NEST_DUMP=path` writes the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
@@ -210,6 +211,9 @@ fn main() {
             .and_then(|v| v.parse().ok())
         {
             spec.max_iterations = it;
+        }
+        if let Some(seed) = std::env::var("NEST_SEED").ok().and_then(|v| v.parse().ok()) {
+            spec.random_seed = seed;
         }
         let layout = nest_parts(&ps, &spec, &|_| {});
         let s = &layout.summary;
