@@ -1166,15 +1166,19 @@ impl<'a> Solver<'a> {
     }
 
     /// The docks of each of `types` (part type, `new_from`) in every orientation against the
-    /// obstacle edges from its `new_from` on, valued, in the order [`Solver::docks`] lists them. The types are worked
-    /// on in parallel, and so are their orientations and the values of one type's docks; the
-    /// result does not depend on the thread count.
+    /// obstacle edges from its `new_from` on, valued, in the order [`Solver::docks`] lists
+    /// them. With `precheck`, those that settle nowhere free now are dropped before they are
+    /// valued: placing parts only adds obstacles, so their check when popped would fail too, and
+    /// the search goes on exactly as if they had been queued. The types are worked on in
+    /// parallel, and so are their orientations, the checks and the values of one type's docks;
+    /// the result does not depend on the thread count.
     fn valued_docks(
         &self,
         sheet: &SheetState,
         types: &[(usize, usize)],
         bias: &[f64],
         base: &(impl Fn(&Self, usize) -> f64 + Sync),
+        precheck: bool,
     ) -> Vec<Vec<Cand>> {
         types
             .par_iter()
@@ -1183,6 +1187,12 @@ impl<'a> Solver<'a> {
                     .into_par_iter()
                     .flat_map_iter(|oi| self.docks(sheet, p, oi, new_from))
                     .collect();
+                if precheck {
+                    docks = docks
+                        .into_par_iter()
+                        .filter(|c| self.check(sheet, c).is_some())
+                        .collect();
+                }
                 self.revalue(sheet, &mut docks, bias, base);
                 docks
             })
@@ -1217,6 +1227,22 @@ impl<'a> Solver<'a> {
     /// fit this sheet; a type leaves it when its copies are placed or its bottom-left search
     /// finds no room, and the next largest type enters.
     fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
+        // A sheet that starts full (an unchanged one an improvement step offers the removed
+        // parts) leaves almost every dock colliding, and all of them get checked: they are
+        // checked as they are made and only the free ones valued (see `valued_docks`).
+        let started_full = !sheet.placed.is_empty();
+        self.fill_checking(sheet, left, bias, started_full);
+    }
+
+    /// [`Solver::fill`], checking the docks of the types it admits as they are made when
+    /// `precheck` is set (the same placements either way).
+    fn fill_checking(
+        &mut self,
+        sheet: &mut SheetState,
+        left: &mut Vec<(usize, usize)>,
+        bias: &[f64],
+        precheck: bool,
+    ) {
         let n = self.problem.parts.len();
         let mut count = vec![0usize; n];
         for &(p, _) in left.iter() {
@@ -1292,7 +1318,7 @@ impl<'a> Solver<'a> {
                 .iter()
                 .map(|&p| (p, sheet.docks_tried[p]))
                 .collect();
-            let valued = self.valued_docks(sheet, &from, bias, &base);
+            let valued = self.valued_docks(sheet, &from, bias, &base, precheck);
             for &p in &admitted {
                 made_to[p] = sheet.edges.len();
             }
@@ -1474,7 +1500,7 @@ impl<'a> Solver<'a> {
                 made_to[p] = sheet.edges.len();
             }
             for c in self
-                .valued_docks(sheet, &window, bias, &base)
+                .valued_docks(sheet, &window, bias, &base, false)
                 .into_iter()
                 .flatten()
             {
@@ -1531,9 +1557,6 @@ impl<'a> Solver<'a> {
     }
 }
 
-/// The mean touching weight of a leaning edge whose gap runs linearly from `ga` to `gb`: 1 at
-/// the separation `dmin`, falling linearly to 0 at `dmin + width`, 0 below `dmin` (the pose
-/// collides there).
 /// Runs `work` on a thread of rayon's pool. The search's parallel steps are many and short (a
 /// batch of collision tests, the values of one type's docks): started from a worker, each is
 /// shared with the other threads and the starting thread takes its part, instead of the pool
@@ -1542,6 +1565,9 @@ fn in_pool<R: Send>(work: impl FnOnce() -> R + Send) -> R {
     rayon::scope(|_| work())
 }
 
+/// The mean touching weight of a leaning edge whose gap runs linearly from `ga` to `gb`: 1 at
+/// the separation `dmin`, falling linearly to 0 at `dmin + width`, 0 below `dmin` (the pose
+/// collides there).
 fn lean_weight(ga: f64, gb: f64, dmin: f64, width: f64) -> f64 {
     // ∫ of the weight over the gap, from dmin: x − x²/(2·width) up to width, then width/2.
     let integral = |g: f64| {
@@ -1817,12 +1843,15 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(12))]
         /// A fill of a sheet that earlier fills left full makes each type's docks only against
-        /// the edges they have not tried; it places exactly what a fill that makes every dock
-        /// again places, and draws the same random numbers.
+        /// the edges they have not tried, and checks them before valuing them; it places
+        /// exactly what a fill that makes every dock again, or values them all, places, and
+        /// draws the same random numbers.
         #[test]
         fn tried_docks_are_not_made_again(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 12));
-            let fill_twice = |forget: bool| {
+            // How the second fill runs: remembering the first one's tries (checking its
+            // docks as they are made, as `fill` does on a full sheet, or not) or forgetting them.
+            let fill_twice = |forget: bool, precheck: bool| {
                 let mut solver = Solver::new(&problem, seed).expect("valid parts");
                 let mut sheet = solver.empty_sheet(0);
                 let ones = vec![1.0; problem.parts.len()];
@@ -1839,7 +1868,7 @@ mod tests {
                 let bias: Vec<f64> = (0..problem.parts.len())
                     .map(|p| 0.8 + 0.03 * p as f64)
                     .collect();
-                solver.fill(&mut sheet, &mut left, &bias);
+                solver.fill_checking(&mut sheet, &mut left, &bias, precheck);
                 let placed: Vec<(usize, usize, [u64; 2])> = sheet
                     .placed
                     .iter()
@@ -1847,9 +1876,10 @@ mod tests {
                     .collect();
                 (placed, left, solver.rng.0, overfull)
             };
-            let (remembered, forgotten) = (fill_twice(false), fill_twice(true));
+            let remembered = fill_twice(false, true);
             prop_assert!(remembered.3, "the first fill leaves copies, and tried docks");
-            prop_assert_eq!(remembered, forgotten);
+            prop_assert_eq!(&remembered, &fill_twice(true, true));
+            prop_assert_eq!(&remembered, &fill_twice(false, false));
         }
     }
 
