@@ -10,7 +10,7 @@ use plateshell::job::{self, Job, NeighbourStrategy};
 use plateshell::pipeline::SUMMARY_SAMPLES;
 use plateshell::planarize::neighbours::{self, Neighbourhood};
 use plateshell::planarize::tpi::triangle_vertices;
-use plateshell::planarize::{planarize, PlanarizeInput, SeedPoint};
+use plateshell::planarize::{planarize, PlanarizeInput};
 use plateshell::{fabricate, ornament, surface};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::path::Path;
@@ -91,21 +91,11 @@ fn bench(c: &mut Criterion) {
         let mesh = planarize(surf.as_ref(), &input, &job.planarize)
             .expect("planarizes")
             .mesh;
-        let points: Vec<SeedPoint> = seeds
-            .seeds
-            .iter()
-            .filter_map(|s| {
-                let geo = surf.geometry(s.uv.x, s.uv.y, false).ok()?;
-                Some(SeedPoint {
-                    id: s.id,
-                    uv: s.uv,
-                    geo,
-                })
-            })
-            .collect();
+        // The seeds with the geometry the planarization evaluated.
+        let points = &mesh.seeds;
         let spec = &job.planarize;
         let (hood, _) = neighbours::build(
-            &points,
+            points,
             NeighbourStrategy::Exact,
             spec.anisotropy_clamp,
             spec.max_flip_rounds,
@@ -114,7 +104,7 @@ fn bench(c: &mut Criterion) {
         if let Neighbourhood::Global(t) = hood {
             let far = spec.far_factor * mesh.spacing;
             g.bench_with_input(BenchmarkId::new("tpi", n), &t.triangles, |b, tris| {
-                b.iter(|| triangle_vertices(&points, tris, far))
+                b.iter(|| triangle_vertices(points, tris, far))
             });
         }
         let fab = job
