@@ -114,6 +114,11 @@ const SURROGATE: SPSurrogateConfig = SPSurrogateConfig {
     n_pole_limits: [(8, 0.0), (4, 0.25), (1, 0.5)],
     ff_pole_area_ratio: 0.5,
 };
+/// Obstacle edges per bounding box in a direction bucket of a sheet's index (see [`Bucket`]):
+/// edges are added part by part, so a run of 8 holds the edges of a few neighbouring parts
+/// (two per part in the busiest buckets, of the edges along the sheet), and its box is near a
+/// pose only where those parts are.
+const BLOCK: usize = 8;
 /// Bottom-left anchors checked per parallel task: a collision test takes about a microsecond.
 const ANCHOR_CHUNK: usize = 8;
 /// Candidates checked at once when the search pops one to check: it and those next in line,
@@ -398,8 +403,8 @@ struct SheetState {
     area: f64,
     /// Obstacle edges: the walls and every placed part's edges.
     edges: Vec<Edge>,
-    /// Edge indices per direction bucket.
-    index: Vec<Vec<usize>>,
+    /// The edges per direction bucket.
+    index: Vec<Bucket>,
     /// Per part type: every dock of it against the obstacle edges below this index was tried
     /// and settles nowhere free. Placing parts only adds obstacles, so that stays true and a
     /// later fill of the sheet makes the type's docks from there on: an improvement step offers
@@ -407,26 +412,104 @@ struct SheetState {
     docks_tried: Vec<usize>,
 }
 
+/// The obstacle edges of one direction bucket, in the order they were added, and the bounding
+/// box of each run of [`BLOCK`] of them: a search near a pose skips the runs far from it and
+/// meets the edges it keeps in the same order as a full scan.
+#[derive(Clone, Default)]
+struct Bucket {
+    edges: Vec<usize>,
+    /// (lo, hi) of edges[BLOCK·i ..][.. BLOCK].
+    blocks: Vec<(DVec2, DVec2)>,
+}
+
+impl Bucket {
+    fn push(&mut self, i: usize, e: &Edge) {
+        let (lo, hi) = (e.a.min(e.b()), e.a.max(e.b()));
+        if self.edges.len().is_multiple_of(BLOCK) {
+            self.blocks.push((lo, hi));
+        } else if let Some(b) = self.blocks.last_mut() {
+            *b = (b.0.min(lo), b.1.max(hi));
+        }
+        self.edges.push(i);
+    }
+
+    /// Visits the edges of the runs whose box meets the box `lo`–`hi`, in order.
+    fn visit_near(&self, lo: DVec2, hi: DVec2, mut visit: impl FnMut(usize)) {
+        for (k, (a, b)) in self.blocks.iter().enumerate() {
+            if a.cmple(hi).all() && lo.cmple(*b).all() {
+                let end = (BLOCK * (k + 1)).min(self.edges.len());
+                for &i in &self.edges[BLOCK * k..end] {
+                    visit(i);
+                }
+            }
+        }
+    }
+
+    /// The edges with an index from `from` on, in order.
+    fn from(&self, from: usize) -> &[usize] {
+        &self.edges[self.edges.partition_point(|&i| i < from)..]
+    }
+}
+
 impl SheetState {
     fn add_edge(&mut self, e: Edge) {
-        self.index[bucket_of(e.t)].push(self.edges.len());
+        self.index[bucket_of(e.t)].push(self.edges.len(), &e);
         self.edges.push(e);
     }
 
-    /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` (and some
-    /// more: every edge of the direction buckets that may hold one).
-    fn antiparallel(&self, t: DVec2) -> impl Iterator<Item = (usize, &Edge)> + '_ {
-        self.antiparallel_at(bucket_of(-t), t)
-    }
-
-    /// [`SheetState::antiparallel`] given `k`, the direction bucket of −`t`.
-    fn antiparallel_at(&self, k: usize, t: DVec2) -> impl Iterator<Item = (usize, &Edge)> + '_ {
+    /// The direction buckets that may hold an edge within LEAN_SINE of anti-parallel to a
+    /// direction whose reverse is in bucket `k`.
+    fn lean_span(k: usize) -> impl Iterator<Item = usize> {
         let n = n_buckets();
         let span = lean_buckets();
-        (0..=2 * span)
-            .map(move |j| (k + n + j - span) % n)
-            .flat_map(move |b| self.index[b].iter().map(|&i| (i, &self.edges[i])))
+        (0..=2 * span).map(move |j| (k + n + j - span) % n)
+    }
+
+    /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` with an index
+    /// from `from` on (and some more: every such edge of the direction buckets that may hold
+    /// one), given `k`, the direction bucket of −`t`.
+    fn antiparallel_from(
+        &self,
+        k: usize,
+        t: DVec2,
+        from: usize,
+    ) -> impl Iterator<Item = (usize, &Edge)> + '_ {
+        Self::lean_span(k)
+            .flat_map(move |b| {
+                self.index[b]
+                    .from(from)
+                    .iter()
+                    .map(|&i| (i, &self.edges[i]))
+            })
             .filter(move |(_, f)| f.t.dot(t) < 0.0)
+    }
+
+    /// Visits the edges [`SheetState::antiparallel_from`] gives from 0 whose box may meet the
+    /// box `lo`–`hi` (and some more: every edge of a run of the bucket whose box meets it), in
+    /// the same order, with their indices.
+    fn visit_antiparallel_near(
+        &self,
+        k: usize,
+        t: DVec2,
+        (lo, hi): (DVec2, DVec2),
+        mut visit: impl FnMut(usize, &Edge),
+    ) {
+        for b in Self::lean_span(k) {
+            self.index[b].visit_near(lo, hi, |i| {
+                let f = &self.edges[i];
+                if f.t.dot(t) < 0.0 {
+                    visit(i, f);
+                }
+            });
+        }
+    }
+
+    /// The bounding box of the obstacle edges from index `from` on, if there are any.
+    fn box_from(&self, from: usize) -> Option<(DVec2, DVec2)> {
+        self.edges.get(from..)?.iter().fold(None, |acc, e| {
+            let (lo, hi) = (e.a.min(e.b()), e.a.max(e.b()));
+            Some(acc.map_or((lo, hi), |(a, b): (DVec2, DVec2)| (a.min(lo), b.max(hi))))
+        })
     }
 }
 
@@ -436,6 +519,16 @@ struct Touch {
     length: f64,
     full: f64,
     locked: bool,
+}
+
+/// See [`Solver::contact`].
+enum Contact {
+    /// Along the obstacle edge within the touching band, over this length.
+    Along(f64),
+    /// Leaning on it, this length weighted by the gap.
+    Leaning(f64),
+    /// Neither.
+    Apart,
 }
 
 /// A candidate of the greedy construction.
@@ -648,7 +741,7 @@ impl<'a> Solver<'a> {
             boxes: Vec::new(),
             area: 0.0,
             edges: Vec::new(),
-            index: vec![Vec::new(); n_buckets()],
+            index: vec![Bucket::default(); n_buckets()],
             docks_tried: vec![0; self.parts.len()],
         };
         for &w in &self.bins[bin].walls {
@@ -844,6 +937,50 @@ impl<'a> Solver<'a> {
         e.t.perp_dot(f.t).abs() <= LEAN_SINE
     }
 
+    /// How the part edge `e`, from `p` to `q` (placed), touches the obstacle edge `f`, given the
+    /// gaps (dmin, dmax, lean gap) of [`Solver::touch`].
+    fn contact(
+        &self,
+        (p, q): (DVec2, DVec2),
+        e: &Edge,
+        f: &Edge,
+        (dmin, dmax, lean_gap): (f64, f64, f64),
+    ) -> Contact {
+        if !Self::leans(e, f) {
+            return Contact::Apart;
+        }
+        let n = f.normal();
+        let (d1, d2) = ((p - f.a).dot(n), (q - f.a).dot(n));
+        // Wholly behind f's line, or beyond both the band and the leaning gaps: neither
+        // touching nor leaning (most of the sheet's edges, skipped before the rest).
+        let near = d1.min(d2);
+        if d1.max(d2) < dmin || (near > dmax && near >= dmin + lean_gap) {
+            return Contact::Apart;
+        }
+        let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
+        if self.parallel(e, f) && d1.min(d2) >= dmin && d1.max(d2) <= dmax {
+            let lo = s1.min(s2).max(0.0);
+            let hi = s1.max(s2).min(f.len);
+            return if hi > lo {
+                Contact::Along(hi - lo)
+            } else {
+                Contact::Apart
+            };
+        }
+        // Leaning: the part of e beside f, at gaps from ga to gb.
+        if s1 == s2 {
+            return Contact::Apart;
+        }
+        let u = |s: f64| ((s - s1) / (s2 - s1)).clamp(0.0, 1.0);
+        let (u1, u2) = (u(0.0), u(f.len));
+        let (u1, u2) = (u1.min(u2), u1.max(u2));
+        if u2 <= u1 {
+            return Contact::Apart;
+        }
+        let (ga, gb) = (d1 + u1 * (d2 - d1), d1 + u2 * (d2 - d1));
+        Contact::Leaning((u2 - u1) * e.len * lean_weight(ga, gb, dmin, lean_gap))
+    }
+
     /// How the part (oriented `oi`, at `t`) runs along the obstacle edges within the touching
     /// band: the touching length, the length of its edges touched over their whole length, and
     /// whether those fully touched edges run in two directions (the pose is locked, as a jigsaw
@@ -856,6 +993,10 @@ impl<'a> Solver<'a> {
         );
         let (blo, bhi) = self.parts[part].oriented[oi];
         let lean_gap = LEAN_GAP_REL * blo.distance(bhi);
+        // An obstacle edge adds to the touching only where a point of the part's edge lies
+        // beside it (its projection on the edge's segment) at a gap from dmin to the band or
+        // the leaning gap: within `reach` of the segment. The clearance covers rounding.
+        let reach = dmin.abs().max(dmax).max((dmin + lean_gap).abs()) + c;
         let poly = &self.parts[part].polys[oi];
         let mut out = Touch::default();
         let mut first_full: Option<DVec2> = None;
@@ -864,40 +1005,15 @@ impl<'a> Solver<'a> {
             let Some(e) = Edge::new(p, q) else { continue };
             let (mut along, mut leaning) = (0.0, 0.0);
             let k = self.parts[part].reversed_buckets[oi][i];
-            for (_, f) in sheet.antiparallel_at(k, e.t) {
-                if !Self::leans(&e, f) {
-                    continue;
+            let (lo, hi) = (p.min(q) - reach, p.max(q) + reach);
+            let gaps = (dmin, dmax, lean_gap);
+            sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f| {
+                match self.contact((p, q), &e, f, gaps) {
+                    Contact::Along(l) => along += l,
+                    Contact::Leaning(l) => leaning += l,
+                    Contact::Apart => {}
                 }
-                let n = f.normal();
-                let (d1, d2) = ((p - f.a).dot(n), (q - f.a).dot(n));
-                // Wholly behind f's line, or beyond both the band and the leaning gaps: neither
-                // touching nor leaning (most of the sheet's edges, skipped before the rest).
-                let near = d1.min(d2);
-                if d1.max(d2) < dmin || (near > dmax && near >= dmin + lean_gap) {
-                    continue;
-                }
-                let (s1, s2) = ((p - f.a).dot(f.t), (q - f.a).dot(f.t));
-                if self.parallel(&e, f) && d1.min(d2) >= dmin && d1.max(d2) <= dmax {
-                    let lo = s1.min(s2).max(0.0);
-                    let hi = s1.max(s2).min(f.len);
-                    if hi > lo {
-                        along += hi - lo;
-                    }
-                    continue;
-                }
-                // Leaning: the part of e beside f, at gaps from ga to gb.
-                if s1 == s2 {
-                    continue;
-                }
-                let u = |s: f64| ((s - s1) / (s2 - s1)).clamp(0.0, 1.0);
-                let (u1, u2) = (u(0.0), u(f.len));
-                let (u1, u2) = (u1.min(u2), u1.max(u2));
-                if u2 <= u1 {
-                    continue;
-                }
-                let (ga, gb) = (d1 + u1 * (d2 - d1), d1 + u2 * (d2 - d1));
-                leaning += (u2 - u1) * e.len * lean_weight(ga, gb, dmin, lean_gap);
-            }
+            });
             out.length += (along + leaning).min(e.len);
             if along >= e.len * (1.0 - FULL_TOUCH) {
                 out.full += e.len;
@@ -940,8 +1056,8 @@ impl<'a> Solver<'a> {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
             let kb = self.parts[part].reversed_buckets[oi][i];
-            for (k, f) in sheet.antiparallel_at(kb, e.t) {
-                if k < new_from || !Self::leans(&e, f) {
+            for (_, f) in sheet.antiparallel_from(kb, e.t, new_from) {
+                if !Self::leans(&e, f) {
                     continue;
                 }
                 let n = f.normal();
@@ -973,17 +1089,28 @@ impl<'a> Solver<'a> {
         // once — at a vertex (a corner of the bin, the notch between placed parts) or apart (a
         // panel between a neighbour's slanted edge and the far wall, as in a zigzag of panels
         // wider than half the sheet).
+        // Each uses an obstacle edge from `new_from` on. At the dock, each of the two part edges
+        // has a point beside its obstacle edge within d + the part's diameter of it, and the
+        // two points are within the diameter of each other: so both obstacle edges lie within
+        // 3 diameters + 2 d of the new edges' box (and the clearance covers rounding).
+        let Some((new_lo, new_hi)) = sheet.box_from(new_from) else {
+            return dedup_docks(out, self.problem.clearance);
+        };
+        let reach = 3.0 * lo.distance(hi) + 2.0 * d + self.problem.clearance;
+        let near_new = (new_lo - reach, new_hi + reach);
         let edges: Vec<Edge> = (0..poly.len())
             .filter_map(|i| Edge::new(poly[i], poly[(i + 1) % poly.len()]))
             .collect();
         let matches: Vec<Vec<(usize, Edge)>> = edges
             .iter()
             .map(|e| {
-                sheet
-                    .antiparallel(e.t)
-                    .filter(|(_, f)| Self::leans(e, f))
-                    .map(|(k, f)| (k, *f))
-                    .collect()
+                let mut m = Vec::new();
+                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f| {
+                    if Self::leans(e, f) {
+                        m.push((k, *f));
+                    }
+                });
+                m
             })
             .collect();
         let new_matches: Vec<Vec<(usize, Edge)>> = matches
@@ -1041,24 +1168,7 @@ impl<'a> Solver<'a> {
                 }
             }
         }
-        // Docks that coincide (two edges giving the same pose) are tried once.
-        let c = self.problem.clearance;
-        out.sort_by(|a, b| {
-            a.translation
-                .x
-                .total_cmp(&b.translation.x)
-                .then(a.translation.y.total_cmp(&b.translation.y))
-        });
-        let mut kept = 0;
-        for i in 0..out.len() {
-            if kept > 0 && out[kept - 1].translation.distance(out[i].translation) < c {
-                continue;
-            }
-            out[kept] = out[i];
-            kept += 1;
-        }
-        out.truncate(kept);
-        out
+        dedup_docks(out, self.problem.clearance)
     }
 
     /// A free translation at or near a docked one: as docked, or slid along the docking edge
@@ -1557,6 +1667,27 @@ impl<'a> Solver<'a> {
     }
 }
 
+/// Docks that coincide (two edges giving the same pose, within the clearance `c`) are tried
+/// once: sorted by translation, the first of each run kept.
+fn dedup_docks(mut out: Vec<Cand>, c: f64) -> Vec<Cand> {
+    out.sort_by(|a, b| {
+        a.translation
+            .x
+            .total_cmp(&b.translation.x)
+            .then(a.translation.y.total_cmp(&b.translation.y))
+    });
+    let mut kept = 0;
+    for i in 0..out.len() {
+        if kept > 0 && out[kept - 1].translation.distance(out[i].translation) < c {
+            continue;
+        }
+        out[kept] = out[i];
+        kept += 1;
+    }
+    out.truncate(kept);
+    out
+}
+
 /// Runs `work` on a thread of rayon's pool. The search's parallel steps are many and short (a
 /// batch of collision tests, the values of one type's docks): started from a worker, each is
 /// shared with the other threads and the starting thread takes its part, instead of the pool
@@ -1911,6 +2042,44 @@ mod tests {
                 prop_assert_eq!(queue.pop().map(|k| k.1 .0), Some(k.1 .0));
             }
             prop_assert!(queue.pop().is_none());
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A bucket's search near a box meets every edge whose box meets it, in the order the
+        /// edges were added, and its edges from an index on are exactly those.
+        #[test]
+        fn a_bucket_finds_the_edges_near_a_box_in_order(
+            ends in prop::collection::vec((0.0..1000.0f64, 0.0..1000.0f64, 1.0..200.0f64), 0..60),
+            corner in (0.0..1000.0f64, 0.0..1000.0f64),
+            size in (0.0..300.0f64, 0.0..300.0f64),
+            from in 0usize..80,
+        ) {
+            let mut bucket = Bucket::default();
+            let mut all = Vec::new();
+            for (i, &(x, y, len)) in ends.iter().enumerate() {
+                let a = DVec2::new(x, y);
+                // Indices with gaps, as a bucket holds only the edges of its direction.
+                let index = 3 * i + 1;
+                let e = Edge::new(a, a + DVec2::new(len, 0.3 * len)).expect("not degenerate");
+                bucket.push(index, &e);
+                all.push((index, e));
+            }
+            let lo = DVec2::new(corner.0, corner.1);
+            let hi = lo + DVec2::new(size.0, size.1);
+            let mut found = Vec::new();
+            bucket.visit_near(lo, hi, |i| found.push(i));
+            prop_assert!(found.windows(2).all(|w| w[0] < w[1]));
+            for (i, e) in &all {
+                let (a, b) = (e.a.min(e.b()), e.a.max(e.b()));
+                if a.cmple(hi).all() && lo.cmple(b).all() {
+                    prop_assert!(found.contains(i), "edge {} meets the box but was not found", i);
+                }
+            }
+            let after: Vec<usize> = all.iter().map(|&(i, _)| i).filter(|&i| i >= from).collect();
+            prop_assert_eq!(bucket.from(from), &after[..]);
         }
     }
 }
