@@ -322,3 +322,34 @@ fn one_thread_and_many_give_the_same_layout() {
     assert_eq!(one.placements, many.placements);
     assert_eq!(one.summary.iterations, many.summary.iterations);
 }
+
+/// Panels of one shape (turned half way in their frames, moved, listed from another vertex, a
+/// hair off) nest as one part type, and each copy still lands on its own footprint: the layout
+/// keeps margin and spacing for every panel's own outline, and the grain of every copy along
+/// the sheet. Mirror images are another part unless mirroring is allowed.
+#[test]
+fn panels_of_one_shape_nest_as_one_part_and_each_lands_on_its_own_outline() {
+    let base = parts(10, 110.0, 21);
+    let turn = |p: &[DVec2], shift: DVec2| -> Vec<DVec2> {
+        let mut q: Vec<DVec2> = p.iter().map(|&v| -v + shift).collect();
+        q.rotate_left(1);
+        q[0].x += 1e-7;
+        q
+    };
+    let mirror =
+        |p: &[DVec2]| -> Vec<DVec2> { p.iter().rev().map(|v| DVec2::new(v.x, -v.y)).collect() };
+    let mut ps = base.clone();
+    ps.extend(base.iter().map(|p| turn(p, DVec2::new(37.5, -12.0))));
+    ps.extend(base.iter().map(|p| mirror(p)));
+    let grain = spec(Rotation::Grain, false);
+    let layout = nest_parts(&ps, &grain, &|_| {});
+    check(&layout, &ps, &grain);
+    assert_eq!(layout.summary.part_types, 20);
+    for pl in layout.placements.iter().flatten() {
+        assert!(pl.rotation_deg == 0.0 || pl.rotation_deg == 180.0);
+    }
+    let mirrored = spec(Rotation::Grain, true);
+    let layout = nest_parts(&ps, &mirrored, &|_| {});
+    check(&layout, &ps, &mirrored);
+    assert_eq!(layout.summary.part_types, 10);
+}

@@ -16,6 +16,7 @@
 //! on any machine fast enough to finish the iterations within the limit.
 
 mod bound;
+mod congruent;
 mod geometry;
 mod instance;
 pub mod search;
@@ -105,6 +106,9 @@ pub struct NestSummary {
     pub edge_margin_mm: f64,
     /// Extra distance kept beyond spacing and margin because touching counts as collision, mm.
     pub clearance_mm: f64,
+    /// Distinct outlines nested: panels of one shape in an allowed orientation, vertex for
+    /// vertex within a micron (the pairs of a symmetric shell), count once.
+    pub part_types: usize,
     /// Improvement iterations done (equal to the budget unless the time limit stopped it).
     pub iterations: usize,
     /// Search seed.
@@ -249,7 +253,7 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             }
         })
         .collect();
-    let part_types: Vec<PartType> = parts
+    let panel_types: Vec<PartType> = parts
         .iter()
         .map(|p| PartType {
             shape: geometry::ccw(p.clone()),
@@ -257,7 +261,25 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             demand: 1,
         })
         .collect();
-    let bounds = sheet_bounds(&part_types, spec);
+    let bounds = sheet_bounds(&panel_types, spec);
+    // Panels of one shape are one part type (see `congruent`). The tolerance stays well
+    // inside the clearance, which is what a copy a little off the nested outline uses up.
+    let shapes: Vec<Vec<DVec2>> = panel_types.iter().map(|t| t.shape.clone()).collect();
+    let panel_orientations: Vec<Vec<Orientation>> =
+        panel_types.into_iter().map(|t| t.orientations).collect();
+    let tolerance = congruent::TOLERANCE_MM.min(clearance / 4.0);
+    let groups = congruent::group(&shapes, &panel_orientations, tolerance);
+    let part_types: Vec<PartType> = groups
+        .iter()
+        .map(|g| {
+            let first = g.members[0].panel;
+            PartType {
+                shape: shapes[first].clone(),
+                orientations: panel_orientations[first].clone(),
+                demand: g.members.len(),
+            }
+        })
+        .collect();
     let problem = Problem {
         parts: part_types,
         bins,
@@ -282,7 +304,11 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             ));
             search::Solved {
                 bins: Vec::new(),
-                unplaced: (0..parts.len()).map(|p| (p, 0)).collect(),
+                unplaced: groups
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(t, g)| (0..g.members.len()).map(move |c| (t, c)))
+                    .collect(),
                 fits_nowhere: Vec::new(),
                 iterations: 0,
                 time_s: 0.0,
@@ -294,17 +320,24 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
     for (id, b) in solved.bins.iter().enumerate() {
         let stock = order[b.bin];
         let sh = &spec.sheets[stock];
-        let mut panels: Vec<usize> = b.placed.iter().map(|p| p.part).collect();
-        panels.sort_unstable();
+        let mut panels = Vec::with_capacity(b.placed.len());
         for p in &b.placed {
-            placements[p.part] = Some(Placement {
+            let (panel, pose) = groups[p.part].member_pose(
+                p.copy,
+                p.orientation,
+                p.pose.translation,
+                &panel_orientations,
+            );
+            placements[panel] = Some(Placement {
                 sheet: id,
-                x: p.pose.translation.x,
-                y: p.pose.translation.y,
-                rotation_deg: p.pose.rotation_deg.rem_euclid(360.0),
-                mirrored: p.pose.mirrored,
+                x: pose.translation.x,
+                y: pose.translation.y,
+                rotation_deg: pose.rotation_deg.rem_euclid(360.0),
+                mirrored: pose.mirrored,
             });
+            panels.push(panel);
         }
+        panels.sort_unstable();
         sheets.push(SheetUse {
             id,
             stock,
@@ -315,10 +348,16 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             utilization: b.utilization,
         });
     }
-    for &p in &solved.fits_nowhere {
-        diagnostics.push(fits_nowhere(p, &parts[p], spec));
+    for &t in &solved.fits_nowhere {
+        for m in &groups[t].members {
+            diagnostics.push(fits_nowhere(m.panel, &parts[m.panel], spec));
+        }
     }
-    let mut no_stock: Vec<usize> = solved.unplaced.iter().map(|&(p, _)| p).collect();
+    let mut no_stock: Vec<usize> = solved
+        .unplaced
+        .iter()
+        .map(|&(t, c)| groups[t].members[c].panel)
+        .collect();
     no_stock.sort_unstable();
     if !no_stock.is_empty() {
         {
@@ -355,6 +394,7 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             spacing_mm: s,
             edge_margin_mm: m,
             clearance_mm: clearance,
+            part_types: groups.len(),
             iterations: solved.iterations,
             random_seed: spec.random_seed,
             time_s: solved.time_s,

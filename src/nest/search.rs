@@ -202,6 +202,8 @@ pub struct Placed {
     pub part: usize,
     /// Copy number of that part type.
     pub copy: usize,
+    /// Index of its orientation in the part type's.
+    pub orientation: usize,
     /// The pose of the part's own coordinates on the sheet.
     pub pose: Pose,
 }
@@ -906,7 +908,12 @@ impl<'a> Solver<'a> {
                 sheet.add_edge(e);
             }
         }
-        sheet.placed.push(Placed { part, copy, pose });
+        sheet.placed.push(Placed {
+            part,
+            copy,
+            orientation: oi,
+            pose,
+        });
         sheet.area += self.parts[part].area;
     }
 
