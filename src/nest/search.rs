@@ -1344,15 +1344,17 @@ impl<'a> Solver<'a> {
     /// fit this sheet; a type leaves it when its copies are placed or its bottom-left search
     /// finds no room, and the next largest type enters.
     fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
-        // A sheet that starts full (an unchanged one an improvement step offers the removed
-        // parts) leaves almost every dock colliding, and all of them get checked: they are
-        // checked as they are made and only the free ones valued (see `valued_docks`).
-        let started_full = !sheet.placed.is_empty();
-        self.fill_checking(sheet, left, bias, started_full);
+        // A type admitted while the sheet holds parts docks against all of their edges, and
+        // most of those docks collide: an unchanged sheet an improvement step offers the
+        // removed parts is mostly full, and a type that enters the window late in a fill
+        // finds its sheet crowded. They are checked as they are made and only the free ones
+        // valued (see `valued_docks`): on the dome's 960 panels that takes the construction
+        // from 8.6 s to 5.0 s, with the same layout.
+        self.fill_checking(sheet, left, bias, true);
     }
 
-    /// [`Solver::fill`], checking the docks of the types it admits as they are made when
-    /// `precheck` is set (the same placements either way).
+    /// [`Solver::fill`], checking the docks of a type it admits while the sheet holds parts as
+    /// they are made when `precheck` is set (the same placements either way).
     fn fill_checking(
         &mut self,
         sheet: &mut SheetState,
@@ -1435,7 +1437,8 @@ impl<'a> Solver<'a> {
                 .iter()
                 .map(|&p| (p, sheet.docks_tried[p]))
                 .collect();
-            let valued = self.valued_docks(sheet, &from, bias, &base, precheck);
+            let crowded = precheck && !sheet.placed.is_empty();
+            let valued = self.valued_docks(sheet, &from, bias, &base, crowded);
             for &p in &admitted {
                 made_to[p] = sheet.edges.len();
             }
@@ -1983,12 +1986,14 @@ mod tests {
         /// A fill of a sheet that earlier fills left full makes each type's docks only against
         /// the edges they have not tried, and checks them before valuing them; it places
         /// exactly what a fill that makes every dock again, or values them all, places, and
-        /// draws the same random numbers.
+        /// draws the same random numbers. So does the first fill, checking the docks of the
+        /// types it admits onto the sheet as it fills, or not.
         #[test]
         fn tried_docks_are_not_made_again(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 12));
-            // How the second fill runs: remembering the first one's tries (checking its
-            // docks as they are made, as `fill` does on a full sheet, or not) or forgetting them.
+            // How the fills run: checking the docks of the types admitted onto a sheet that
+            // holds parts as they are made (as `fill` does) or not; the second one remembering
+            // the first one's tries or forgetting them.
             let fill_twice = |forget: bool, precheck: bool| {
                 let mut solver = Solver::new(&problem, seed).expect("valid parts");
                 let mut sheet = solver.empty_sheet(0);
@@ -1997,7 +2002,7 @@ mod tests {
                 // did not fit, under another bias.
                 let mut left: Vec<(usize, usize)> =
                     (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
-                solver.fill(&mut sheet, &mut left, &ones);
+                solver.fill_checking(&mut sheet, &mut left, &ones, precheck);
                 let overfull = !left.is_empty();
                 if forget {
                     sheet.docks_tried.iter_mut().for_each(|d| *d = 0);
