@@ -2,8 +2,7 @@
 //!
 //! A symmetric shell has panels that are the same part: the saddle-roof sample's 96 panels are
 //! 48 pairs, each turned 180° against its partner. The search makes its candidate poses per
-//! part *type*, so a type of two copies costs it half of two types of one; and the CNC shop
-//! sees the same outline cut twice.
+//! part *type*, so a type of two copies costs it half of what two types of one copy cost.
 //!
 //! Two panels are one type when every allowed orientation of the one gives, up to a
 //! translation, the outline of an allowed orientation of the other, vertex for vertex within
@@ -19,8 +18,9 @@ use std::collections::BTreeMap;
 
 /// The vertex tolerance of a match, mm: one micron, far below anything a cut resolves, far
 /// above the rounding (1e-10 mm) that tells the outlines of symmetric panels apart. The nester
-/// keeps the clearance (0.01 mm and more) beyond the spacing, so a copy that is a micron off
-/// the outline nested still keeps the spacing.
+/// keeps a clearance beyond the spacing (0.34 mm on a 16 m master panel, 0.03 mm on a 1.2 m
+/// laser sheet) and holds the tolerance to a quarter of it, so a copy that far off the outline
+/// nested still keeps the spacing.
 pub const TOLERANCE_MM: f64 = 1e-3;
 
 /// One panel of a type: its id and, per orientation of the type's first panel, its own
