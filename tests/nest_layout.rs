@@ -353,3 +353,27 @@ fn panels_of_one_shape_nest_as_one_part_and_each_lands_on_its_own_outline() {
     check(&layout, &ps, &mirrored);
     assert_eq!(layout.summary.part_types, 10);
 }
+
+/// A footprint the collision engine cannot take (a polygon with no area) stops the nesting
+/// with an error naming that panel and its copies of the same shape, and nothing is placed.
+#[test]
+fn a_degenerate_footprint_is_named_with_its_copies() {
+    let flat = vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(100.0, 0.0),
+        DVec2::new(200.0, 0.0),
+    ];
+    let moved: Vec<DVec2> = flat.iter().map(|&v| v + DVec2::new(5.0, 7.0)).collect();
+    let mut ps = parts(3, 100.0, 9);
+    ps.insert(1, flat);
+    ps.push(moved);
+    let spec = spec(Rotation::Grain, false);
+    let layout = nest_parts(&ps, &spec, &|_| {});
+    let failed = layout
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "nest-failed")
+        .expect("the nesting reports the footprint");
+    assert_eq!(failed.panels, vec![1, 4], "{}", failed.message);
+    assert!(layout.placements.iter().all(Option::is_none));
+}

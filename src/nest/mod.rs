@@ -296,12 +296,26 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
     let solved = match search::solve(&problem, budget, progress) {
         Ok(solved) => solved,
         Err(e) => {
-            // A footprint jagua-rs cannot take (degenerate polygon): name it, place nothing.
-            diagnostics.push(Diagnostic::new(
-                Level::Error,
-                "nest-failed",
-                format!("nesting could not start: {e}"),
-            ));
+            // A footprint jagua-rs cannot take (degenerate polygon): name its panels (the
+            // search names the part type), place nothing.
+            let failed = match &e {
+                search::SetupError::Part { part, why } => {
+                    let panels: Vec<usize> =
+                        groups[*part].members.iter().map(|m| m.panel).collect();
+                    Diagnostic::new(
+                        Level::Error,
+                        "nest-failed",
+                        format!("nesting could not start: panels {panels:?}: {why}"),
+                    )
+                    .with_panels(panels)
+                }
+                search::SetupError::Bin { .. } => Diagnostic::new(
+                    Level::Error,
+                    "nest-failed",
+                    format!("nesting could not start: {e}"),
+                ),
+            };
+            diagnostics.push(failed);
             search::Solved {
                 bins: Vec::new(),
                 unplaced: groups
