@@ -53,25 +53,13 @@ impl Group {
         let member = &self.members[copy];
         let (j, delta) = member.orientation_map[i];
         let o = orientations[member.panel][j];
-        (
-            member.panel,
-            Pose {
-                rotation_deg: o.rotation_deg,
-                mirrored: o.mirrored,
-                translation: translation - delta,
-            },
-        )
+        (member.panel, o.at(translation - delta))
     }
 }
 
 /// The outline of `shape` in orientation `o`, without translation.
 fn oriented(shape: &[DVec2], o: Orientation) -> Vec<DVec2> {
-    Pose {
-        rotation_deg: o.rotation_deg,
-        mirrored: o.mirrored,
-        translation: DVec2::ZERO,
-    }
-    .apply_polygon(shape)
+    o.at(DVec2::ZERO).apply_polygon(shape)
 }
 
 fn mean(poly: &[DVec2]) -> DVec2 {

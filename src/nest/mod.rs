@@ -427,14 +427,7 @@ fn sheet_bounds(parts: &[PartType], spec: &Nesting) -> bound::SheetBounds {
         .map(|p| {
             p.orientations
                 .iter()
-                .map(|o| {
-                    let pose = Pose {
-                        rotation_deg: o.rotation_deg,
-                        mirrored: o.mirrored,
-                        translation: DVec2::ZERO,
-                    };
-                    pose.apply_polygon(&p.shape)
-                })
+                .map(|o| o.at(DVec2::ZERO).apply_polygon(&p.shape))
                 .collect()
         })
         .collect();

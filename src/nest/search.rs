@@ -144,6 +144,17 @@ pub struct Orientation {
     pub mirrored: bool,
 }
 
+impl Orientation {
+    /// The pose of a part in this orientation at `translation`.
+    pub fn at(self, translation: DVec2) -> Pose {
+        Pose {
+            rotation_deg: self.rotation_deg,
+            mirrored: self.mirrored,
+            translation,
+        }
+    }
+}
+
 /// A part type of the problem.
 #[derive(Debug, Clone)]
 pub struct PartType {
@@ -314,14 +325,7 @@ impl PartData {
         let polys: Vec<Vec<DVec2>> = p
             .orientations
             .iter()
-            .map(|o| {
-                Pose {
-                    rotation_deg: o.rotation_deg,
-                    mirrored: o.mirrored,
-                    translation: DVec2::ZERO,
-                }
-                .apply_polygon(&p.shape)
-            })
+            .map(|o| o.at(DVec2::ZERO).apply_polygon(&p.shape))
             .collect();
         PartData {
             item,
@@ -379,6 +383,10 @@ impl Edge {
     fn b(&self) -> DVec2 {
         self.a + self.t * self.len
     }
+    /// Bounding box (lo, hi).
+    fn bbox(&self) -> (DVec2, DVec2) {
+        (self.a.min(self.b()), self.a.max(self.b()))
+    }
 }
 
 fn n_buckets() -> usize {
@@ -426,7 +434,7 @@ struct Bucket {
 
 impl Bucket {
     fn push(&mut self, i: usize, e: &Edge) {
-        let (lo, hi) = (e.a.min(e.b()), e.a.max(e.b()));
+        let (lo, hi) = e.bbox();
         if self.edges.len().is_multiple_of(BLOCK) {
             self.blocks.push((lo, hi));
         } else if let Some(b) = self.blocks.last_mut() {
@@ -508,10 +516,11 @@ impl SheetState {
 
     /// The bounding box of the obstacle edges from index `from` on, if there are any.
     fn box_from(&self, from: usize) -> Option<(DVec2, DVec2)> {
-        self.edges.get(from..)?.iter().fold(None, |acc, e| {
-            let (lo, hi) = (e.a.min(e.b()), e.a.max(e.b()));
-            Some(acc.map_or((lo, hi), |(a, b): (DVec2, DVec2)| (a.min(lo), b.max(hi))))
-        })
+        self.edges
+            .get(from..)?
+            .iter()
+            .map(Edge::bbox)
+            .reduce(|(a, b), (lo, hi)| (a.min(lo), b.max(hi)))
     }
 }
 
@@ -918,12 +927,7 @@ impl<'a> Solver<'a> {
     }
 
     fn pose_of(&self, part: usize, oi: usize, translation: DVec2) -> Pose {
-        let o = self.problem.parts[part].orientations[oi];
-        Pose {
-            rotation_deg: o.rotation_deg,
-            mirrored: o.mirrored,
-            translation,
-        }
+        self.problem.parts[part].orientations[oi].at(translation)
     }
 
     /// The touching band of a part beyond the separation: TOUCH_BAND clearances, or
@@ -2085,7 +2089,7 @@ mod tests {
             bucket.visit_near(lo, hi, |i| found.push(i));
             prop_assert!(found.windows(2).all(|w| w[0] < w[1]));
             for (i, e) in &all {
-                let (a, b) = (e.a.min(e.b()), e.a.max(e.b()));
+                let (a, b) = e.bbox();
                 if a.cmple(hi).all() && lo.cmple(b).all() {
                     prop_assert!(found.contains(i), "edge {} meets the box but was not found", i);
                 }
