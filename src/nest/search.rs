@@ -25,7 +25,7 @@ use glam::DVec2;
 use jagua_rs::collision_detection::hazards::filter::NoFilter;
 use jagua_rs::collision_detection::CDEConfig;
 use jagua_rs::entities::{Container, Item, Layout as JLayout};
-use jagua_rs::geometry::fail_fast::SPSurrogateConfig;
+use jagua_rs::geometry::fail_fast::{SPSurrogate, SPSurrogateConfig};
 use jagua_rs::geometry::geo_traits::Transformable;
 use jagua_rs::geometry::DTransformation;
 use jagua_rs::io::ext_repr::{ExtContainer, ExtItem, ExtOrientation, ExtRotation, ExtShape};
@@ -103,6 +103,9 @@ const GREEDY_WINDOW: usize = 96;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
+/// The queue keeps dead entries (candidates re-pushed or given up) until they outnumber the
+/// live ones by this many plus the live count: dropping them costs a pass over the queue.
+const COMPACT_MIN: usize = 4096;
 /// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles, the largest
 /// first) until they cover half the part (the share tested before the polygon), or 4 once they
 /// cover a quarter, 8 at most.
@@ -316,6 +319,9 @@ struct PartData {
     /// Per orientation and edge (vertex i to i + 1): the direction bucket of the reversed edge,
     /// where its anti-parallel obstacle edges are indexed (an atan2 saved per lookup).
     reversed_buckets: Vec<Vec<usize>>,
+    /// The fail-fast poles shrunk by the touching band and the clearance (see [`core_of`]), if
+    /// the largest is larger than that.
+    core: Option<SPSurrogate>,
 }
 
 impl PartData {
@@ -344,8 +350,34 @@ impl PartData {
                 })
                 .collect(),
             polys,
+            core: None,
         }
     }
+}
+
+/// `surrogate` with its fail-fast poles shrunk by `shrink`; a pole no larger than that becomes
+/// a copy of the largest one, shrunk. Where one of them collides, so does the part at every pose
+/// moved by less than `shrink` from it: the pole moved with the part holds the shrunk one (jagua
+/// -rs's pole tests, "an edge within the radius or the centre inside", grow with the circle).
+/// `None` if no pole is larger than `shrink`.
+fn core_of(surrogate: &SPSurrogate, shrink: f64) -> Option<SPSurrogate> {
+    let n = surrogate.ff_poles().len();
+    let largest = *surrogate
+        .ff_poles()
+        .iter()
+        .max_by(|a, b| a.radius.total_cmp(&b.radius))?;
+    let shrunk = |r: f32| f64::from(r) - shrink;
+    if shrunk(largest.radius) <= 0.0 {
+        return None;
+    }
+    let mut core = surrogate.clone();
+    for pole in &mut core.poles[..n] {
+        if shrunk(pole.radius) <= 0.0 {
+            *pole = largest;
+        }
+        pole.radius = shrunk(pole.radius) as f32;
+    }
+    Some(core)
 }
 
 struct BinData {
@@ -410,6 +442,8 @@ struct SheetState {
     placed: Vec<Placed>,
     /// Raw bbox of each placed copy, for candidate positions.
     boxes: Vec<(DVec2, DVec2)>,
+    /// The index of each placed copy's first obstacle edge (its edges follow, up to the next).
+    first_edges: Vec<usize>,
     area: f64,
     /// Obstacle edges: the walls and every placed part's edges.
     edges: Vec<Edge>,
@@ -553,6 +587,9 @@ struct Cand {
     /// Found by (or standing for) the part's bottom-left search: when it stops being free, the
     /// search runs again.
     from_fallback: bool,
+    /// The number of obstacle edges on the sheet when `value` was set: the edges added since
+    /// are those that may have changed it.
+    valued_with: usize,
 }
 
 impl Cand {
@@ -576,6 +613,7 @@ impl Cand {
                 exact,
             },
             from_fallback: false,
+            valued_with: 0,
         }
     }
 }
@@ -638,6 +676,17 @@ impl Queue {
             (Some(_), _) => self.front.pop_front(),
             (None, _) => self.heap.pop(),
         }
+    }
+
+    /// The number of entries, dead ones included.
+    fn len(&self) -> usize {
+        self.heap.len() + self.front.len()
+    }
+
+    /// Keeps only the entries of the candidates `keep` holds.
+    fn retain(&mut self, keep: impl Fn(usize) -> bool) {
+        self.heap.retain(|k| keep(k.1 .0));
+        self.front.retain(|k| keep(k.1 .0));
     }
 
     /// Puts back entries just taken by [`Queue::pop`], in the order they were taken.
@@ -736,12 +785,19 @@ impl<'a> Solver<'a> {
                 walls,
             });
         }
-        Ok(Solver {
+        let mut solver = Solver {
             problem,
             parts,
             bins,
             rng: Rng(seed),
-        })
+        };
+        // The jiggle of `settle` moves a part by up to its band; the clearance covers the
+        // rounding of jagua-rs's f32 (1e-7 of the sheet, the clearance at least 2e-5 of it).
+        for p in 0..solver.parts.len() {
+            let shrink = solver.band(p) + problem.clearance;
+            solver.parts[p].core = core_of(solver.parts[p].item.shape_cd().surrogate(), shrink);
+        }
+        Ok(solver)
     }
 
     fn empty_sheet(&self, bin: usize) -> SheetState {
@@ -750,6 +806,7 @@ impl<'a> Solver<'a> {
             layout: JLayout::new(self.bins[bin].container.clone()),
             placed: Vec::new(),
             boxes: Vec::new(),
+            first_edges: Vec::new(),
             area: 0.0,
             edges: Vec::new(),
             index: vec![Bucket::default(); n_buckets()],
@@ -782,6 +839,18 @@ impl<'a> Solver<'a> {
             return false;
         }
         !cde.detect_poly_collision(&cd.transform_clone(&t), &NoFilter)
+    }
+
+    /// Whether `part` at `pose` collides even shrunk by its band (a pole of its core collides):
+    /// then it collides at every pose moved by at most the band from `pose`.
+    fn collides_deeply(&self, sheet: &SheetState, part: usize, pose: &Pose) -> bool {
+        self.parts[part].core.as_ref().is_some_and(|core| {
+            let t = self.d_transf(part, pose).compose();
+            sheet
+                .layout
+                .cde()
+                .detect_surrogate_collision(core, &t, &NoFilter)
+        })
     }
 
     /// Pushes a free pose along `dir` (a unit axis, negative) as far as it stays free.
@@ -910,6 +979,7 @@ impl<'a> Solver<'a> {
         sheet
             .boxes
             .push((lo + pose.translation, hi + pose.translation));
+        sheet.first_edges.push(sheet.edges.len());
         let poly = &self.parts[part].polys[oi];
         for i in 0..poly.len() {
             let t = pose.translation;
@@ -992,11 +1062,9 @@ impl<'a> Solver<'a> {
         Contact::Leaning((u2 - u1) * e.len * lean_weight(ga, gb, dmin, lean_gap))
     }
 
-    /// How the part (oriented `oi`, at `t`) runs along the obstacle edges within the touching
-    /// band: the touching length, the length of its edges touched over their whole length, and
-    /// whether those fully touched edges run in two directions (the pose is locked, as a jigsaw
-    /// piece between its neighbours or in a corner).
-    fn touch(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> Touch {
+    /// The gaps at which an obstacle edge touches `part` oriented `oi` (dmin, dmax, leaning
+    /// gap; see [`Solver::contact`]) and the reach beyond which it adds nothing to the touching.
+    fn touch_gaps(&self, part: usize, oi: usize) -> ((f64, f64, f64), f64) {
         let c = self.problem.clearance;
         let (dmin, dmax) = (
             self.problem.separation - c,
@@ -1008,6 +1076,15 @@ impl<'a> Solver<'a> {
         // beside it (its projection on the edge's segment) at a gap from dmin to the band or
         // the leaning gap: within `reach` of the segment. The clearance covers rounding.
         let reach = dmin.abs().max(dmax).max((dmin + lean_gap).abs()) + c;
+        ((dmin, dmax, lean_gap), reach)
+    }
+
+    /// How the part (oriented `oi`, at `t`) runs along the obstacle edges within the touching
+    /// band: the touching length, the length of its edges touched over their whole length, and
+    /// whether those fully touched edges run in two directions (the pose is locked, as a jigsaw
+    /// piece between its neighbours or in a corner).
+    fn touch(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> Touch {
+        let (gaps, reach) = self.touch_gaps(part, oi);
         let poly = &self.parts[part].polys[oi];
         let mut out = Touch::default();
         let mut first_full: Option<DVec2> = None;
@@ -1017,7 +1094,6 @@ impl<'a> Solver<'a> {
             let (mut along, mut leaning) = (0.0, 0.0);
             let k = self.parts[part].reversed_buckets[oi][i];
             let (lo, hi) = (p.min(q) - reach, p.max(q) + reach);
-            let gaps = (dmin, dmax, lean_gap);
             sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f| {
                 match self.contact((p, q), &e, f, gaps) {
                     Contact::Along(l) => along += l,
@@ -1036,6 +1112,47 @@ impl<'a> Solver<'a> {
             }
         }
         out
+    }
+
+    /// Whether an edge of the parts placed since the sheet had `from` obstacle edges touches the
+    /// part (oriented `oi`, at `t`) or leans on it. If none does, the pose's value is what it was
+    /// then, bit for bit: the other edges are visited in the same order, and an edge adds to the
+    /// sums of [`Solver::touch`] only where [`Solver::contact`] finds it touching or leaning,
+    /// within the touching reach of the part.
+    fn touched_from(
+        &self,
+        sheet: &SheetState,
+        part: usize,
+        oi: usize,
+        t: DVec2,
+        from: usize,
+    ) -> bool {
+        let (gaps, reach) = self.touch_gaps(part, oi);
+        let (lo, hi) = self.parts[part].oriented[oi];
+        let (lo, hi) = (lo + t - reach, hi + t + reach);
+        let poly = &self.parts[part].polys[oi];
+        let first = sheet.first_edges.partition_point(|&e| e < from);
+        (first..sheet.placed.len())
+            .filter(|&k| {
+                let (a, b) = sheet.boxes[k];
+                a.cmple(hi).all() && lo.cmple(b).all()
+            })
+            .any(|k| {
+                let end = sheet.first_edges.get(k + 1).copied();
+                let edges = &sheet.edges[sheet.first_edges[k]..end.unwrap_or(sheet.edges.len())];
+                (0..poly.len()).any(|i| {
+                    let (p, q) = (poly[i] + t, poly[(i + 1) % poly.len()] + t);
+                    let Some(e) = Edge::new(p, q) else {
+                        return false;
+                    };
+                    // All of them, not only those of the anti-parallel buckets touch visits: the
+                    // others do not lean on e.
+                    edges.iter().any(|f| {
+                        f.t.dot(e.t) < 0.0
+                            && !matches!(self.contact((p, q), &e, f, gaps), Contact::Apart)
+                    })
+                })
+            })
     }
 
     /// The greedy value of a pose: the touching fractions, the lock bonus, the area weight and
@@ -1220,7 +1337,13 @@ impl<'a> Solver<'a> {
             last = step;
             step *= 2.0;
         }
-        // Jiggle: the nearest free pose in a few directions, up to the touching band.
+        // Jiggle: the nearest free pose in a few directions, up to the touching band; none if
+        // the part collides at t even shrunk by the band (almost every dock that slides nowhere
+        // free: on the 280 panels of a large saddle roof, 1.6M of them, 172 of which jiggled
+        // free).
+        if self.collides_deeply(sheet, part, &self.pose_of(part, oi, t)) {
+            return None;
+        }
         let band = self.band(part);
         let mut step = self.problem.clearance;
         while step <= band {
@@ -1321,19 +1444,20 @@ impl<'a> Solver<'a> {
     }
 
     /// Sets each candidate's value on `sheet` (scaled by its type's `bias`), in parallel.
-    fn revalue(
+    fn revalue<'c>(
         &self,
         sheet: &SheetState,
-        cands: &mut [Cand],
+        cands: impl IntoParallelIterator<Item = &'c mut Cand, Iter: IndexedParallelIterator>,
         bias: &[f64],
         base: &(impl Fn(&Self, usize) -> f64 + Sync),
     ) {
         cands
-            .par_iter_mut()
+            .into_par_iter()
             .with_min_len(VALUE_CHUNK)
             .for_each(|c| {
                 c.value = bias[c.part]
                     * self.value(sheet, c.part, c.orient, c.translation, base(self, c.part));
+                c.valued_with = sheet.edges.len();
             });
     }
 
@@ -1343,8 +1467,8 @@ impl<'a> Solver<'a> {
     ///
     /// The candidates are kept from step to step: placing a part only adds obstacles, so a
     /// candidate that collided stays dropped, docks are generated only against the new part's
-    /// edges, and only the candidates near the new part are re-valued (their touching grows) or
-    /// re-checked. The window holds the GREEDY_WINDOW largest part types left that may still
+    /// edges, and only the candidates near the new part are re-checked, and re-valued if a part
+    /// placed since their value was set touches them (their touching grows). The window holds the GREEDY_WINDOW largest part types left that may still
     /// fit this sheet; a type leaves it when its copies are placed or its bottom-left search
     /// finds no room, and the next largest type enters.
     fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
@@ -1424,6 +1548,7 @@ impl<'a> Solver<'a> {
             translation: DVec2::ZERO,
             kind: CandKind::Fallback,
             from_fallback: true,
+            valued_with: 0,
         };
         let mut scratch: Vec<Cand> = Vec::new();
         loop {
@@ -1536,6 +1661,7 @@ impl<'a> Solver<'a> {
                         orient: oi,
                         translation: t,
                         kind: CandKind::Free,
+                        valued_with: sheet.edges.len(),
                         ..c
                     };
                     push(free, &mut cands, &mut alive, &mut live, &mut queue);
@@ -1588,20 +1714,20 @@ impl<'a> Solver<'a> {
                     alive[i] = false;
                     continue;
                 }
+                // Near enough to collide (a dock as far as it may slide): re-checked, and
+                // re-valued where the new part touches it.
                 let (lo, hi) = self.parts[c.part].oriented[c.orient];
+                let within = |r: f64| {
+                    let r = DVec2::splat(r);
+                    (lo + c.translation - r).cmple(phi).all()
+                        && plo.cmple(hi + c.translation + r).all()
+                };
                 let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
                 let slack = match c.kind {
                     CandKind::Dock { max_slide, .. } => max_slide,
                     _ => 0.0,
                 };
-                let r = DVec2::splat(reach + slack);
-                let (clo, chi) = (lo + c.translation - r, hi + c.translation + r);
-                let near = c.kind != CandKind::Fallback
-                    && clo.x <= phi.x
-                    && plo.x <= chi.x
-                    && clo.y <= phi.y
-                    && plo.y <= chi.y;
-                if !near {
+                if c.kind == CandKind::Fallback || !within(reach + slack) {
                     kept.push(i);
                     continue;
                 }
@@ -1613,7 +1739,21 @@ impl<'a> Solver<'a> {
                 scratch.push(Cand { kind, ..c });
             }
             live = kept;
-            self.revalue(sheet, &mut scratch, bias, &base);
+            // Every entry left alive is in `live`: the dead ones are dropped from the queue
+            // once they are most of it (the order it pops in is the same).
+            if queue.len() > 2 * live.len() + COMPACT_MIN {
+                queue.retain(|i| alive[i]);
+            }
+            // Most of them no part placed since they were valued touches, and their values
+            // stand.
+            let touched: Vec<&mut Cand> = scratch
+                .par_iter_mut()
+                .with_min_len(VALUE_CHUNK)
+                .filter(|c| {
+                    self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with)
+                })
+                .collect();
+            self.revalue(sheet, touched, bias, &base);
             for c in scratch.drain(..) {
                 push(c, &mut cands, &mut alive, &mut live, &mut queue);
             }
@@ -1921,12 +2061,14 @@ mod tests {
     use std::cmp::Reverse;
 
     /// One step on the candidates' queue: push a value (many equal, so the index breaks ties),
-    /// pop one, or take up to n and put them back as the look-ahead does.
+    /// pop one, take up to n and put them back as the look-ahead does, or give up every
+    /// candidate so far whose index is a multiple of n and drop them from the queue.
     #[derive(Debug, Clone)]
     enum Step {
         Push(i8),
         Pop,
         LookAhead(usize),
+        GiveUp(usize),
     }
 
     fn step() -> impl Strategy<Value = Step> {
@@ -1934,6 +2076,7 @@ mod tests {
             any::<i8>().prop_map(Step::Push),
             Just(Step::Pop),
             (1usize..6).prop_map(Step::LookAhead),
+            (2usize..5).prop_map(Step::GiveUp),
         ]
     }
 
@@ -2031,31 +2174,40 @@ mod tests {
     }
 
     proptest! {
-        /// Entries a look-ahead took and put back wait in front of the heap; the queue still
-        /// pops exactly in the order a plain heap of the same pushes does.
+        /// Entries a look-ahead took and put back wait in front of the heap, and the entries of
+        /// candidates given up are dropped; the queue still pops exactly in the order a plain
+        /// heap of the same pushes does, skipping those given up.
         #[test]
         fn the_queue_pops_in_heap_order(steps in prop::collection::vec(step(), 0..200)) {
             let mut queue = Queue::default();
             let mut heap = BinaryHeap::new();
-            let mut next = 0;
+            let mut alive: Vec<bool> = Vec::new();
+            let live_pop = |heap: &mut BinaryHeap<Key>, alive: &[bool]| {
+                std::iter::from_fn(|| heap.pop()).find(|k| alive[k.1 .0]).map(|k| k.1 .0)
+            };
             for s in steps {
                 match s {
                     Step::Push(v) => {
+                        let next = alive.len();
                         queue.push(Key(f64::from(v), Reverse(next)));
                         heap.push(Key(f64::from(v), Reverse(next)));
-                        next += 1;
+                        alive.push(true);
                     }
                     Step::Pop => {
-                        prop_assert_eq!(queue.pop().map(|k| k.1 .0), heap.pop().map(|k| k.1 .0));
+                        prop_assert_eq!(queue.pop().map(|k| k.1 .0), live_pop(&mut heap, &alive));
                     }
                     Step::LookAhead(n) => {
                         let taken: Vec<Key> = (0..n).map_while(|_| queue.pop()).collect();
                         queue.unpop(taken);
                     }
+                    Step::GiveUp(n) => {
+                        (0..alive.len()).step_by(n).for_each(|i| alive[i] = false);
+                        queue.retain(|i| alive[i]);
+                    }
                 }
             }
-            while let Some(k) = heap.pop() {
-                prop_assert_eq!(queue.pop().map(|k| k.1 .0), Some(k.1 .0));
+            while let Some(i) = live_pop(&mut heap, &alive) {
+                prop_assert_eq!(queue.pop().map(|k| k.1 .0), Some(i));
             }
             prop_assert!(queue.pop().is_none());
         }
@@ -2096,6 +2248,96 @@ mod tests {
             }
             let after: Vec<usize> = all.iter().map(|&(i, _)| i).filter(|&i| i >= from).collect();
             prop_assert_eq!(bucket.from(from), &after[..]);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
+        /// Where a part collides even shrunk by its band, it collides at every pose within the
+        /// band: at the jiggle's poses and at random ones, from poses a few bands from each dock
+        /// on a sheet a fill placed six parts on; and some poses collide deeply, some only
+        /// shallowly.
+        #[test]
+        fn a_deep_collision_holds_within_the_band(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 6));
+            let mut solver = Solver::new(&problem, seed).expect("valid parts");
+            let mut sheet = solver.empty_sheet(0);
+            let mut left: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
+            solver.fill(&mut sheet, &mut left, &[1.0; 6]);
+            let mut rng = Rng(seed ^ 0x5eed);
+            let (mut deep, mut shallow) = (0, 0);
+            let docks: Vec<Cand> = (0..6)
+                .flat_map(|p| (0..2).map(move |oi| (p, oi)))
+                .flat_map(|(p, oi)| solver.docks(&sheet, p, oi, 0))
+                .collect();
+            for c in docks {
+                let (p, oi) = (c.part, c.orient);
+                let off = DVec2::from_angle(std::f64::consts::TAU * rng.unit()) * rng.unit();
+                let t = c.translation + off * 4.0 * solver.band(p);
+                let pose = solver.pose_of(p, oi, t);
+                if !solver.collides_deeply(&sheet, p, &pose) {
+                    shallow += usize::from(!solver.is_free(&sheet, p, &pose));
+                    continue;
+                }
+                deep += 1;
+                let band = solver.band(p);
+                let jiggled = (0..JIGGLE_DIRECTIONS).map(|k| {
+                    DVec2::from_angle(std::f64::consts::TAU * k as f64 / JIGGLE_DIRECTIONS as f64)
+                });
+                let random: Vec<DVec2> = (0..8)
+                    .map(|_| DVec2::from_angle(std::f64::consts::TAU * rng.unit()) * rng.unit())
+                    .collect();
+                for u in jiggled.chain(random) {
+                    let moved = solver.pose_of(p, oi, t + u * band);
+                    prop_assert!(!solver.is_free(&sheet, p, &moved), "part {} at {} + {}", p, t, u);
+                }
+            }
+            prop_assert!(deep > 0 && shallow > 0, "{} deep, {} shallow", deep, shallow);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
+        /// Part by part as a fill placed them, every dock against the sheet of one, two or three
+        /// parts before keeps its value, bit for bit, when none of the parts placed since
+        /// touches it; and some docks are touched.
+        #[test]
+        fn a_pose_the_new_parts_do_not_touch_keeps_its_value(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 6));
+            let mut solver = Solver::new(&problem, seed).expect("valid parts");
+            let mut full = solver.empty_sheet(0);
+            let mut left: Vec<(usize, usize)> =
+                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
+            solver.fill(&mut full, &mut left, &[1.0; 6]);
+            let mut sheet = solver.empty_sheet(0);
+            // The sheets of the last three steps, with their docks.
+            let mut earlier: VecDeque<(SheetState, Vec<Cand>)> = VecDeque::new();
+            let (mut touched, mut kept) = (0, 0);
+            for placed in &full.placed {
+                let poses: Vec<Cand> = (0..6)
+                    .flat_map(|p| (0..2).map(move |oi| (p, oi)))
+                    .flat_map(|(p, oi)| solver.docks(&sheet, p, oi, 0))
+                    .collect();
+                earlier.push_back((sheet.clone(), poses));
+                if earlier.len() > 3 {
+                    earlier.pop_front();
+                }
+                solver.place(&mut sheet, placed.part, placed.copy, placed.orientation, placed.pose);
+                for (before, poses) in &earlier {
+                    for &Cand { part: p, orient: oi, translation: t, .. } in poses {
+                        if solver.touched_from(&sheet, p, oi, t, before.edges.len()) {
+                            touched += 1;
+                            continue;
+                        }
+                        kept += 1;
+                        let value = |s: &SheetState| solver.value(s, p, oi, t, 0.3).to_bits();
+                        prop_assert_eq!(value(before), value(&sheet), "part {} at {}", p, t);
+                    }
+                }
+            }
+            prop_assert!(touched > 0 && kept > 0, "{} touched, {} kept", touched, kept);
         }
     }
 }
