@@ -1217,18 +1217,26 @@ impl<'a> Solver<'a> {
         // once — at a vertex (a corner of the bin, the notch between placed parts) or apart (a
         // panel between a neighbour's slanted edge and the far wall, as in a zigzag of panels
         // wider than half the sheet).
-        // Each uses an obstacle edge from `new_from` on. At the dock, each of the two part edges
-        // has a point beside its obstacle edge within d + the part's diameter of it, and the
-        // two points are within the diameter of each other: so both obstacle edges lie within
-        // 3 diameters + 2 d of the new edges' box (and the clearance covers rounding).
-        let Some((new_lo, new_hi)) = sheet.box_from(new_from) else {
-            return dedup_docks(out, self.problem.clearance);
-        };
-        let reach = 3.0 * lo.distance(hi) + 2.0 * d + self.problem.clearance;
-        let near_new = (new_lo - reach, new_hi + reach);
+        // Each uses an obstacle edge from `new_from` on. At the dock, a point of each of the two
+        // part edges lies beside its obstacle edge, at most d + LEAN_SINE · its length from it
+        // (its nearer end at d; the edges lean by LEAN_SINE at most), and the two points are
+        // within the part's diameter of each other. So the two obstacle edges' boxes are at most
+        // `apart` from each other, and both lie within the largest `apart` of the new edges'
+        // box (the clearance covers rounding).
         let edges: Vec<Edge> = (0..poly.len())
             .filter_map(|i| Edge::new(poly[i], poly[(i + 1) % poly.len()]))
             .collect();
+        let apart = |l1: f64, l2: f64| {
+            lo.distance(hi) + 2.0 * d + LEAN_SINE * (l1 + l2) + self.problem.clearance
+        };
+        let (Some((new_lo, new_hi)), Some(longest)) = (
+            sheet.box_from(new_from),
+            edges.iter().map(|e| e.len).max_by(f64::total_cmp),
+        ) else {
+            return dedup_docks(out, self.problem.clearance);
+        };
+        let reach = apart(longest, longest);
+        let near_new = (new_lo - reach, new_hi + reach);
         let matches: Vec<Vec<(usize, Edge)>> = edges
             .iter()
             .map(|e| {
@@ -1251,6 +1259,7 @@ impl<'a> Solver<'a> {
                 if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
                     continue;
                 }
+                let apart = apart(e1.len, e2.len);
                 for (k1, f1) in &matches[i] {
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
@@ -1259,7 +1268,13 @@ impl<'a> Solver<'a> {
                     } else {
                         &matches[j]
                     };
+                    let (a1, b1) = f1.bbox();
+                    let (a1, b1) = (a1 - apart, b1 + apart);
                     for (_, f2) in partners {
+                        let (a2, b2) = f2.bbox();
+                        if a2.cmpgt(b1).any() || a1.cmpgt(b2).any() {
+                            continue;
+                        }
                         let (n1, n2) = (f1.normal(), f2.normal());
                         let det = n1.perp_dot(n2);
                         if det.abs() <= LOCK_SINE {
@@ -1703,16 +1718,15 @@ impl<'a> Solver<'a> {
             self.place(sheet, part, copy, c.orient, pose);
             // Candidates near the new part: re-valued, and re-checked if they were free.
             let (plo, phi) = *sheet.boxes.last().expect("just placed");
-            let mut kept = Vec::with_capacity(live.len());
-            let old_live = std::mem::take(&mut live);
-            for i in old_live {
+            // (In place: the list is long, hundreds of thousands on large jobs.)
+            live.retain(|&i| {
                 if !alive[i] {
-                    continue;
+                    return false;
                 }
                 let c = cands[i];
                 if count[c.part] == 0 {
                     alive[i] = false;
-                    continue;
+                    return false;
                 }
                 // Near enough to collide (a dock as far as it may slide): re-checked, and
                 // re-valued where the new part touches it.
@@ -1728,8 +1742,7 @@ impl<'a> Solver<'a> {
                     _ => 0.0,
                 };
                 if c.kind == CandKind::Fallback || !within(reach + slack) {
-                    kept.push(i);
-                    continue;
+                    return true;
                 }
                 alive[i] = false;
                 let kind = match c.kind {
@@ -1737,8 +1750,8 @@ impl<'a> Solver<'a> {
                     k => k,
                 };
                 scratch.push(Cand { kind, ..c });
-            }
-            live = kept;
+                false
+            });
             // Every entry left alive is in `live`: the dead ones are dropped from the queue
             // once they are most of it (the order it pops in is the same).
             if queue.len() > 2 * live.len() + COMPACT_MIN {
@@ -2171,6 +2184,40 @@ mod tests {
             prop_assert_eq!(&remembered, &fill_twice(true, true));
             prop_assert_eq!(&remembered, &fill_twice(false, false));
         }
+    }
+
+    /// A trapezoid between the sheet's left edge and a neighbour's slanted side, its part's
+    /// width away (the zigzag of panels): the locked dock that lays its two sides along both is
+    /// found from the neighbour's edges, exactly where both gaps are the docking distance, and
+    /// it is free.
+    #[test]
+    fn a_part_locks_between_the_wall_and_a_slanted_neighbour() {
+        let neighbour = [(300.0, 0.0), (600.0, 0.0), (600.0, 400.0), (200.0, 400.0)];
+        let trapezoid = [(0.0, 0.0), (280.0, 0.0), (180.0, 400.0), (0.0, 400.0)];
+        let problem = problem(vec![
+            neighbour.map(DVec2::from).to_vec(),
+            trapezoid.map(DVec2::from).to_vec(),
+        ]);
+        let solver = Solver::new(&problem, 1).expect("valid parts");
+        let mut sheet = solver.empty_sheet(0);
+        let up = DVec2::new(0.0, 100.0);
+        solver.place(&mut sheet, 0, 0, 0, solver.pose_of(0, 0, up));
+        let d = problem.separation + DOCK_SLACK * problem.clearance;
+        // The slanted sides run 1 across per 4 up: the trapezoid's is 20 mm left of the
+        // neighbour's at the same height, and moving up by y takes it y / 4 further left.
+        let slant = DVec2::new(4.0, 1.0).normalize();
+        let y = 4.0 * (20.0 - d - d / slant.x);
+        let expected = DVec2::new(d, 100.0 + y);
+        let locked: Vec<Cand> = solver
+            .docks(&sheet, 1, 0, sheet.first_edges[0])
+            .into_iter()
+            .filter(|c| matches!(c.kind, CandKind::Dock { max_slide, .. } if max_slide == 0.0))
+            .collect();
+        let found = locked
+            .iter()
+            .find(|c| c.translation.distance(expected) < 1e-6)
+            .unwrap_or_else(|| panic!("no locked dock at {expected}: {locked:?}"));
+        assert!(solver.is_free(&sheet, 1, &solver.pose_of(1, 0, found.translation)));
     }
 
     proptest! {
