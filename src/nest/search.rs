@@ -1802,6 +1802,7 @@ impl<'a> Solver<'a> {
             }
             self.fill(sheet, &mut left, bias);
         }
+        let mut opened = false;
         'open: while !left.is_empty() {
             for (bin, n_used) in used.iter_mut().enumerate() {
                 if *n_used >= self.problem.bins[bin].stock {
@@ -1813,12 +1814,54 @@ impl<'a> Solver<'a> {
                 if left.len() < before {
                     *n_used += 1;
                     sheets.push(sheet);
+                    opened = true;
                     continue 'open;
                 }
             }
             break;
         }
+        if opened && left.is_empty() {
+            self.shrink_last(sheets, used, bias);
+        }
         left
+    }
+
+    /// Moves the copies on the last sheet onto a sheet of the smallest stock size with less area
+    /// that takes them all, if there is one in stock. The sizes are opened in order, the largest
+    /// first, so the last sheet holds only what the others left: on the 280-panel saddle roof,
+    /// 12 panels on a 16 m master panel, 9 % of it.
+    fn shrink_last(&mut self, sheets: &mut [SheetState], used: &mut [usize], bias: &[f64]) {
+        let Some(last) = sheets.last_mut() else {
+            return;
+        };
+        let bins = &self.problem.bins;
+        let mut smaller: Vec<usize> = (0..bins.len())
+            .filter(|&b| {
+                bins[b].area < bins[last.bin].area
+                    && bins[b].area >= last.area
+                    && used[b] < bins[b].stock
+            })
+            .collect();
+        smaller.sort_by(|&a, &b| bins[a].area.total_cmp(&bins[b].area).then(a.cmp(&b)));
+        let mut copies: Vec<(usize, usize)> =
+            last.placed.iter().map(|p| (p.part, p.copy)).collect();
+        copies.sort_by(|a, b| {
+            self.parts[b.0]
+                .area
+                .total_cmp(&self.parts[a.0].area)
+                .then(a.cmp(b))
+        });
+        for bin in smaller {
+            let mut sheet = self.empty_sheet(bin);
+            let mut left = copies.clone();
+            self.fill(&mut sheet, &mut left, bias);
+            if left.is_empty() {
+                used[last.bin] -= 1;
+                used[bin] += 1;
+                *last = sheet;
+                return;
+            }
+        }
     }
 
     fn utilization(&self, s: &SheetState) -> f64 {
@@ -2184,6 +2227,44 @@ mod tests {
             prop_assert_eq!(&remembered, &fill_twice(true, true));
             prop_assert_eq!(&remembered, &fill_twice(false, false));
         }
+    }
+
+    /// Seventeen 190 mm squares on 1000 × 600 sheets, 15 to a sheet: the two left over move to
+    /// the smallest stock size that takes them both (500 × 600, not 600 × 600; 380 × 200 is too
+    /// narrow for two), the next one up when that is out of stock, and stay where they are when
+    /// no smaller size is left.
+    #[test]
+    fn the_last_sheet_moves_to_the_smallest_stock_size_that_takes_it() {
+        let square = [(0.0, 0.0), (190.0, 0.0), (190.0, 190.0), (0.0, 190.0)];
+        let mut problem = problem(vec![square.map(DVec2::from).to_vec()]);
+        let large = problem.bins[0].clone();
+        problem.bins = [
+            (1000.0, 600.0),
+            (600.0, 600.0),
+            (500.0, 600.0),
+            (380.0, 200.0),
+        ]
+        .map(|(w, h)| BinType {
+            shape: ext_shape_of(&[(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)].map(DVec2::from)),
+            area: w * h,
+            ..large.clone()
+        })
+        .to_vec();
+        let copies: Vec<(usize, usize)> = (0..17).map(|c| (0, c)).collect();
+        let nest = |problem: &Problem| {
+            let mut solver = Solver::new(problem, 1).expect("valid parts");
+            let (mut sheets, mut used) = (Vec::new(), vec![0; 4]);
+            let left = solver.insert(&mut sheets, &mut used, &copies, &[1.0]);
+            assert!(left.is_empty());
+            let placed: Vec<(usize, usize)> =
+                sheets.iter().map(|s| (s.bin, s.placed.len())).collect();
+            (placed, used)
+        };
+        assert_eq!(nest(&problem), (vec![(0, 15), (2, 2)], vec![1, 0, 1, 0]));
+        problem.bins[2].stock = 0;
+        assert_eq!(nest(&problem), (vec![(0, 15), (1, 2)], vec![1, 1, 0, 0]));
+        problem.bins[1].stock = 0;
+        assert_eq!(nest(&problem), (vec![(0, 15), (0, 2)], vec![2, 0, 0, 0]));
     }
 
     /// A trapezoid between the sheet's left edge and a neighbour's slanted side, its part's
