@@ -421,6 +421,11 @@ impl Edge {
     }
 }
 
+/// Whether the boxes (lo, hi) `a` and `b` meet (touching counts).
+fn meets((alo, ahi): (DVec2, DVec2), (blo, bhi): (DVec2, DVec2)) -> bool {
+    alo.cmple(bhi).all() && blo.cmple(ahi).all()
+}
+
 fn n_buckets() -> usize {
     (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize
 }
@@ -480,7 +485,7 @@ impl Bucket {
     /// Visits the edges of the runs whose box meets the box `lo`–`hi`, in order.
     fn visit_near(&self, lo: DVec2, hi: DVec2, mut visit: impl FnMut(usize)) {
         for (k, (a, b)) in self.blocks.iter().enumerate() {
-            if a.cmple(hi).all() && lo.cmple(*b).all() {
+            if meets((*a, *b), (lo, hi)) {
                 let end = (BLOCK * (k + 1)).min(self.edges.len());
                 for &i in &self.edges[BLOCK * k..end] {
                     visit(i);
@@ -1133,10 +1138,7 @@ impl<'a> Solver<'a> {
         let poly = &self.parts[part].polys[oi];
         let first = sheet.first_edges.partition_point(|&e| e < from);
         (first..sheet.placed.len())
-            .filter(|&k| {
-                let (a, b) = sheet.boxes[k];
-                a.cmple(hi).all() && lo.cmple(b).all()
-            })
+            .filter(|&k| meets(sheet.boxes[k], (lo, hi)))
             .any(|k| {
                 let end = sheet.first_edges.get(k + 1).copied();
                 let edges = &sheet.edges[sheet.first_edges[k]..end.unwrap_or(sheet.edges.len())];
@@ -1269,10 +1271,9 @@ impl<'a> Solver<'a> {
                         &matches[j]
                     };
                     let (a1, b1) = f1.bbox();
-                    let (a1, b1) = (a1 - apart, b1 + apart);
+                    let around = (a1 - apart, b1 + apart);
                     for (_, f2) in partners {
-                        let (a2, b2) = f2.bbox();
-                        if a2.cmpgt(b1).any() || a1.cmpgt(b2).any() {
+                        if !meets(around, f2.bbox()) {
                             continue;
                         }
                         let (n1, n2) = (f1.normal(), f2.normal());
@@ -1483,9 +1484,10 @@ impl<'a> Solver<'a> {
     /// The candidates are kept from step to step: placing a part only adds obstacles, so a
     /// candidate that collided stays dropped, docks are generated only against the new part's
     /// edges, and only the candidates near the new part are re-checked, and re-valued if a part
-    /// placed since their value was set touches them (their touching grows). The window holds the GREEDY_WINDOW largest part types left that may still
-    /// fit this sheet; a type leaves it when its copies are placed or its bottom-left search
-    /// finds no room, and the next largest type enters.
+    /// placed since their value was set touches them (their touching grows). The window holds
+    /// the GREEDY_WINDOW largest part types left that may still fit this sheet; a type leaves it
+    /// when its copies are placed or its bottom-left search finds no room, and the next largest
+    /// type enters.
     fn fill(&mut self, sheet: &mut SheetState, left: &mut Vec<(usize, usize)>, bias: &[f64]) {
         // A type admitted while the sheet holds parts docks against all of their edges, and
         // most of those docks collide: an unchanged sheet an improvement step offers the
@@ -1729,12 +1731,11 @@ impl<'a> Solver<'a> {
                     return false;
                 }
                 // Near enough to collide (a dock as far as it may slide): re-checked, and
-                // re-valued where the new part touches it.
+                // re-valued if a part placed since its value was set touches it (below).
                 let (lo, hi) = self.parts[c.part].oriented[c.orient];
                 let within = |r: f64| {
                     let r = DVec2::splat(r);
-                    (lo + c.translation - r).cmple(phi).all()
-                        && plo.cmple(hi + c.translation + r).all()
+                    meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
                 };
                 let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
                 let slack = match c.kind {
@@ -1845,12 +1846,7 @@ impl<'a> Solver<'a> {
         smaller.sort_by(|&a, &b| bins[a].area.total_cmp(&bins[b].area).then(a.cmp(&b)));
         let mut copies: Vec<(usize, usize)> =
             last.placed.iter().map(|p| (p.part, p.copy)).collect();
-        copies.sort_by(|a, b| {
-            self.parts[b.0]
-                .area
-                .total_cmp(&self.parts[a.0].area)
-                .then(a.cmp(b))
-        });
+        self.largest_first(&mut copies);
         for bin in smaller {
             let mut sheet = self.empty_sheet(bin);
             let mut left = copies.clone();
@@ -1862,6 +1858,17 @@ impl<'a> Solver<'a> {
                 return;
             }
         }
+    }
+
+    /// Sorts copies (part type, copy) by their type's area, the largest first, then by type
+    /// and copy: the order the construction places them in.
+    fn largest_first(&self, copies: &mut [(usize, usize)]) {
+        copies.sort_by(|a, b| {
+            self.parts[b.0]
+                .area
+                .total_cmp(&self.parts[a.0].area)
+                .then(a.cmp(b))
+        });
     }
 
     fn utilization(&self, s: &SheetState) -> f64 {
@@ -1987,12 +1994,7 @@ pub fn solve(
         .filter(|(i, _)| !fits_nowhere.contains(i))
         .flat_map(|(i, p)| (0..p.demand).map(move |c| (i, c)))
         .collect();
-    copies.sort_by(|a, b| {
-        solver.parts[b.0]
-            .area
-            .total_cmp(&solver.parts[a.0].area)
-            .then(a.cmp(b))
-    });
+    solver.largest_first(&mut copies);
     let mut used = vec![0usize; problem.bins.len()];
     let mut sheets = Vec::new();
     let unit_bias = vec![1.0; problem.parts.len()];
@@ -2370,7 +2372,7 @@ mod tests {
             prop_assert!(found.windows(2).all(|w| w[0] < w[1]));
             for (i, e) in &all {
                 let (a, b) = e.bbox();
-                if a.cmple(hi).all() && lo.cmple(b).all() {
+                if meets((a, b), (lo, hi)) {
                     prop_assert!(found.contains(i), "edge {} meets the box but was not found", i);
                 }
             }
