@@ -702,6 +702,27 @@ impl Queue {
     }
 }
 
+/// The candidates of one fill: every one made so far (by index), whether each is still alive,
+/// the indices of those alive (and some that died since), and their queue.
+#[derive(Default)]
+struct Pool {
+    cands: Vec<Cand>,
+    alive: Vec<bool>,
+    live: Vec<usize>,
+    queue: Queue,
+}
+
+impl Pool {
+    /// Adds a live candidate, queued by its value.
+    fn push(&mut self, c: Cand) {
+        let i = self.cands.len();
+        self.queue.push(Key(c.value, std::cmp::Reverse(i)));
+        self.cands.push(c);
+        self.alive.push(true);
+        self.live.push(i);
+    }
+}
+
 struct Solver<'a> {
     problem: &'a Problem,
     parts: Vec<PartData>,
@@ -1483,8 +1504,9 @@ impl<'a> Solver<'a> {
     ///
     /// The candidates are kept from step to step: placing a part only adds obstacles, so a
     /// candidate that collided stays dropped, docks are generated only against the new part's
-    /// edges, and only the candidates near the new part are re-checked, and re-valued if a part
-    /// placed since their value was set touches them (their touching grows). The window holds
+    /// edges, only the candidates near enough to the new part to collide are re-checked, and
+    /// those within its touching reach re-valued if a part placed since their value was set
+    /// touches them (their touching grows; see [`Solver::refresh`]). The window holds
     /// the GREEDY_WINDOW largest part types left that may still fit this sheet; a type leaves it
     /// when its copies are placed or its bottom-left search finds no room, and the next largest
     /// type enters.
@@ -1543,21 +1565,7 @@ impl<'a> Solver<'a> {
         let mut active = vec![false; n];
         // Per type: the docks made so far in this fill use the obstacle edges below this.
         let mut made_to = vec![0usize; n];
-        let mut cands: Vec<Cand> = Vec::new();
-        let mut alive: Vec<bool> = Vec::new();
-        let mut live: Vec<usize> = Vec::new();
-        let mut queue = Queue::default();
-        let push = |c: Cand,
-                    cands: &mut Vec<Cand>,
-                    alive: &mut Vec<bool>,
-                    live: &mut Vec<usize>,
-                    queue: &mut Queue| {
-            let i = cands.len();
-            queue.push(Key(c.value, std::cmp::Reverse(i)));
-            cands.push(c);
-            alive.push(true);
-            live.push(i);
-        };
+        let mut pool = Pool::default();
         let fallback = |s: &Self, p: usize| Cand {
             value: bias[p] * (base(s, p) - BOTTOM_LEFT_WEIGHT),
             part: p,
@@ -1567,7 +1575,6 @@ impl<'a> Solver<'a> {
             from_fallback: true,
             valued_with: 0,
         };
-        let mut scratch: Vec<Cand> = Vec::new();
         loop {
             // Admit the next types into the window.
             let mut admitted = Vec::new();
@@ -1590,27 +1597,21 @@ impl<'a> Solver<'a> {
             }
             for (&p, docks) in admitted.iter().zip(valued) {
                 for c in docks {
-                    push(c, &mut cands, &mut alive, &mut live, &mut queue);
+                    pool.push(c);
                 }
-                push(
-                    fallback(self, p),
-                    &mut cands,
-                    &mut alive,
-                    &mut live,
-                    &mut queue,
-                );
+                pool.push(fallback(self, p));
             }
             let mut chosen = None;
             let mut admit = false;
             // Checks of the candidates next in line, made beside the one popped (the sheet does
             // not change until a part is placed): (candidate, result).
             let mut ahead: Vec<(usize, Option<(usize, DVec2)>)> = Vec::new();
-            while let Some(Key(_, std::cmp::Reverse(i))) = queue.pop() {
-                if !alive[i] {
+            while let Some(Key(_, std::cmp::Reverse(i))) = pool.queue.pop() {
+                if !pool.alive[i] {
                     continue;
                 }
-                alive[i] = false;
-                let c = cands[i];
+                pool.alive[i] = false;
+                let c = pool.cands[i];
                 if count[c.part] == 0 {
                     continue;
                 }
@@ -1619,12 +1620,13 @@ impl<'a> Solver<'a> {
                     match ahead.iter().position(|&(j, _)| j == i) {
                         Some(k) => ahead.swap_remove(k).1,
                         None => {
-                            let next = self.look_ahead(&mut queue, &cands, &alive, &count);
+                            let next =
+                                self.look_ahead(&mut pool.queue, &pool.cands, &pool.alive, &count);
                             let mut batch: Vec<(usize, Option<(usize, DVec2)>)> =
                                 std::iter::once(i).chain(next).map(|j| (j, None)).collect();
                             batch
                                 .par_iter_mut()
-                                .for_each(|(j, r)| *r = self.check(sheet, &cands[*j]));
+                                .for_each(|(j, r)| *r = self.check(sheet, &pool.cands[*j]));
                             let first = batch.swap_remove(0).1;
                             ahead.extend(batch);
                             first
@@ -1644,13 +1646,7 @@ impl<'a> Solver<'a> {
                             break;
                         }
                         if c.from_fallback && active[c.part] {
-                            push(
-                                fallback(self, c.part),
-                                &mut cands,
-                                &mut alive,
-                                &mut live,
-                                &mut queue,
-                            );
+                            pool.push(fallback(self, c.part));
                         }
                         None
                     }
@@ -1681,7 +1677,7 @@ impl<'a> Solver<'a> {
                         valued_with: sheet.edges.len(),
                         ..c
                     };
-                    push(free, &mut cands, &mut alive, &mut live, &mut queue);
+                    pool.push(free);
                 }
             }
             if admit {
@@ -1706,71 +1702,13 @@ impl<'a> Solver<'a> {
             } else if count[part] > 0 {
                 // The next copy may take the same pose's neighbourhood again.
                 if c.from_fallback {
-                    push(
-                        fallback(self, part),
-                        &mut cands,
-                        &mut alive,
-                        &mut live,
-                        &mut queue,
-                    );
+                    pool.push(fallback(self, part));
                 }
             }
             let pose = self.pose_of(part, c.orient, c.translation);
             let e0 = sheet.edges.len();
             self.place(sheet, part, copy, c.orient, pose);
-            // Candidates near the new part: re-valued, and re-checked if they were free.
-            let (plo, phi) = *sheet.boxes.last().expect("just placed");
-            // (In place: the list is long, hundreds of thousands on large jobs.)
-            live.retain(|&i| {
-                if !alive[i] {
-                    return false;
-                }
-                let c = cands[i];
-                if count[c.part] == 0 {
-                    alive[i] = false;
-                    return false;
-                }
-                // Near enough to collide (a dock as far as it may slide): re-checked, and
-                // re-valued if a part placed since its value was set touches it (below).
-                let (lo, hi) = self.parts[c.part].oriented[c.orient];
-                let within = |r: f64| {
-                    let r = DVec2::splat(r);
-                    meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
-                };
-                let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
-                let slack = match c.kind {
-                    CandKind::Dock { max_slide, .. } => max_slide,
-                    _ => 0.0,
-                };
-                if c.kind == CandKind::Fallback || !within(reach + slack) {
-                    return true;
-                }
-                alive[i] = false;
-                let kind = match c.kind {
-                    CandKind::Free | CandKind::Recheck => CandKind::Recheck,
-                    k => k,
-                };
-                scratch.push(Cand { kind, ..c });
-                false
-            });
-            // Every entry left alive is in `live`: the dead ones are dropped from the queue
-            // once they are most of it (the order it pops in is the same).
-            if queue.len() > 2 * live.len() + COMPACT_MIN {
-                queue.retain(|i| alive[i]);
-            }
-            // Most of them no part placed since they were valued touches, and their values
-            // stand.
-            let touched: Vec<&mut Cand> = scratch
-                .par_iter_mut()
-                .with_min_len(VALUE_CHUNK)
-                .filter(|c| {
-                    self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with)
-                })
-                .collect();
-            self.revalue(sheet, touched, bias, &base);
-            for c in scratch.drain(..) {
-                push(c, &mut cands, &mut alive, &mut live, &mut queue);
-            }
+            self.refresh(sheet, &mut pool, &count, bias, &base);
             // Docks against the new part's edges.
             let window: Vec<(usize, usize)> =
                 (0..n).filter(|&p| active[p]).map(|p| (p, e0)).collect();
@@ -1782,8 +1720,95 @@ impl<'a> Solver<'a> {
                 .into_iter()
                 .flatten()
             {
-                push(c, &mut cands, &mut alive, &mut live, &mut queue);
+                pool.push(c);
             }
+        }
+    }
+
+    /// Brings the pool up to date after a part was placed on `sheet` (its last): drops the
+    /// candidates of types with no copies left; re-queues those near enough to collide with it
+    /// (a dock as far as it may slide), a free one to be re-checked; and gives every candidate
+    /// that a part placed since its value was set touches or leans on its new value, in a new
+    /// entry. Every live candidate's value is then the one [`Solver::value`] gives it on the
+    /// sheet.
+    fn refresh(
+        &self,
+        sheet: &SheetState,
+        pool: &mut Pool,
+        count: &[usize],
+        bias: &[f64],
+        base: &(impl Fn(&Self, usize) -> f64 + Sync),
+    ) {
+        let (plo, phi) = *sheet.boxes.last().expect("a part was placed");
+        let Pool {
+            cands, alive, live, ..
+        } = pool;
+        let mut near: Vec<Cand> = Vec::new();
+        let mut leaned: Vec<usize> = Vec::new();
+        // (In place: the list is long, hundreds of thousands on large jobs.)
+        live.retain(|&i| {
+            if !alive[i] {
+                return false;
+            }
+            let c = cands[i];
+            if count[c.part] == 0 {
+                alive[i] = false;
+                return false;
+            }
+            if c.kind == CandKind::Fallback {
+                return true;
+            }
+            let (lo, hi) = self.parts[c.part].oriented[c.orient];
+            let within = |r: f64| {
+                let r = DVec2::splat(r);
+                meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
+            };
+            let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
+            let slack = match c.kind {
+                CandKind::Dock { max_slide, .. } => max_slide,
+                _ => 0.0,
+            };
+            if !within(reach + slack) {
+                // Too far to collide, but within the touching reach it may be touched.
+                if within(self.touch_gaps(c.part, c.orient).1) {
+                    leaned.push(i);
+                }
+                return true;
+            }
+            alive[i] = false;
+            let kind = match c.kind {
+                CandKind::Free | CandKind::Recheck => CandKind::Recheck,
+                k => k,
+            };
+            near.push(Cand { kind, ..c });
+            false
+        });
+        let touched =
+            |c: &Cand| self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with);
+        // Most of them no part placed since they were valued touches, and their values stand.
+        let leaning: Vec<usize> = leaned
+            .into_par_iter()
+            .filter(|&i| touched(&cands[i]))
+            .collect();
+        for &i in &leaning {
+            alive[i] = false;
+        }
+        let mut revalued: Vec<Cand> = leaning.into_iter().map(|i| cands[i]).collect();
+        let near_touched: Vec<&mut Cand> = near
+            .par_iter_mut()
+            .with_min_len(VALUE_CHUNK)
+            .filter(|c| touched(c))
+            .collect();
+        self.revalue(sheet, near_touched, bias, base);
+        self.revalue(sheet, &mut revalued, bias, base);
+        for c in near.into_iter().chain(revalued) {
+            pool.push(c);
+        }
+        // Every entry left alive is in `live`: the dead ones are dropped from the queue once
+        // they are most of it (the order it pops in is the same).
+        if pool.queue.len() > 2 * pool.live.len() + COMPACT_MIN {
+            let alive = &pool.alive;
+            pool.queue.retain(|i| alive[i]);
         }
     }
 
@@ -2468,6 +2493,49 @@ mod tests {
                 }
             }
             prop_assert!(touched > 0 && kept > 0, "{} touched, {} kept", touched, kept);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
+        /// Part by part as a fill placed them, with every dock made (queued both as a dock and as
+        /// a free pose) against the sheet so far: after each placement, every live candidate
+        /// holds the value it has on the sheet, bit for bit, and a free one near enough to
+        /// collide waits to be re-checked; and some beyond that took a new value.
+        #[test]
+        fn every_live_candidate_holds_its_current_value(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 6));
+            let mut solver = Solver::new(&problem, seed).expect("valid parts");
+            let mut full = solver.empty_sheet(0);
+            let mut left: Vec<(usize, usize)> =
+                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
+            solver.fill(&mut full, &mut left, &[1.0; 6]);
+            let (ones, count) = ([1.0; 6], [1; 6]);
+            let base = |s: &Solver, p: usize| AREA_WEIGHT * s.parts[p].area / 1e5;
+            let mut sheet = solver.empty_sheet(0);
+            let mut pool = Pool::default();
+            let mut leaned = 0;
+            for placed in &full.placed {
+                let types: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
+                for c in solver.valued_docks(&sheet, &types, &ones, &base, false).concat() {
+                    pool.push(c);
+                    pool.push(Cand { kind: CandKind::Free, ..c });
+                }
+                let queued = pool.cands.len();
+                solver.place(&mut sheet, placed.part, placed.copy, placed.orientation, placed.pose);
+                solver.refresh(&sheet, &mut pool, &count, &ones, &base);
+                for (i, c) in pool.cands.iter().enumerate().filter(|&(i, _)| pool.alive[i]) {
+                    let now = solver.value(&sheet, c.part, c.orient, c.translation, base(&solver, c.part));
+                    prop_assert_eq!(c.value.to_bits(), now.to_bits(), "{:?}", c);
+                    let (lo, hi) = solver.parts[c.part].oriented[c.orient];
+                    let r = DVec2::splat(problem.separation + solver.band(c.part) + problem.clearance);
+                    let near = meets((lo + c.translation - r, hi + c.translation + r), *sheet.boxes.last().expect("placed"));
+                    prop_assert!(!(near && c.kind == CandKind::Free), "{:?}", c);
+                    leaned += usize::from(i >= queued && c.kind == CandKind::Free);
+                }
+            }
+            prop_assert!(leaned > 0);
         }
     }
 }
