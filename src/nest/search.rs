@@ -459,6 +459,11 @@ struct SheetState {
     /// later fill of the sheet makes the type's docks from there on: an improvement step offers
     /// the removed parts to every unchanged sheet, most of them full.
     docks_tried: Vec<usize>,
+    /// Per part type: `Some(k)` once a bottom-left search found the sheet's corner and the
+    /// anchors beside the first `k` placed boxes all colliding (and no other anchor free).
+    /// Those anchors stay where they are and only gain obstacles, so a later search draws its
+    /// random anchors and tests the fixed ones of the boxes placed since.
+    anchors_tried: Vec<Option<usize>>,
 }
 
 /// The obstacle edges of one direction bucket, in the order they were added, and the bounding
@@ -837,6 +842,7 @@ impl<'a> Solver<'a> {
             edges: Vec::new(),
             index: vec![Bucket::default(); n_buckets()],
             docks_tried: vec![0; self.parts.len()],
+            anchors_tried: vec![None; self.parts.len()],
         };
         for &w in &self.bins[bin].walls {
             sheet.add_edge(w);
@@ -948,7 +954,8 @@ impl<'a> Solver<'a> {
     /// The anchors of the bottom-left search for each orientation of `part` that fits the
     /// sheet: candidate places of its oriented bounding box's lower-left corner (the sheet's
     /// corner, beside and above each placed part's box, and RANDOM_CANDIDATES seeded samples),
-    /// those that keep the box on the sheet.
+    /// those that keep the box on the sheet. The fixed ones an earlier search of the part found
+    /// colliding are left out (see `SheetState::anchors_tried`).
     fn anchors(&mut self, sheet: &SheetState, part: usize) -> Vec<(usize, Vec<DVec2>)> {
         let bin = &self.bins[sheet.bin];
         let (ulo, uhi) = (bin.lo, bin.hi);
@@ -960,8 +967,9 @@ impl<'a> Solver<'a> {
             if size.x > uhi.x - ulo.x || size.y > uhi.y - ulo.y {
                 continue;
             }
-            let mut anchors = vec![ulo];
-            for &(a, b) in &sheet.boxes {
+            let tried = sheet.anchors_tried[part];
+            let mut anchors = if tried.is_some() { vec![] } else { vec![ulo] };
+            for &(a, b) in &sheet.boxes[tried.unwrap_or(0)..] {
                 anchors.push(DVec2::new(b.x + gap, a.y));
                 anchors.push(DVec2::new(a.x, b.y + gap));
                 anchors.push(DVec2::new(b.x + gap, ulo.y));
@@ -1654,6 +1662,7 @@ impl<'a> Solver<'a> {
                     CandKind::Fallback => match self.best_pose(sheet, c.part) {
                         Some((_, oi, pose)) => Some((oi, pose.translation)),
                         None => {
+                            sheet.anchors_tried[c.part] = Some(sheet.boxes.len());
                             // No room left for it on this sheet: the next type takes its slot.
                             if active[c.part] {
                                 active[c.part] = false;
@@ -2236,6 +2245,7 @@ mod tests {
                 let overfull = !left.is_empty();
                 if forget {
                     sheet.docks_tried.iter_mut().for_each(|d| *d = 0);
+                    sheet.anchors_tried.iter_mut().for_each(|a| *a = None);
                 }
                 left.extend((6..12).flat_map(|p| [(p, 0), (p, 1)]));
                 let bias: Vec<f64> = (0..problem.parts.len())
@@ -2536,6 +2546,50 @@ mod tests {
                 }
             }
             prop_assert!(leaned > 0);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
+        /// After two fills of a sheet (the second with other parts), the bottom-left search of
+        /// every part type leaves out only fixed anchors that collide, and draws the same random
+        /// ones as a search that remembers nothing; and some are left out.
+        #[test]
+        fn the_anchors_left_out_collide(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 12));
+            let mut solver = Solver::new(&problem, seed).expect("valid parts");
+            let mut sheet = solver.empty_sheet(0);
+            let ones = vec![1.0; problem.parts.len()];
+            let mut left: Vec<(usize, usize)> =
+                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
+            solver.fill(&mut sheet, &mut left, &ones);
+            left.extend((6..12).flat_map(|p| [(p, 0), (p, 1)]));
+            solver.fill(&mut sheet, &mut left, &ones);
+            let mut forgot = sheet.clone();
+            forgot.anchors_tried.iter_mut().for_each(|a| *a = None);
+            let mut left_out = 0;
+            for p in 0..problem.parts.len() {
+                let rng = solver.rng.clone();
+                let all = solver.anchors(&forgot, p);
+                solver.rng = rng;
+                let kept = solver.anchors(&sheet, p);
+                prop_assert_eq!(all.len(), kept.len());
+                for ((oi, all), (_, kept)) in all.into_iter().zip(kept) {
+                    let mut rest = kept.iter().peekable();
+                    for a in all {
+                        if rest.peek() == Some(&&a) {
+                            rest.next();
+                            continue;
+                        }
+                        left_out += 1;
+                        let pose = solver.pose_of(p, oi, a - solver.parts[p].oriented[oi].0);
+                        prop_assert!(!solver.is_free(&sheet, p, &pose), "part {} at {}", p, a);
+                    }
+                    prop_assert!(rest.next().is_none(), "part {}: an anchor it did not draw", p);
+                }
+            }
+            prop_assert!(left_out > 0);
         }
     }
 }
