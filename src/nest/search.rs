@@ -718,6 +718,15 @@ struct Pool {
 }
 
 impl Pool {
+    /// Empties the pool, keeping its buffers.
+    fn clear(&mut self) {
+        self.cands.clear();
+        self.alive.clear();
+        self.live.clear();
+        self.queue.heap.clear();
+        self.queue.front.clear();
+    }
+
     /// Adds a live candidate, queued by its value.
     fn push(&mut self, c: Cand) {
         let i = self.cands.len();
@@ -733,6 +742,10 @@ struct Solver<'a> {
     parts: Vec<PartData>,
     bins: Vec<BinData>,
     rng: Rng,
+    /// The candidates' buffers, kept from fill to fill: a fill of a large job makes millions
+    /// of candidates, and growing fresh buffers for each sheet took 13 % of the 280-panel
+    /// roof's samples (page zeroing and copies as they grew); 8 % with them kept.
+    pool: Pool,
 }
 
 fn ext_shape_of(poly: &[DVec2]) -> ExtShape {
@@ -821,6 +834,7 @@ impl<'a> Solver<'a> {
             parts,
             bins,
             rng: Rng(seed),
+            pool: Pool::default(),
         };
         // The jiggle of `settle` moves a part by up to its band; the clearance covers the
         // rounding of jagua-rs's f32 (1e-7 of the sheet, the clearance at least 2e-5 of it).
@@ -1537,6 +1551,21 @@ impl<'a> Solver<'a> {
         bias: &[f64],
         precheck: bool,
     ) {
+        let mut pool = std::mem::take(&mut self.pool);
+        pool.clear();
+        self.fill_from(sheet, left, bias, precheck, &mut pool);
+        self.pool = pool;
+    }
+
+    /// [`Solver::fill_checking`] with the candidates in `pool` (empty).
+    fn fill_from(
+        &mut self,
+        sheet: &mut SheetState,
+        left: &mut Vec<(usize, usize)>,
+        bias: &[f64],
+        precheck: bool,
+        pool: &mut Pool,
+    ) {
         let n = self.problem.parts.len();
         let mut count = vec![0usize; n];
         for &(p, _) in left.iter() {
@@ -1573,7 +1602,6 @@ impl<'a> Solver<'a> {
         let mut active = vec![false; n];
         // Per type: the docks made so far in this fill use the obstacle edges below this.
         let mut made_to = vec![0usize; n];
-        let mut pool = Pool::default();
         let fallback = |s: &Self, p: usize| Cand {
             value: bias[p] * (base(s, p) - BOTTOM_LEFT_WEIGHT),
             part: p,
@@ -1717,7 +1745,7 @@ impl<'a> Solver<'a> {
             let pose = self.pose_of(part, c.orient, c.translation);
             let e0 = sheet.edges.len();
             self.place(sheet, part, copy, c.orient, pose);
-            self.refresh(sheet, &mut pool, &count, bias, &base);
+            self.refresh(sheet, pool, &count, bias, &base);
             // Docks against the new part's edges.
             let window: Vec<(usize, usize)> =
                 (0..n).filter(|&p| active[p]).map(|p| (p, e0)).collect();
