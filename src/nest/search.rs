@@ -1373,7 +1373,7 @@ impl<'a> Solver<'a> {
         if free(t) {
             return Some(t);
         }
-        let mut step = self.problem.separation.max(self.problem.clearance);
+        let mut step = self.first_slide();
         let mut last = 0.0;
         for _ in 0..SLIDE_STEPS {
             if step > max_slide {
@@ -1416,6 +1416,30 @@ impl<'a> Solver<'a> {
             step *= 2.0;
         }
         None
+    }
+
+    /// The first step of a dock's slide in [`Solver::settle`]: a dock that may slide less does
+    /// not slide.
+    fn first_slide(&self) -> f64 {
+        self.problem.separation.max(self.problem.clearance)
+    }
+
+    /// Whether the check of dock `c` must fail: it collides deeply (see
+    /// [`Solver::collides_deeply`]) and does not slide, being leaning or locked. Placing parts
+    /// only adds obstacles, so it fails on the sheet from now on.
+    fn hopeless(&self, sheet: &SheetState, c: &Cand) -> bool {
+        let CandKind::Dock {
+            max_slide, exact, ..
+        } = c.kind
+        else {
+            return false;
+        };
+        (!exact || max_slide < self.first_slide())
+            && self.collides_deeply(
+                sheet,
+                c.part,
+                &self.pose_of(c.part, c.orient, c.translation),
+            )
     }
 
     /// The free pose a docked or re-checked candidate settles at (orientation, translation), or
@@ -1490,12 +1514,17 @@ impl<'a> Solver<'a> {
                     .into_par_iter()
                     .flat_map_iter(|oi| self.docks(sheet, p, oi, new_from))
                     .collect();
-                if precheck {
-                    docks = docks
+                docks = if precheck {
+                    docks
                         .into_par_iter()
                         .filter(|c| self.check(sheet, c).is_some())
-                        .collect();
-                }
+                        .collect()
+                } else {
+                    docks
+                        .into_par_iter()
+                        .filter(|c| !self.hopeless(sheet, c))
+                        .collect()
+                };
                 self.revalue(sheet, &mut docks, bias, base);
                 docks
             })
@@ -2618,6 +2647,33 @@ mod tests {
                 }
             }
             prop_assert!(left_out > 0);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
+        /// Every dock on a sheet a fill placed six parts on that is dropped as hopeless before
+        /// it is valued fails its check; and some are dropped.
+        #[test]
+        fn a_hopeless_dock_fails_its_check(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 6));
+            let mut solver = Solver::new(&problem, seed).expect("valid parts");
+            let mut sheet = solver.empty_sheet(0);
+            let mut left: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
+            solver.fill(&mut sheet, &mut left, &[1.0; 6]);
+            let mut hopeless = 0;
+            for p in 0..6 {
+                for oi in 0..2 {
+                    for c in solver.docks(&sheet, p, oi, 0) {
+                        if solver.hopeless(&sheet, &c) {
+                            hopeless += 1;
+                            prop_assert!(solver.check(&sheet, &c).is_none(), "{:?}", c);
+                        }
+                    }
+                }
+            }
+            prop_assert!(hopeless > 0);
         }
     }
 }
