@@ -1187,6 +1187,10 @@ impl<'a> Solver<'a> {
                 let edges = &sheet.edges[sheet.first_edges[k]..end.unwrap_or(sheet.edges.len())];
                 (0..poly.len()).any(|i| {
                     let (p, q) = (poly[i] + t, poly[(i + 1) % poly.len()] + t);
+                    // (As in `touch`: an edge farther than the reach from part k adds nothing.)
+                    if !meets((p.min(q) - reach, p.max(q) + reach), sheet.boxes[k]) {
+                        return false;
+                    }
                     let Some(e) = Edge::new(p, q) else {
                         return false;
                     };
@@ -1851,15 +1855,19 @@ impl<'a> Solver<'a> {
         });
         let touched =
             |c: &Cand| self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with);
-        // Most of them no part placed since they were valued touches, and their values stand.
-        let leaning: Vec<usize> = leaned
-            .into_par_iter()
-            .filter(|&i| touched(&cands[i]))
-            .collect();
-        for &i in &leaning {
-            alive[i] = false;
+        // Most of them no part placed since they were valued touches, and their values stand:
+        // they are values on the sheet as it is now, and later tests start from here.
+        let now = sheet.edges.len();
+        let flags: Vec<bool> = leaned.par_iter().map(|&i| touched(&cands[i])).collect();
+        let mut revalued: Vec<Cand> = Vec::new();
+        for (&i, touched) in leaned.iter().zip(flags) {
+            if touched {
+                alive[i] = false;
+                revalued.push(cands[i]);
+            } else {
+                cands[i].valued_with = now;
+            }
         }
-        let mut revalued: Vec<Cand> = leaning.into_iter().map(|i| cands[i]).collect();
         let near_touched: Vec<&mut Cand> = near
             .par_iter_mut()
             .with_min_len(VALUE_CHUNK)
@@ -1867,6 +1875,9 @@ impl<'a> Solver<'a> {
             .collect();
         self.revalue(sheet, near_touched, bias, base);
         self.revalue(sheet, &mut revalued, bias, base);
+        for c in &mut near {
+            c.valued_with = now;
+        }
         for c in near.into_iter().chain(revalued) {
             pool.push(c);
         }
@@ -2563,47 +2574,87 @@ mod tests {
         }
     }
 
+    /// Part by part as a fill placed them, with every dock made (queued both as a dock and as a
+    /// free pose) against the sheet so far: after each placement, every live candidate holds
+    /// the value it has on the sheet, bit for bit, and a free one near enough to collide waits
+    /// to be re-checked. Returns how many beyond that took a new value.
+    fn live_values_are_current(seed: u64) -> Result<usize, TestCaseError> {
+        let problem = problem(pentagons(seed, 6));
+        let mut solver = Solver::new(&problem, seed).expect("valid parts");
+        let mut full = solver.empty_sheet(0);
+        let mut left: Vec<(usize, usize)> =
+            (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
+        solver.fill(&mut full, &mut left, &[1.0; 6]);
+        let (ones, count) = ([1.0; 6], [1; 6]);
+        let base = |s: &Solver, p: usize| AREA_WEIGHT * s.parts[p].area / 1e5;
+        let mut sheet = solver.empty_sheet(0);
+        let mut pool = Pool::default();
+        let mut leaned = 0;
+        for placed in &full.placed {
+            let types: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
+            for c in solver
+                .valued_docks(&sheet, &types, &ones, &base, false)
+                .concat()
+            {
+                pool.push(c);
+                pool.push(Cand {
+                    kind: CandKind::Free,
+                    ..c
+                });
+            }
+            let queued = pool.cands.len();
+            solver.place(
+                &mut sheet,
+                placed.part,
+                placed.copy,
+                placed.orientation,
+                placed.pose,
+            );
+            solver.refresh(&sheet, &mut pool, &count, &ones, &base);
+            for (i, c) in pool
+                .cands
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| pool.alive[i])
+            {
+                let now = solver.value(
+                    &sheet,
+                    c.part,
+                    c.orient,
+                    c.translation,
+                    base(&solver, c.part),
+                );
+                prop_assert_eq!(c.value.to_bits(), now.to_bits(), "{:?}", c);
+                let (lo, hi) = solver.parts[c.part].oriented[c.orient];
+                let r = DVec2::splat(problem.separation + solver.band(c.part) + problem.clearance);
+                let near = meets(
+                    (lo + c.translation - r, hi + c.translation + r),
+                    *sheet.boxes.last().expect("placed"),
+                );
+                prop_assert!(!(near && c.kind == CandKind::Free), "{:?}", c);
+                leaned += usize::from(i >= queued && c.kind == CandKind::Free);
+            }
+        }
+        Ok(leaned)
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(8))]
 
-        /// Part by part as a fill placed them, with every dock made (queued both as a dock and as
-        /// a free pose) against the sheet so far: after each placement, every live candidate
-        /// holds the value it has on the sheet, bit for bit, and a free one near enough to
-        /// collide waits to be re-checked; and some beyond that took a new value.
         #[test]
         fn every_live_candidate_holds_its_current_value(seed in any::<u64>()) {
-            let problem = problem(pentagons(seed, 6));
-            let mut solver = Solver::new(&problem, seed).expect("valid parts");
-            let mut full = solver.empty_sheet(0);
-            let mut left: Vec<(usize, usize)> =
-                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
-            solver.fill(&mut full, &mut left, &[1.0; 6]);
-            let (ones, count) = ([1.0; 6], [1; 6]);
-            let base = |s: &Solver, p: usize| AREA_WEIGHT * s.parts[p].area / 1e5;
-            let mut sheet = solver.empty_sheet(0);
-            let mut pool = Pool::default();
-            let mut leaned = 0;
-            for placed in &full.placed {
-                let types: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
-                for c in solver.valued_docks(&sheet, &types, &ones, &base, false).concat() {
-                    pool.push(c);
-                    pool.push(Cand { kind: CandKind::Free, ..c });
-                }
-                let queued = pool.cands.len();
-                solver.place(&mut sheet, placed.part, placed.copy, placed.orientation, placed.pose);
-                solver.refresh(&sheet, &mut pool, &count, &ones, &base);
-                for (i, c) in pool.cands.iter().enumerate().filter(|&(i, _)| pool.alive[i]) {
-                    let now = solver.value(&sheet, c.part, c.orient, c.translation, base(&solver, c.part));
-                    prop_assert_eq!(c.value.to_bits(), now.to_bits(), "{:?}", c);
-                    let (lo, hi) = solver.parts[c.part].oriented[c.orient];
-                    let r = DVec2::splat(problem.separation + solver.band(c.part) + problem.clearance);
-                    let near = meets((lo + c.translation - r, hi + c.translation + r), *sheet.boxes.last().expect("placed"));
-                    prop_assert!(!(near && c.kind == CandKind::Free), "{:?}", c);
-                    leaned += usize::from(i >= queued && c.kind == CandKind::Free);
-                }
-            }
-            prop_assert!(leaned > 0);
+            live_values_are_current(seed)?;
         }
+    }
+
+    /// Some candidates too far from a new part to collide with it do take a new value from it
+    /// (on some sheets none does): the proptest above is not vacuous.
+    #[test]
+    fn a_part_leans_on_candidates_beyond_its_collision_reach() {
+        let leaned: usize = (1..=8)
+            .map(|seed| live_values_are_current(seed).expect("values are current"))
+            .sum();
+        assert!(leaned > 0);
     }
 
     proptest! {
