@@ -2103,7 +2103,7 @@ pub fn solve(
     let mut unplaced = in_pool(|| solver.insert(&mut sheets, &mut used, &copies, &unit_bias));
     let mut best = (sheets.clone(), unplaced.clone());
     let mut best_obj = solver.objective(&sheets, unplaced.len());
-    let report = |it: usize, sheets: &[SheetState], solver: &Solver| {
+    let report = |it: usize, sheets: &[SheetState]| {
         let area: f64 = sheets.iter().map(|s| s.area).sum();
         let total: f64 = sheets.iter().map(|s| problem.bins[s.bin].area).sum();
         progress(Progress {
@@ -2113,9 +2113,8 @@ pub fn solve(
             sheets: sheets.len(),
             utilization: if total > 0.0 { area / total } else { 0.0 },
         });
-        let _ = solver;
     };
-    report(0, &sheets, &solver);
+    report(0, &sheets);
     // Fewer sheets than Σ part area / the largest bin's area, or the problem's own bound, are
     // impossible: the search stops there (deterministically: it depends on the solution, not
     // the clock). The problem's bound counts every part, so it holds only if all can be placed.
@@ -2193,7 +2192,7 @@ pub fn solve(
                 best = (sheets.clone(), unplaced.clone());
             }
         }
-        report(iterations, &best.0, &solver);
+        report(iterations, &best.0);
     }
     let (mut sheets, unplaced) = best;
     sheets.sort_by(|a, b| solver.utilization(b).total_cmp(&solver.utilization(a)));
