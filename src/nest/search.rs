@@ -2271,6 +2271,24 @@ mod tests {
         }
     }
 
+    /// A solver of `problem` from `seed`, a sheet it filled from `copies` (unbiased), and the
+    /// copies that did not fit.
+    fn filled(
+        problem: &Problem,
+        seed: u64,
+        mut copies: Vec<(usize, usize)>,
+    ) -> (Solver<'_>, SheetState, Vec<(usize, usize)>) {
+        let mut solver = Solver::new(problem, seed).expect("valid parts");
+        let mut sheet = solver.empty_sheet(0);
+        solver.fill(&mut sheet, &mut copies, &vec![1.0; problem.parts.len()]);
+        (solver, sheet, copies)
+    }
+
+    /// `n` copies of each of the first six part types.
+    fn six_times(n: usize) -> Vec<(usize, usize)> {
+        (0..6).flat_map(|p| (0..n).map(move |c| (p, c))).collect()
+    }
+
     /// Convex pentagons of circumradius 40–160 mm, corners jittered, from `seed`.
     fn pentagons(seed: u64, n: usize) -> Vec<Vec<DVec2>> {
         let mut rng = Rng(seed);
@@ -2493,10 +2511,7 @@ mod tests {
         #[test]
         fn a_deep_collision_holds_within_the_band(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 6));
-            let mut solver = Solver::new(&problem, seed).expect("valid parts");
-            let mut sheet = solver.empty_sheet(0);
-            let mut left: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
-            solver.fill(&mut sheet, &mut left, &[1.0; 6]);
+            let (solver, sheet, _) = filled(&problem, seed, six_times(1));
             let mut rng = Rng(seed ^ 0x5eed);
             let (mut deep, mut shallow) = (0, 0);
             let docks: Vec<Cand> = (0..6)
@@ -2538,11 +2553,7 @@ mod tests {
         #[test]
         fn a_pose_the_new_parts_do_not_touch_keeps_its_value(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 6));
-            let mut solver = Solver::new(&problem, seed).expect("valid parts");
-            let mut full = solver.empty_sheet(0);
-            let mut left: Vec<(usize, usize)> =
-                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
-            solver.fill(&mut full, &mut left, &[1.0; 6]);
+            let (solver, full, _) = filled(&problem, seed, six_times(8));
             let mut sheet = solver.empty_sheet(0);
             // The sheets of the last three steps, with their docks.
             let mut earlier: VecDeque<(SheetState, Vec<Cand>)> = VecDeque::new();
@@ -2579,11 +2590,7 @@ mod tests {
     /// to be re-checked. Returns how many beyond that took a new value.
     fn live_values_are_current(seed: u64) -> Result<usize, TestCaseError> {
         let problem = problem(pentagons(seed, 6));
-        let mut solver = Solver::new(&problem, seed).expect("valid parts");
-        let mut full = solver.empty_sheet(0);
-        let mut left: Vec<(usize, usize)> =
-            (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
-        solver.fill(&mut full, &mut left, &[1.0; 6]);
+        let (solver, full, _) = filled(&problem, seed, six_times(8));
         let (ones, count) = ([1.0; 6], [1; 6]);
         let base = |s: &Solver, p: usize| AREA_WEIGHT * s.parts[p].area / 1e5;
         let mut sheet = solver.empty_sheet(0);
@@ -2665,12 +2672,8 @@ mod tests {
         #[test]
         fn the_anchors_left_out_collide(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 12));
-            let mut solver = Solver::new(&problem, seed).expect("valid parts");
-            let mut sheet = solver.empty_sheet(0);
+            let (mut solver, mut sheet, mut left) = filled(&problem, seed, six_times(8));
             let ones = vec![1.0; problem.parts.len()];
-            let mut left: Vec<(usize, usize)> =
-                (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
-            solver.fill(&mut sheet, &mut left, &ones);
             left.extend((6..12).flat_map(|p| [(p, 0), (p, 1)]));
             solver.fill(&mut sheet, &mut left, &ones);
             let mut forgot = sheet.clone();
@@ -2698,20 +2701,13 @@ mod tests {
             }
             prop_assert!(left_out > 0);
         }
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(8))]
 
         /// Every dock on a sheet a fill placed six parts on that is dropped as hopeless before
         /// it is valued fails its check; and some are dropped.
         #[test]
         fn a_hopeless_dock_fails_its_check(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 6));
-            let mut solver = Solver::new(&problem, seed).expect("valid parts");
-            let mut sheet = solver.empty_sheet(0);
-            let mut left: Vec<(usize, usize)> = (0..6).map(|p| (p, 0)).collect();
-            solver.fill(&mut sheet, &mut left, &[1.0; 6]);
+            let (solver, sheet, _) = filled(&problem, seed, six_times(1));
             let mut hopeless = 0;
             for p in 0..6 {
                 for oi in 0..2 {
