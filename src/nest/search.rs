@@ -1286,21 +1286,32 @@ impl<'a> Solver<'a> {
         };
         let reach = apart(longest, longest);
         let near_new = (new_lo - reach, new_hi + reach);
-        let matches: Vec<Vec<(usize, Edge)>> = edges
+        // Per part edge: the obstacle edges it leans on near the new ones, each with its box,
+        // its normal and the offset r of the part's translation along that normal at which the
+        // part edge's nearer end is at the docking distance (n · t = r).
+        let near = |e: &Edge, n: DVec2| n.dot(e.a).min(n.dot(e.b()));
+        let matches: Vec<Vec<Match>> = edges
             .iter()
             .map(|e| {
                 let mut m = Vec::new();
                 sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f| {
                     if Self::leans(e, f) {
-                        m.push((k, *f));
+                        let n = f.normal();
+                        m.push(Match {
+                            k,
+                            f: *f,
+                            bbox: f.bbox(),
+                            n,
+                            r: n.dot(f.a) + d - near(e, n),
+                        });
                     }
                 });
                 m
             })
             .collect();
-        let new_matches: Vec<Vec<(usize, Edge)>> = matches
+        let new_matches: Vec<Vec<Match>> = matches
             .iter()
-            .map(|m| m.iter().filter(|(k, _)| *k >= new_from).copied().collect())
+            .map(|m| m.iter().filter(|m| m.k >= new_from).copied().collect())
             .collect();
         for i in 0..edges.len() {
             for j in i + 1..edges.len() {
@@ -1309,32 +1320,28 @@ impl<'a> Solver<'a> {
                     continue;
                 }
                 let apart = apart(e1.len, e2.len);
-                for (k1, f1) in &matches[i] {
+                for m1 in &matches[i] {
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
-                    let partners = if *k1 < new_from {
+                    let partners = if m1.k < new_from {
                         &new_matches[j]
                     } else {
                         &matches[j]
                     };
-                    let (a1, b1) = f1.bbox();
+                    let (a1, b1) = m1.bbox;
                     let around = (a1 - apart, b1 + apart);
-                    for (_, f2) in partners {
-                        if !meets(around, f2.bbox()) {
+                    for m2 in partners {
+                        if !meets(around, m2.bbox) {
                             continue;
                         }
-                        let (n1, n2) = (f1.normal(), f2.normal());
+                        let (n1, n2) = (m1.n, m2.n);
                         let det = n1.perp_dot(n2);
                         if det.abs() <= LOCK_SINE {
                             continue;
                         }
                         // The nearer end of each edge at the docking distance from its obstacle
                         // edge's line: n1 · (x1 + t) = n1 · f1.a + d, and so for n2.
-                        let near = |e: &Edge, n: DVec2| n.dot(e.a).min(n.dot(e.b()));
-                        let (r1, r2) = (
-                            n1.dot(f1.a) + d - near(e1, n1),
-                            n2.dot(f2.a) + d - near(e2, n2),
-                        );
+                        let (r1, r2) = (m1.r, m2.r);
                         let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
                         if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
                             continue;
@@ -1344,7 +1351,7 @@ impl<'a> Solver<'a> {
                             let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
                             s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
                         };
-                        if !overlap(e1, f1) || !overlap(e2, f2) {
+                        if !overlap(e1, &m1.f) || !overlap(e2, &m2.f) {
                             continue;
                         }
                         out.push(Cand::dock(
@@ -1353,7 +1360,7 @@ impl<'a> Solver<'a> {
                             t,
                             DVec2::ZERO,
                             0.0,
-                            self.parallel(e1, f1) && self.parallel(e2, f2),
+                            self.parallel(e1, &m1.f) && self.parallel(e2, &m2.f),
                         ));
                     }
                 }
@@ -1984,6 +1991,18 @@ impl<'a> Solver<'a> {
         let sq: f64 = sheets.iter().map(|s| self.utilization(s).powi(2)).sum();
         (unplaced, cost, sheets.len(), area, -sq)
     }
+}
+
+/// An obstacle edge `f` (index `k`) a part edge leans on, for the locked docks of
+/// [`Solver::docks`]: its box, its normal `n`, and the `r` at which the part's translation t
+/// puts the part edge's nearer end at the docking distance from f's line (n · t = r).
+#[derive(Clone, Copy)]
+struct Match {
+    k: usize,
+    f: Edge,
+    bbox: (DVec2, DVec2),
+    n: DVec2,
+    r: f64,
 }
 
 /// Docks that coincide (two edges giving the same pose, within the clearance `c`) are tried
