@@ -1533,6 +1533,7 @@ impl<'a> Solver<'a> {
                 } else {
                     docks
                         .into_par_iter()
+                        .with_min_len(VALUE_CHUNK)
                         .filter(|c| !self.hopeless(sheet, c))
                         .collect()
                 };
@@ -1865,7 +1866,11 @@ impl<'a> Solver<'a> {
         // Most of them no part placed since they were valued touches, and their values stand:
         // they are values on the sheet as it is now, and later tests start from here.
         let now = sheet.edges.len();
-        let flags: Vec<bool> = leaned.par_iter().map(|&i| touched(&cands[i])).collect();
+        let flags: Vec<bool> = leaned
+            .par_iter()
+            .with_min_len(VALUE_CHUNK)
+            .map(|&i| touched(&cands[i]))
+            .collect();
         let mut revalued: Vec<Cand> = Vec::new();
         for (&i, touched) in leaned.iter().zip(flags) {
             if touched {
