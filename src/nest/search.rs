@@ -688,6 +688,12 @@ impl Queue {
         }
     }
 
+    /// Empties the queue, keeping its buffers.
+    fn clear(&mut self) {
+        self.heap.clear();
+        self.front.clear();
+    }
+
     /// The number of entries, dead ones included.
     fn len(&self) -> usize {
         self.heap.len() + self.front.len()
@@ -723,8 +729,7 @@ impl Pool {
         self.cands.clear();
         self.alive.clear();
         self.live.clear();
-        self.queue.heap.clear();
-        self.queue.front.clear();
+        self.queue.clear();
     }
 
     /// Adds a live candidate, queued by its value.
