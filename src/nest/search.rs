@@ -1300,12 +1300,15 @@ impl<'a> Solver<'a> {
             .map(|e| {
                 let mut m = Vec::new();
                 sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f| {
-                    if Self::leans(e, f) {
+                    // (The visit gives every edge of a run whose box meets near_new; one whose
+                    // own box does not pairs with no new edge.)
+                    let bbox = f.bbox();
+                    if Self::leans(e, f) && meets(bbox, near_new) {
                         let n = f.normal();
                         m.push(Match {
                             k,
                             f: *f,
-                            bbox: f.bbox(),
+                            bbox,
                             n,
                             r: n.dot(f.a) + d - near(e, n),
                         });
