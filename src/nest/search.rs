@@ -17,8 +17,9 @@
 //!
 //! Touching counts as a collision in jagua-rs. Parts are therefore inflated by half of
 //! spacing + clearance, so two parts end up at least `spacing` apart in exact arithmetic even
-//! where f32 rounding, jagua-rs's round-join buffer and its short-edge removal make its
-//! polygons a little smaller than ours; the pushes stop within one clearance of contact.
+//! where f32 rounding and jagua-rs's short-edge removal (and its round-join buffer, where it
+//! grows a part) make its polygons a little smaller than ours; the pushes stop within one
+//! clearance of contact.
 
 use super::geometry::{bbox, Pose};
 use glam::DVec2;
@@ -35,8 +36,9 @@ use std::collections::{BinaryHeap, VecDeque};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Clearance per unit of spacing: jagua-rs's buffer approximates the rounded corners of an
-/// inflated part by chords every 0.1 rad, which cut 1 − cos 0.05 ≈ 1.25e-3 of the offset.
+/// Clearance per unit of spacing: jagua-rs's buffer, which shrinks the bins and grows a part
+/// whose own growth fails (see `geometry::inflated`), approximates rounded corners by chords
+/// every 0.1 rad, which cut 1 − cos 0.05 ≈ 1.25e-3 of the offset.
 const CLEARANCE_PER_SPACING: f64 = 1.5e-3;
 /// Clearance per mm of sheet extent: jagua-rs works in f32 (relative rounding 6e-8) and drops
 /// vertices closer than 1e-5 of a part's diameter, which may shave that much off a corner.
@@ -773,6 +775,13 @@ impl<'a> Solver<'a> {
             bin: 0,
             why: e.to_string(),
         })?;
+        let grown_importer = Importer::new(
+            CDEConfig {
+                item_surrogate_config: SURROGATE,
+            },
+            None,
+            None,
+        );
         // Importing a part (its inflated shape and what jagua-rs derives from it) is the slow
         // part of the setup: the parts are imported in parallel, and the first error in part
         // order is the one reported.
@@ -781,21 +790,31 @@ impl<'a> Solver<'a> {
             .par_iter()
             .enumerate()
             .map(|(i, p)| {
+                // Each part is grown by half the separation here, its corners by a few chords
+                // (see `geometry::inflated`), and given to jagua-rs as it is; only a part whose
+                // growth is not one polygon is left to jagua-rs's buffer, a chord every 0.1 rad.
+                // The collision tests' cost follows the parts' edge counts: a hexagon has 30
+                // edges instead of 72, and the saddle-roof sample's nesting takes 30 % fewer
+                // instructions.
+                let grown = super::geometry::inflated(&p.shape, problem.separation / 2.0);
                 let ext = ExtItem {
                     id: i as u64,
                     orientation: ExtOrientation {
                         rotation: ExtRotation::Continuous {},
                         reflection_axes: vec![],
                     },
-                    shape: ext_shape_of(&p.shape),
+                    shape: ext_shape_of(grown.as_deref().unwrap_or(&p.shape)),
                     min_quality: None,
                 };
-                let item = importer
-                    .import_item(&ext, i)
-                    .map_err(|e| SetupError::Part {
-                        part: i,
-                        why: format!("{e:#}"),
-                    })?;
+                let by = if grown.is_some() {
+                    &grown_importer
+                } else {
+                    &importer
+                };
+                let item = by.import_item(&ext, i).map_err(|e| SetupError::Part {
+                    part: i,
+                    why: format!("{e:#}"),
+                })?;
                 Ok(PartData::new(item, p))
             })
             .collect::<Vec<Result<PartData, SetupError>>>()
