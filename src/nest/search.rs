@@ -793,8 +793,8 @@ impl<'a> Solver<'a> {
                 // Each part is grown by half the separation here, its corners by a few chords
                 // (see `geometry::inflated`), and given to jagua-rs as it is; only a part whose
                 // growth is not one polygon is left to jagua-rs's buffer, a chord every 0.1 rad.
-                // The collision tests' cost follows the parts' edge counts: a hexagon has 30
-                // edges instead of 72, and the saddle-roof sample's nesting takes 30 % fewer
+                // The collision tests' cost follows the parts' edge counts: a regular hexagon
+                // has 24 edges instead of 66, and the saddle-roof sample's run takes 30 % fewer
                 // instructions.
                 let grown = super::geometry::inflated(&p.shape, problem.separation / 2.0);
                 let ext = ExtItem {
