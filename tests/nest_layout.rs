@@ -376,4 +376,15 @@ fn a_degenerate_footprint_is_named_with_its_copies() {
         .expect("the nesting reports the footprint");
     assert_eq!(failed.panels, vec![1, 4], "{}", failed.message);
     assert!(layout.placements.iter().all(Option::is_none));
+    // The other panels are named as not nested, not as out of stock.
+    let others = layout
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "nest-not-started")
+        .expect("the nesting names the panels it did not nest");
+    assert_eq!(others.panels, vec![0, 2, 3], "{}", others.message);
+    assert!(layout
+        .diagnostics
+        .iter()
+        .all(|d| d.code != "sheet-stock-exhausted"));
 }

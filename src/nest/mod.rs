@@ -315,14 +315,31 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
                     format!("nesting could not start: {e}"),
                 ),
             };
+            // The other panels are not out of stock: nothing was nested. They are named, so
+            // that every panel is on a sheet or in an error.
+            let mut others: Vec<usize> = groups
+                .iter()
+                .flat_map(|g| g.members.iter().map(|m| m.panel))
+                .filter(|p| !failed.panels.contains(p))
+                .collect();
+            others.sort_unstable();
             diagnostics.push(failed);
+            if !others.is_empty() {
+                diagnostics.push(
+                    Diagnostic::new(
+                        Level::Error,
+                        "nest-not-started",
+                        format!(
+                            "panels {others:?} were not nested: the nesting could not start \
+                             (see nest-failed)"
+                        ),
+                    )
+                    .with_panels(others),
+                );
+            }
             search::Solved {
                 bins: Vec::new(),
-                unplaced: groups
-                    .iter()
-                    .enumerate()
-                    .flat_map(|(t, g)| (0..g.members.len()).map(move |c| (t, c)))
-                    .collect(),
+                unplaced: Vec::new(),
                 fits_nowhere: Vec::new(),
                 iterations: 0,
                 time_s: 0.0,
