@@ -34,13 +34,8 @@ pub fn footprint(outer: &[DVec2], inner: &[DVec2]) -> Vec<DVec2> {
         return ccw(outer.to_vec());
     }
     let union = to_geo(outer).union(&to_geo(inner));
-    if union.0.len() == 1 {
-        let ring: Vec<DVec2> = union.0[0]
-            .exterior()
-            .points()
-            .map(|p| DVec2::new(p.x(), p.y()))
-            .collect();
-        let ring = strip_closing(ring);
+    if let [one] = union.0.as_slice() {
+        let ring = exterior_of(one);
         if ring.len() >= 3 {
             return ccw(ring);
         }
@@ -94,14 +89,7 @@ pub fn inflated(poly: &[DVec2], r: f64) -> Option<Vec<DVec2>> {
     let [grown] = union.0.as_slice() else {
         return None;
     };
-    let ring = strip_closing(
-        grown
-            .exterior()
-            .points()
-            .map(|p| DVec2::new(p.x(), p.y()))
-            .collect(),
-    );
-    let ring = without_straight_corners(ring, STRAIGHT_REL * r);
+    let ring = without_straight_corners(exterior_of(grown), STRAIGHT_REL * r);
     (ring.len() >= 3).then(|| ccw(ring))
 }
 
@@ -134,10 +122,10 @@ fn without_straight_corners(ring: Vec<DVec2>, tol: f64) -> Vec<DVec2> {
             .try_normalize()
             .is_some_and(|d| d.perp_dot(v - prev).abs() <= tol)
     };
+    // The first corner is always kept, so the last one's next is a kept corner too.
     let mut kept: Vec<DVec2> = Vec::with_capacity(ring.len());
     for (i, &v) in ring.iter().enumerate() {
-        let next = kept.first().copied().filter(|_| i + 1 == ring.len());
-        let next = next.unwrap_or(ring[(i + 1) % ring.len()]);
+        let next = ring[(i + 1) % ring.len()];
         match kept.last() {
             Some(&prev) if straight(prev, v, next) => {}
             _ => kept.push(v),
@@ -156,7 +144,13 @@ fn to_geo(p: &[DVec2]) -> geo::Polygon {
     )
 }
 
-fn strip_closing(mut ring: Vec<DVec2>) -> Vec<DVec2> {
+/// A geo polygon's outer ring, without its closing point.
+fn exterior_of(polygon: &geo::Polygon) -> Vec<DVec2> {
+    let mut ring: Vec<DVec2> = polygon
+        .exterior()
+        .points()
+        .map(|p| DVec2::new(p.x(), p.y()))
+        .collect();
     if ring.len() > 1 && ring.first() == ring.last() {
         ring.pop();
     }

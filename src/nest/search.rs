@@ -763,18 +763,8 @@ fn ext_shape_of(poly: &[DVec2]) -> ExtShape {
 
 impl<'a> Solver<'a> {
     fn new(problem: &'a Problem, seed: u64) -> Result<Self, SetupError> {
-        let importer = Importer::new(
-            CDEConfig {
-                item_surrogate_config: SURROGATE,
-            },
-            None,
-            None,
-        )
-        .with_min_item_separation(problem.separation as f32)
-        .map_err(|e| SetupError::Bin {
-            bin: 0,
-            why: e.to_string(),
-        })?;
+        // Parts grown here are imported as they are; the bins, and a part whose growth
+        // fails, get jagua-rs's own offset by half the separation.
         let grown_importer = Importer::new(
             CDEConfig {
                 item_surrogate_config: SURROGATE,
@@ -782,6 +772,12 @@ impl<'a> Solver<'a> {
             None,
             None,
         );
+        let importer = grown_importer
+            .with_min_item_separation(problem.separation as f32)
+            .map_err(|e| SetupError::Bin {
+                bin: 0,
+                why: e.to_string(),
+            })?;
         // Importing a part (its inflated shape and what jagua-rs derives from it) is the slow
         // part of the setup: the parts are imported in parallel, and the first error in part
         // order is the one reported.
