@@ -468,12 +468,15 @@ struct SheetState {
     anchors_tried: Vec<Option<usize>>,
 }
 
-/// The obstacle edges of one direction bucket, in the order they were added, and the bounding
-/// box of each run of [`BLOCK`] of them: a search near a pose skips the runs far from it and
-/// meets the edges it keeps in the same order as a full scan.
+/// The obstacle edges of one direction bucket, in the order they were added, with the bounding
+/// box of each and of each run of [`BLOCK`] of them: a search near a pose skips the runs far
+/// from it, tests the boxes of the edges of the others, and meets the edges it keeps in the same
+/// order as a full scan.
 #[derive(Clone, Default)]
 struct Bucket {
     edges: Vec<usize>,
+    /// (lo, hi) of each edge, beside `edges`.
+    boxes: Vec<(DVec2, DVec2)>,
     /// (lo, hi) of edges[BLOCK·i ..][.. BLOCK].
     blocks: Vec<(DVec2, DVec2)>,
 }
@@ -487,15 +490,18 @@ impl Bucket {
             *b = (b.0.min(lo), b.1.max(hi));
         }
         self.edges.push(i);
+        self.boxes.push((lo, hi));
     }
 
-    /// Visits the edges of the runs whose box meets the box `lo`–`hi`, in order.
-    fn visit_near(&self, lo: DVec2, hi: DVec2, mut visit: impl FnMut(usize)) {
+    /// Visits the edges whose box meets the box `lo`–`hi`, in order, with their boxes.
+    fn visit_near(&self, lo: DVec2, hi: DVec2, mut visit: impl FnMut(usize, (DVec2, DVec2))) {
         for (k, (a, b)) in self.blocks.iter().enumerate() {
             if meets((*a, *b), (lo, hi)) {
-                let end = (BLOCK * (k + 1)).min(self.edges.len());
-                for &i in &self.edges[BLOCK * k..end] {
-                    visit(i);
+                let run = BLOCK * k..(BLOCK * (k + 1)).min(self.edges.len());
+                for (&i, &bbox) in self.edges[run.clone()].iter().zip(&self.boxes[run]) {
+                    if meets(bbox, (lo, hi)) {
+                        visit(i, bbox);
+                    }
                 }
             }
         }
@@ -540,21 +546,20 @@ impl SheetState {
             .filter(move |(_, f)| f.t.dot(t) < 0.0)
     }
 
-    /// Visits the edges [`SheetState::antiparallel_from`] gives from 0 whose box may meet the
-    /// box `lo`–`hi` (and some more: every edge of a run of the bucket whose box meets it), in
-    /// the same order, with their indices.
+    /// Visits the edges [`SheetState::antiparallel_from`] gives from 0 whose box meets the box
+    /// `lo`–`hi`, in the same order, with their indices and boxes.
     fn visit_antiparallel_near(
         &self,
         k: usize,
         t: DVec2,
         (lo, hi): (DVec2, DVec2),
-        mut visit: impl FnMut(usize, &Edge),
+        mut visit: impl FnMut(usize, &Edge, (DVec2, DVec2)),
     ) {
         for b in Self::lean_span(k) {
-            self.index[b].visit_near(lo, hi, |i| {
+            self.index[b].visit_near(lo, hi, |i, bbox| {
                 let f = &self.edges[i];
                 if f.t.dot(t) < 0.0 {
-                    visit(i, f);
+                    visit(i, f, bbox);
                 }
             });
         }
@@ -1162,7 +1167,7 @@ impl<'a> Solver<'a> {
             let (mut along, mut leaning) = (0.0, 0.0);
             let k = self.parts[part].reversed_buckets[oi][i];
             let (lo, hi) = (p.min(q) - reach, p.max(q) + reach);
-            sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f| {
+            sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f, _| {
                 match self.contact((p, q), &e, f, gaps) {
                     Contact::Along(l) => along += l,
                     Contact::Leaning(l) => leaning += l,
@@ -1314,11 +1319,8 @@ impl<'a> Solver<'a> {
             .iter()
             .map(|e| {
                 let mut m = Vec::new();
-                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f| {
-                    // (The visit gives every edge of a run whose box meets near_new; one whose
-                    // own box does not pairs with no new edge.)
-                    let bbox = f.bbox();
-                    if Self::leans(e, f) && meets(bbox, near_new) {
+                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f, bbox| {
+                    if Self::leans(e, f) {
                         let n = f.normal();
                         m.push(Match {
                             k,
@@ -2513,8 +2515,9 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
-        /// A bucket's search near a box meets every edge whose box meets it, in the order the
-        /// edges were added, and its edges from an index on are exactly those.
+        /// A bucket's search near a box meets exactly the edges whose box meets it, in the order
+        /// the edges were added, with their boxes, and its edges from an index on are exactly
+        /// those.
         #[test]
         fn a_bucket_finds_the_edges_near_a_box_in_order(
             ends in prop::collection::vec((0.0..1000.0f64, 0.0..1000.0f64, 1.0..200.0f64), 0..60),
@@ -2535,14 +2538,13 @@ mod tests {
             let lo = DVec2::new(corner.0, corner.1);
             let hi = lo + DVec2::new(size.0, size.1);
             let mut found = Vec::new();
-            bucket.visit_near(lo, hi, |i| found.push(i));
-            prop_assert!(found.windows(2).all(|w| w[0] < w[1]));
-            for (i, e) in &all {
-                let (a, b) = e.bbox();
-                if meets((a, b), (lo, hi)) {
-                    prop_assert!(found.contains(i), "edge {} meets the box but was not found", i);
-                }
-            }
+            bucket.visit_near(lo, hi, |i, bbox| found.push((i, bbox)));
+            let meeting: Vec<(usize, (DVec2, DVec2))> = all
+                .iter()
+                .map(|(i, e)| (*i, e.bbox()))
+                .filter(|&(_, bbox)| meets(bbox, (lo, hi)))
+                .collect();
+            prop_assert_eq!(found, meeting);
             let after: Vec<usize> = all.iter().map(|&(i, _)| i).filter(|&i| i >= from).collect();
             prop_assert_eq!(bucket.from(from), &after[..]);
         }
