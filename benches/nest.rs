@@ -12,7 +12,7 @@
 //! sheets, the lower bounds (the best and the area's) and the time instead of benchmarking;
 //! `NEST_SET=dome` nests the dome's plates instead (`NEST_ONCE` then only switches to the single
 //! run). `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the construction only),
-//! `NEST_SEED=s` the search's seed (1);
+//! `NEST_TIME=t` its time limit in seconds (60), `NEST_SEED=s` the search's seed (1);
 //! `NEST_DUMP=path` writes the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
@@ -214,6 +214,9 @@ fn main() {
         }
         if let Some(seed) = std::env::var("NEST_SEED").ok().and_then(|v| v.parse().ok()) {
             spec.random_seed = seed;
+        }
+        if let Some(limit) = std::env::var("NEST_TIME").ok().and_then(|v| v.parse().ok()) {
+            spec.time_limit_s = limit;
         }
         let layout = nest_parts(&ps, &spec, &|_| {});
         let s = &layout.summary;
