@@ -463,8 +463,13 @@ struct SheetState {
     docks_tried: Vec<usize>,
     /// Per part type: `Some(k)` once a bottom-left search found the sheet's corner and the
     /// anchors beside the first `k` placed boxes all colliding (and no other anchor free).
-    /// Those anchors stay where they are and only gain obstacles, so a later search draws its
-    /// random anchors and tests the fixed ones of the boxes placed since.
+    /// Those anchors stay where they are and only gain obstacles, so a later search tests only
+    /// the fixed anchors of the boxes placed since. It tests no random anchors either: the
+    /// room they might find was there for the random anchors of the search that failed, and
+    /// none of those drawn on such sheets was ever free where we counted (2.56 million in the
+    /// dome's 300 improvement steps; 112,800–285,290 in the jigsaw test's searches with seeds
+    /// 1, 3 and 6). They are still drawn, so that the stream of random numbers stays the same
+    /// and a layout changes only where one would have been.
     anchors_tried: Vec<Option<usize>>,
 }
 
@@ -993,8 +998,9 @@ impl<'a> Solver<'a> {
     /// The anchors of the bottom-left search for each orientation of `part` that fits the
     /// sheet: candidate places of its oriented bounding box's lower-left corner (the sheet's
     /// corner, beside and above each placed part's box, and RANDOM_CANDIDATES seeded samples),
-    /// those that keep the box on the sheet. The fixed ones an earlier search of the part found
-    /// colliding are left out (see `SheetState::anchors_tried`).
+    /// those that keep the box on the sheet. After a search of the part found none free on the
+    /// sheet, only the fixed anchors of the boxes placed since are kept (see
+    /// `SheetState::anchors_tried`); the random ones are still drawn, and dropped.
     fn anchors(&mut self, sheet: &SheetState, part: usize) -> Vec<(usize, Vec<DVec2>)> {
         let bin = &self.bins[sheet.bin];
         let (ulo, uhi) = (bin.lo, bin.hi);
@@ -1014,11 +1020,16 @@ impl<'a> Solver<'a> {
                 anchors.push(DVec2::new(b.x + gap, ulo.y));
                 anchors.push(DVec2::new(ulo.x, b.y + gap));
             }
-            for _ in 0..RANDOM_CANDIDATES {
-                anchors.push(DVec2::new(
-                    ulo.x + self.rng.unit() * (uhi.x - ulo.x - size.x),
-                    ulo.y + self.rng.unit() * (uhi.y - ulo.y - size.y),
-                ));
+            let random: Vec<DVec2> = (0..RANDOM_CANDIDATES)
+                .map(|_| {
+                    DVec2::new(
+                        ulo.x + self.rng.unit() * (uhi.x - ulo.x - size.x),
+                        ulo.y + self.rng.unit() * (uhi.y - ulo.y - size.y),
+                    )
+                })
+                .collect();
+            if tried.is_none() {
+                anchors.extend(random);
             }
             anchors.retain(|a| a.x + size.x <= uhi.x && a.y + size.y <= uhi.y);
             all.push((oi, anchors));
@@ -2366,7 +2377,7 @@ mod tests {
             let problem = problem(pentagons(seed, 12));
             // How the fills run: checking the docks of the types admitted onto a sheet that
             // holds parts as they are made (as `fill` does) or not; the second one remembering
-            // the first one's tries or forgetting them.
+            // the first one's tried docks or forgetting them.
             let fill_twice = |forget: bool, precheck: bool| {
                 let mut solver = Solver::new(&problem, seed).expect("valid parts");
                 let mut sheet = solver.empty_sheet(0);
@@ -2379,7 +2390,6 @@ mod tests {
                 let overfull = !left.is_empty();
                 if forget {
                     sheet.docks_tried.iter_mut().for_each(|d| *d = 0);
-                    sheet.anchors_tried.iter_mut().for_each(|a| *a = None);
                 }
                 left.extend((6..12).flat_map(|p| [(p, 0), (p, 1)]));
                 let bias: Vec<f64> = (0..problem.parts.len())
@@ -2716,8 +2726,9 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(8))]
 
         /// After two fills of a sheet (the second with other parts), the bottom-left search of
-        /// every part type leaves out only fixed anchors that collide, and draws the same random
-        /// ones as a search that remembers nothing; and some are left out.
+        /// a part type that found none free on it leaves out only fixed anchors that collide,
+        /// and its random ones, drawing the same random numbers as a search that remembers
+        /// nothing; any other gives what that search gives; and some anchors are left out.
         #[test]
         fn the_anchors_left_out_collide(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 12));
@@ -2731,12 +2742,20 @@ mod tests {
             for p in 0..problem.parts.len() {
                 let rng = solver.rng.clone();
                 let all = solver.anchors(&forgot, p);
+                let drawn = solver.rng.0;
                 solver.rng = rng;
                 let kept = solver.anchors(&sheet, p);
+                prop_assert_eq!(solver.rng.0, drawn, "part {}: other random numbers", p);
                 prop_assert_eq!(all.len(), kept.len());
+                if sheet.anchors_tried[p].is_none() {
+                    prop_assert_eq!(&all, &kept);
+                    continue;
+                }
                 for ((oi, all), (_, kept)) in all.into_iter().zip(kept) {
+                    // The random anchors come last: the forgetting search's are not kept.
+                    let fixed = &all[..all.len() - RANDOM_CANDIDATES];
                     let mut rest = kept.iter().peekable();
-                    for a in all {
+                    for &a in fixed {
                         if rest.peek() == Some(&&a) {
                             rest.next();
                             continue;
