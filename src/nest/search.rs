@@ -2753,7 +2753,7 @@ mod tests {
                 }
                 for ((oi, all), (_, kept)) in all.into_iter().zip(kept) {
                     // The random anchors come last: the forgetting search's are not kept.
-                    let fixed = &all[..all.len() - RANDOM_CANDIDATES];
+                    let fixed = &all[..all.len().saturating_sub(RANDOM_CANDIDATES)];
                     let mut rest = kept.iter().peekable();
                     for &a in fixed {
                         if rest.peek() == Some(&&a) {
