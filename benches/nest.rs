@@ -23,6 +23,10 @@ use plateshell::pipeline::{Options, Stop};
 use std::path::Path;
 use std::time::Instant;
 
+/// The command's allocator, so the nesting is timed as `plateshell` runs it.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn lcg(seed: u64) -> impl FnMut() -> f64 {
     let mut state = seed;
     move || {
