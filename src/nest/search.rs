@@ -1020,16 +1020,14 @@ impl<'a> Solver<'a> {
                 anchors.push(DVec2::new(b.x + gap, ulo.y));
                 anchors.push(DVec2::new(ulo.x, b.y + gap));
             }
-            let random: Vec<DVec2> = (0..RANDOM_CANDIDATES)
-                .map(|_| {
-                    DVec2::new(
-                        ulo.x + self.rng.unit() * (uhi.x - ulo.x - size.x),
-                        ulo.y + self.rng.unit() * (uhi.y - ulo.y - size.y),
-                    )
-                })
-                .collect();
-            if tried.is_none() {
-                anchors.extend(random);
+            for _ in 0..RANDOM_CANDIDATES {
+                let a = DVec2::new(
+                    ulo.x + self.rng.unit() * (uhi.x - ulo.x - size.x),
+                    ulo.y + self.rng.unit() * (uhi.y - ulo.y - size.y),
+                );
+                if tried.is_none() {
+                    anchors.push(a);
+                }
             }
             anchors.retain(|a| a.x + size.x <= uhi.x && a.y + size.y <= uhi.y);
             all.push((oi, anchors));
