@@ -324,6 +324,11 @@ struct PartData {
     /// The fail-fast poles shrunk by the touching band and the clearance (see [`core_of`]), if
     /// the largest is larger than that.
     core: Option<SPSurrogate>,
+    /// The touching band (see [`Solver::band`]), set with the solver's clearance.
+    band: f64,
+    /// Per orientation: [`Solver::touch_gaps`], set with the band (looked up for every value
+    /// and every candidate a new part may touch: 13 million times on the 280-panel roof).
+    touch_gaps: Vec<((f64, f64, f64), f64)>,
 }
 
 impl PartData {
@@ -353,6 +358,8 @@ impl PartData {
                 .collect(),
             polys,
             core: None,
+            band: 0.0,
+            touch_gaps: Vec::new(),
         }
     }
 }
@@ -428,18 +435,17 @@ fn meets((alo, ahi): (DVec2, DVec2), (blo, bhi): (DVec2, DVec2)) -> bool {
     alo.cmple(bhi).all() && blo.cmple(ahi).all()
 }
 
-fn n_buckets() -> usize {
-    (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize
-}
+/// The direction buckets: ⌈2π ÷ ANGLE_BUCKET⌉ (a test checks it; `ceil` is not a const fn).
+const N_BUCKETS: usize = 126;
 
-/// Direction buckets either side of a direction's own that may hold a leaning edge.
-fn lean_buckets() -> usize {
-    (LEAN_SINE.asin() / ANGLE_BUCKET).ceil() as usize + 1
-}
+/// Direction buckets either side of a direction's own that may hold a leaning edge:
+/// ⌈asin(LEAN_SINE) ÷ ANGLE_BUCKET⌉ + 1 (a test checks it). A constant, not an asin where it
+/// is used: a bucket span is walked for every part edge of every value.
+const LEAN_BUCKETS: usize = 6;
 
 fn bucket_of(t: DVec2) -> usize {
     let a = t.y.atan2(t.x) + std::f64::consts::PI;
-    ((a / ANGLE_BUCKET).floor() as usize).min(n_buckets() - 1)
+    ((a / ANGLE_BUCKET).floor() as usize).min(N_BUCKETS - 1)
 }
 
 #[derive(Clone)]
@@ -527,9 +533,7 @@ impl SheetState {
     /// The direction buckets that may hold an edge within LEAN_SINE of anti-parallel to a
     /// direction whose reverse is in bucket `k`.
     fn lean_span(k: usize) -> impl Iterator<Item = usize> {
-        let n = n_buckets();
-        let span = lean_buckets();
-        (0..=2 * span).map(move |j| (k + n + j - span) % n)
+        (0..=2 * LEAN_BUCKETS).map(move |j| (k + N_BUCKETS + j - LEAN_BUCKETS) % N_BUCKETS)
     }
 
     /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` with an index
@@ -578,6 +582,19 @@ impl SheetState {
             .map(Edge::bbox)
             .reduce(|(a, b), (lo, hi)| (a.min(lo), b.max(hi)))
     }
+}
+
+/// What placing a part does to a live candidate (see [`Solver::refresh`]).
+#[derive(Debug, Clone, Copy)]
+enum Effect {
+    /// Its type has no copies left, or it died before.
+    Gone,
+    /// Nothing: too far from the part to collide with it or touch it.
+    Untouched,
+    /// The part does not touch it, so its value stands; `near`: it may collide with it.
+    Current { near: bool },
+    /// The part touches it or leans on it: its value changes.
+    Touched { near: bool },
 }
 
 /// See [`Solver::touch`].
@@ -869,6 +886,12 @@ impl<'a> Solver<'a> {
         // The jiggle of `settle` moves a part by up to its band; the clearance covers the
         // rounding of jagua-rs's f32 (1e-7 of the sheet, the clearance at least 2e-5 of it).
         for p in 0..solver.parts.len() {
+            let (lo, hi) = solver.parts[p].oriented[0];
+            solver.parts[p].band =
+                (TOUCH_BAND * problem.clearance).max(TOUCH_REL * lo.distance(hi));
+            solver.parts[p].touch_gaps = (0..solver.parts[p].polys.len())
+                .map(|oi| solver.gaps_of(p, oi))
+                .collect();
             let shrink = solver.band(p) + problem.clearance;
             solver.parts[p].core = core_of(solver.parts[p].item.shape_cd().surrogate(), shrink);
         }
@@ -884,7 +907,7 @@ impl<'a> Solver<'a> {
             first_edges: Vec::new(),
             area: 0.0,
             edges: Vec::new(),
-            index: vec![Bucket::default(); n_buckets()],
+            index: vec![Bucket::default(); N_BUCKETS],
             docks_tried: vec![0; self.parts.len()],
             anchors_tried: vec![None; self.parts.len()],
         };
@@ -1085,8 +1108,7 @@ impl<'a> Solver<'a> {
     /// The touching band of a part beyond the separation: TOUCH_BAND clearances, or
     /// TOUCH_REL of the part's size if that is more.
     fn band(&self, part: usize) -> f64 {
-        let (lo, hi) = self.parts[part].oriented[0];
-        (TOUCH_BAND * self.problem.clearance).max(TOUCH_REL * lo.distance(hi))
+        self.parts[part].band
     }
 
     /// Whether obstacle edge `f` and part edge `e` are anti-parallel enough to touch along
@@ -1147,6 +1169,11 @@ impl<'a> Solver<'a> {
     /// The gaps at which an obstacle edge touches `part` oriented `oi` (dmin, dmax, leaning
     /// gap; see [`Solver::contact`]) and the reach beyond which it adds nothing to the touching.
     fn touch_gaps(&self, part: usize, oi: usize) -> ((f64, f64, f64), f64) {
+        self.parts[part].touch_gaps[oi]
+    }
+
+    /// [`Solver::touch_gaps`], computed from the part's band.
+    fn gaps_of(&self, part: usize, oi: usize) -> ((f64, f64, f64), f64) {
         let c = self.problem.clearance;
         let (dmin, dmax) = (
             self.problem.separation - c,
@@ -1838,11 +1865,11 @@ impl<'a> Solver<'a> {
     }
 
     /// Brings the pool up to date after a part was placed on `sheet` (its last): drops the
-    /// candidates of types with no copies left; re-queues those near enough to collide with it
-    /// (a dock as far as it may slide), a free one to be re-checked; and gives every candidate
+    /// candidates of types with no copies left; marks those near enough to collide with it (a
+    /// dock as far as it may slide), a free one to be re-checked; and gives every candidate
     /// that a part placed since its value was set touches or leans on its new value, in a new
-    /// entry. Every live candidate's value is then the one [`Solver::value`] gives it on the
-    /// sheet.
+    /// entry (the others keep theirs, and their place in the queue). Every live candidate's
+    /// value is then the one [`Solver::value`] gives it on the sheet.
     fn refresh(
         &self,
         sheet: &SheetState,
@@ -1851,80 +1878,45 @@ impl<'a> Solver<'a> {
         bias: &[f64],
         base: &(impl Fn(&Self, usize) -> f64 + Sync),
     ) {
-        let (plo, phi) = *sheet.boxes.last().expect("a part was placed");
+        let now = sheet.edges.len();
         let Pool {
             cands, alive, live, ..
         } = pool;
-        let mut near: Vec<Cand> = Vec::new();
-        let mut leaned: Vec<usize> = Vec::new();
-        // (In place: the list is long, hundreds of thousands on large jobs.)
-        live.retain(|&i| {
-            if !alive[i] {
-                return false;
-            }
-            let c = cands[i];
-            if count[c.part] == 0 {
-                alive[i] = false;
-                return false;
-            }
-            if c.kind == CandKind::Fallback {
-                return true;
-            }
-            let (lo, hi) = self.parts[c.part].oriented[c.orient];
-            let within = |r: f64| {
-                let r = DVec2::splat(r);
-                meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
-            };
-            let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
-            let slack = match c.kind {
-                CandKind::Dock { max_slide, .. } => max_slide,
-                _ => 0.0,
-            };
-            if !within(reach + slack) {
-                // Too far to collide, but within the touching reach it may be touched.
-                if within(self.touch_gaps(c.part, c.orient).1) {
-                    leaned.push(i);
-                }
-                return true;
-            }
-            alive[i] = false;
-            let kind = match c.kind {
-                CandKind::Free | CandKind::Recheck => CandKind::Recheck,
-                k => k,
-            };
-            near.push(Cand { kind, ..c });
-            false
-        });
-        let touched =
-            |c: &Cand| self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with);
-        // Most of them no part placed since they were valued touches, and their values stand:
-        // they are values on the sheet as it is now, and later tests start from here.
-        let now = sheet.edges.len();
-        let flags: Vec<bool> = leaned
+        // What the new part does to each live candidate, found in parallel (the list is long:
+        // hundreds of thousands on large jobs); the changes are then made in the list's order.
+        let effects: Vec<Effect> = live
             .par_iter()
             .with_min_len(VALUE_CHUNK)
-            .map(|&i| touched(&cands[i]))
+            .map(|&i| self.effect(sheet, &cands[i], alive[i], count))
             .collect();
-        let mut revalued: Vec<Cand> = Vec::new();
-        for (&i, touched) in leaned.iter().zip(flags) {
-            if touched {
-                alive[i] = false;
-                revalued.push(cands[i]);
-            } else {
-                cands[i].valued_with = now;
+        let (mut near, mut leaned): (Vec<Cand>, Vec<Cand>) = (Vec::new(), Vec::new());
+        let mut effect = effects.into_iter();
+        live.retain(|&i| {
+            let c = &mut cands[i];
+            let (recheck, touched) = match effect.next() {
+                Some(Effect::Untouched) | None => return true,
+                Some(Effect::Gone) => {
+                    alive[i] = false;
+                    return false;
+                }
+                Some(Effect::Current { near }) => (near, false),
+                Some(Effect::Touched { near }) => (near, true),
+            };
+            if recheck && c.kind == CandKind::Free {
+                c.kind = CandKind::Recheck;
             }
-        }
-        let near_touched: Vec<&mut Cand> = near
-            .par_iter_mut()
-            .with_min_len(VALUE_CHUNK)
-            .filter(|c| touched(c))
-            .collect();
-        self.revalue(sheet, near_touched, bias, base);
-        self.revalue(sheet, &mut revalued, bias, base);
-        for c in &mut near {
-            c.valued_with = now;
-        }
-        for c in near.into_iter().chain(revalued) {
+            if !touched {
+                c.valued_with = now;
+                return true;
+            }
+            // Its value changes, and so does its place in the queue.
+            alive[i] = false;
+            if recheck { &mut near } else { &mut leaned }.push(*c);
+            false
+        });
+        self.revalue(sheet, &mut near, bias, base);
+        self.revalue(sheet, &mut leaned, bias, base);
+        for c in near.into_iter().chain(leaned) {
             pool.push(c);
         }
         // Every entry left alive is in `live`: the dead ones are dropped from the queue once
@@ -1932,6 +1924,37 @@ impl<'a> Solver<'a> {
         if pool.queue.len() > 2 * pool.live.len() + COMPACT_MIN {
             let alive = &pool.alive;
             pool.queue.retain(|i| alive[i]);
+        }
+    }
+
+    /// What placing the sheet's last part does to candidate `c` (see [`Solver::refresh`]).
+    fn effect(&self, sheet: &SheetState, c: &Cand, alive: bool, count: &[usize]) -> Effect {
+        if !alive || count[c.part] == 0 {
+            return Effect::Gone;
+        }
+        if c.kind == CandKind::Fallback {
+            return Effect::Untouched;
+        }
+        let (plo, phi) = *sheet.boxes.last().expect("a part was placed");
+        let (lo, hi) = self.parts[c.part].oriented[c.orient];
+        let within = |r: f64| {
+            let r = DVec2::splat(r);
+            meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
+        };
+        let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
+        let slack = match c.kind {
+            CandKind::Dock { max_slide, .. } => max_slide,
+            _ => 0.0,
+        };
+        // Too far to collide, but within the touching reach it may be touched.
+        let near = within(reach + slack);
+        if !near && !within(self.touch_gaps(c.part, c.orient).1) {
+            return Effect::Untouched;
+        }
+        if self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with) {
+            Effect::Touched { near }
+        } else {
+            Effect::Current { near }
         }
     }
 
@@ -2712,6 +2735,13 @@ mod tests {
 
     /// Some candidates too far from a new part to collide with it do take a new value from it
     /// (on some sheets none does): the proptest above is not vacuous.
+    #[test]
+    fn the_bucket_counts_are_those_their_angles_give() {
+        let all = (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize;
+        let lean = (LEAN_SINE.asin() / ANGLE_BUCKET).ceil() as usize + 1;
+        assert_eq!((N_BUCKETS, LEAN_BUCKETS), (all, lean));
+    }
+
     #[test]
     fn a_part_leans_on_candidates_beyond_its_collision_reach() {
         let leaned: usize = (1..=8)
