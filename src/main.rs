@@ -254,6 +254,9 @@ fn nest(a: NestArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     })
 }
 
+/// How often the nesting progress is redrawn while the search has nothing new to report, ms.
+const PROGRESS_TICK_MS: u64 = 250;
+
 /// The nesting progress on stderr: elapsed time, iterations, sheets and utilization. Hidden
 /// with --quiet or when stderr is not a terminal.
 struct ProgressBar(Option<indicatif::ProgressBar>);
@@ -269,6 +272,10 @@ impl ProgressBar {
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
         bar.set_style(style);
+        // The construction reports once it has a layout (seconds on a few hundred small
+        // panels): until then the clock ticks on its own, so the run is seen to be working.
+        bar.set_message("building the first layout");
+        bar.enable_steady_tick(std::time::Duration::from_millis(PROGRESS_TICK_MS));
         ProgressBar(Some(bar))
     }
 
