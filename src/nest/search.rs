@@ -589,7 +589,8 @@ impl SheetState {
 enum Effect {
     /// Its type has no copies left, or it died before.
     Gone,
-    /// Nothing: too far from the part to collide with it or touch it.
+    /// Nothing: a bottom-left search (it stands for its type anywhere on the sheet), or a pose
+    /// too far from the part to collide with it or touch it.
     Untouched,
     /// The part does not touch it, so its value stands; `near`: it may collide with it.
     Current { near: bool },
@@ -1946,7 +1947,8 @@ impl<'a> Solver<'a> {
             CandKind::Dock { max_slide, .. } => max_slide,
             _ => 0.0,
         };
-        // Too far to collide, but within the touching reach it may be touched.
+        // Near: it may collide with the part (a dock as far as it may slide). Farther, only
+        // within the touching reach may the part touch it or lean on it.
         let near = within(reach + slack);
         if !near && !within(self.touch_gaps(c.part, c.orient).1) {
             return Effect::Untouched;
