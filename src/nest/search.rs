@@ -2735,8 +2735,7 @@ mod tests {
         }
     }
 
-    /// Some candidates too far from a new part to collide with it do take a new value from it
-    /// (on some sheets none does): the proptest above is not vacuous.
+    /// The bucket counts, constants, are those their angles give.
     #[test]
     fn the_bucket_counts_are_those_their_angles_give() {
         let all = (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize;
@@ -2744,6 +2743,8 @@ mod tests {
         assert_eq!((N_BUCKETS, LEAN_BUCKETS), (all, lean));
     }
 
+    /// Some candidates too far from a new part to collide with it do take a new value from it
+    /// (on some sheets none does): the proptest above is not vacuous.
     #[test]
     fn a_part_leans_on_candidates_beyond_its_collision_reach() {
         let leaned: usize = (1..=8)
