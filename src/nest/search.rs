@@ -2587,23 +2587,29 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(8))]
 
         /// Where a part collides even shrunk by its band, it collides at every pose within the
-        /// band: at the jiggle's poses and at random ones, from poses a few bands from each dock
-        /// on a sheet a fill placed six parts on; and some poses collide deeply, some only
-        /// shallowly.
+        /// band: at the jiggle's poses and at random ones, from poses a few bands and half a band
+        /// from each dock of six part types on a sheet a fill placed three of them on; and some
+        /// poses collide deeply, some only shallowly.
         #[test]
         fn a_deep_collision_holds_within_the_band(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 6));
-            let (solver, sheet, _) = filled(&problem, seed, six_times(1));
+            // Three parts leave room on the sheet, so some docks are free (a full sheet can have
+            // none, and then no pose near a dock collides only shallowly).
+            let three = (0..3).map(|p| (p, 0)).collect();
+            let (solver, sheet, _) = filled(&problem, seed, three);
             let mut rng = Rng(seed ^ 0x5eed);
             let (mut deep, mut shallow) = (0, 0);
             let docks: Vec<Cand> = (0..6)
                 .flat_map(|p| (0..2).map(move |oi| (p, oi)))
                 .flat_map(|(p, oi)| solver.docks(&sheet, p, oi, 0))
                 .collect();
-            for c in docks {
+            // Each dock is tried a few bands off, where deep collisions are common, and within
+            // half a band, where a free dock can collide only shallowly.
+            let reaches = docks.iter().flat_map(|c| [(c, 4.0), (c, 0.5)]);
+            for (c, reach) in reaches {
                 let (p, oi) = (c.part, c.orient);
                 let off = DVec2::from_angle(std::f64::consts::TAU * rng.unit()) * rng.unit();
-                let t = c.translation + off * 4.0 * solver.band(p);
+                let t = c.translation + off * reach * solver.band(p);
                 let pose = solver.pose_of(p, oi, t);
                 if !solver.collides_deeply(&sheet, p, &pose) {
                     shallow += usize::from(!solver.is_free(&sheet, p, &pose));
