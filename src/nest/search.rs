@@ -2405,8 +2405,9 @@ mod tests {
                 let mut solver = Solver::new(&problem, seed).expect("valid parts");
                 let mut sheet = solver.empty_sheet(0);
                 let ones = vec![1.0; problem.parts.len()];
-                // The large half first (more than one sheet holds), then the rest with what
-                // did not fit, under another bias.
+                // The large half first (more than one sheet holds, but for a few seeds of
+                // small pentagons, which are rejected), then the rest with what did not fit,
+                // under another bias.
                 let mut left: Vec<(usize, usize)> =
                     (0..6).flat_map(|p| (0..8).map(move |c| (p, c))).collect();
                 solver.fill_checking(&mut sheet, &mut left, &ones, precheck);
@@ -2427,7 +2428,8 @@ mod tests {
                 (placed, left, solver.rng.0, overfull)
             };
             let remembered = fill_twice(false, true);
-            prop_assert!(remembered.3, "the first fill leaves copies, and tried docks");
+            // Only a first fill that leaves copies leaves tried docks to remember.
+            prop_assume!(remembered.3);
             prop_assert_eq!(&remembered, &fill_twice(true, true));
             prop_assert_eq!(&remembered, &fill_twice(false, false));
         }
