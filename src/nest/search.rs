@@ -1123,6 +1123,17 @@ impl<'a> Solver<'a> {
         e.t.perp_dot(f.t).abs() <= LEAN_SINE
     }
 
+    /// The box of the translations t = `base` + s · f.t (`base` on f's normal) at which part
+    /// edge `e` [`runs_along`] obstacle edge `f`, grown by the clearance to hold such a t
+    /// computed with rounding.
+    fn run_along(&self, e: &Edge, f: &Edge, base: DVec2) -> (DVec2, DVec2) {
+        let along = |x: DVec2| (x - f.a).dot(f.t);
+        let (u, w) = (along(e.a).min(along(e.b())), along(e.a).max(along(e.b())));
+        let (p, q) = (base - f.t * w, base + f.t * (f.len - u));
+        let c = DVec2::splat(self.problem.clearance);
+        (p.min(q) - c, p.max(q) + c)
+    }
+
     /// How the part edge `e`, from `p` to `q` (placed), touches the obstacle edge `f`, given the
     /// gaps (dmin, dmax, lean gap) of [`Solver::touch`].
     fn contact(
@@ -1352,19 +1363,27 @@ impl<'a> Solver<'a> {
         // its normal and the offset r of the part's translation along that normal at which the
         // part edge's nearer end is at the docking distance (n · t = r).
         let near = |e: &Edge, n: DVec2| n.dot(e.a).min(n.dot(e.b()));
+        // The translations that keep the part inside the bin, as the test below makes it.
+        let c = DVec2::splat(self.problem.clearance);
+        let inside = (bin.lo - lo - c, bin.hi - hi + c);
         let matches: Vec<Vec<Match>> = edges
             .iter()
             .map(|e| {
                 let mut m = Vec::new();
-                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f, bbox| {
-                    if Self::leans(e, f) {
-                        let n = f.normal();
+                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f, _| {
+                    if !Self::leans(e, f) {
+                        return;
+                    }
+                    let n = f.normal();
+                    let r = n.dot(f.a) + d - near(e, n);
+                    let slots = clip(self.run_along(e, f, n * r), inside);
+                    if let Some(slots) = slots {
                         m.push(Match {
                             k,
                             f: *f,
-                            bbox,
+                            slots,
                             n,
-                            r: n.dot(f.a) + d - near(e, n),
+                            r,
                         });
                     }
                 });
@@ -1381,7 +1400,6 @@ impl<'a> Solver<'a> {
                 if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
                     continue;
                 }
-                let apart = apart(e1.len, e2.len);
                 for m1 in &matches[i] {
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
@@ -1390,10 +1408,10 @@ impl<'a> Solver<'a> {
                     } else {
                         &matches[j]
                     };
-                    let (a1, b1) = m1.bbox;
-                    let around = (a1 - apart, b1 + apart);
                     for m2 in partners {
-                        if !meets(around, m2.bbox) {
+                        // The dock is a translation both edges run along their obstacle
+                        // edges at.
+                        if !meets(m1.slots, m2.slots) {
                             continue;
                         }
                         let (n1, n2) = (m1.n, m2.n);
@@ -1409,11 +1427,7 @@ impl<'a> Solver<'a> {
                             continue;
                         }
                         // Both edges must actually run along their obstacle edges.
-                        let overlap = |e: &Edge, f: &Edge| {
-                            let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
-                            s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
-                        };
-                        if !overlap(e1, &m1.f) || !overlap(e2, &m2.f) {
+                        if !runs_along(e1, &m1.f, t) || !runs_along(e2, &m2.f, t) {
                             continue;
                         }
                         out.push(Cand::dock(
@@ -2058,15 +2072,29 @@ impl<'a> Solver<'a> {
 }
 
 /// An obstacle edge `f` (index `k`) a part edge leans on, for the locked docks of
-/// [`Solver::docks`]: its box, its normal `n`, and the `r` at which the part's translation t
-/// puts the part edge's nearer end at the docking distance from f's line (n · t = r).
+/// [`Solver::docks`]: its normal `n`, the `r` at which the part's translation t puts the part
+/// edge's nearer end at the docking distance from f's line (n · t = r), and the box of the
+/// translations on that line at which the part edge runs along f and the part lies in the bin.
 #[derive(Clone, Copy)]
 struct Match {
     k: usize,
     f: Edge,
-    bbox: (DVec2, DVec2),
+    slots: (DVec2, DVec2),
     n: DVec2,
     r: f64,
+}
+
+/// Whether part edge `e`, moved by `t`, and obstacle edge `f` overlap in their projections
+/// onto f.
+fn runs_along(e: &Edge, f: &Edge, t: DVec2) -> bool {
+    let (s1, s2) = ((e.a + t - f.a).dot(f.t), (e.b() + t - f.a).dot(f.t));
+    s1.min(s2).max(0.0) < s1.max(s2).min(f.len)
+}
+
+/// The part of box `a` inside box `b`, if any (touching counts).
+fn clip((alo, ahi): (DVec2, DVec2), (blo, bhi): (DVec2, DVec2)) -> Option<(DVec2, DVec2)> {
+    let (lo, hi) = (alo.max(blo), ahi.min(bhi));
+    lo.cmple(hi).all().then_some((lo, hi))
 }
 
 /// Docks that coincide (two edges giving the same pose, within the clearance `c`) are tried
@@ -2582,6 +2610,44 @@ mod tests {
             prop_assert_eq!(found, meeting);
             let after: Vec<usize> = all.iter().map(|&(i, _)| i).filter(|&i| i >= from).collect();
             prop_assert_eq!(bucket.from(from), &after[..]);
+        }
+
+        /// Every translation on (or within rounding of) the line n · t = r at which a part edge
+        /// runs along a leaning obstacle edge lies in the box `run_along` gives, which is no
+        /// larger than the box of a segment as long as both edges together; and some
+        /// translations on the line run along, some do not.
+        #[test]
+        fn a_part_edge_runs_along_an_obstacle_edge_only_within_its_slots(
+            f in (0.0..1000.0f64, 0.0..1000.0f64, 0.0..std::f64::consts::TAU, 1.0..500.0f64),
+            e in (-300.0..300.0f64, -300.0..300.0f64, -0.2..0.2f64, 1.0..500.0f64),
+            r in -500.0..500.0f64,
+            along in prop::collection::vec((-1500.0..1500.0f64, -1e-7..1e-7f64), 64),
+        ) {
+            let problem = problem(pentagons(7, 1));
+            let solver = Solver::new(&problem, 7).expect("valid part");
+            let c = problem.clearance;
+            let (fa, fdir) = (DVec2::new(f.0, f.1), DVec2::from_angle(f.2));
+            let f = Edge::new(fa, fa + fdir * f.3).expect("not degenerate");
+            let ea = DVec2::new(e.0, e.1);
+            let e = Edge::new(ea, ea - DVec2::from_angle(f.t.to_angle() + e.2) * e.3)
+                .expect("not degenerate");
+            let n = f.normal();
+            let (lo, hi) = solver.run_along(&e, &f, n * r);
+            let diagonal = (hi - lo - DVec2::splat(2.0 * c)).element_sum();
+            prop_assert!(diagonal <= std::f64::consts::SQRT_2 * (e.len + f.len) + 1e-9);
+            // The part edge's middle beside the obstacle edge's middle runs along it.
+            let middle = (fa + f.t * 0.5 * f.len - 0.5 * (e.a + e.b())).dot(f.t);
+            let (mut running, mut not) = (0, 0);
+            for (s, off) in along.into_iter().chain([(middle, 0.0)]) {
+                let t = n * (r + off) + f.t * s;
+                if !runs_along(&e, &f, t) {
+                    not += 1;
+                    continue;
+                }
+                running += 1;
+                prop_assert!(meets((t, t), (lo, hi)), "{} outside {:?}", t, (lo, hi));
+            }
+            prop_assert!(running > 0 && not > 0, "{} running, {} not", running, not);
         }
     }
 
