@@ -533,7 +533,8 @@ impl SheetState {
     /// The direction buckets that may hold an edge within LEAN_SINE of anti-parallel to a
     /// direction whose reverse is in bucket `k`.
     fn lean_span(k: usize) -> impl Iterator<Item = usize> {
-        (0..=2 * LEAN_BUCKETS).map(move |j| (k + N_BUCKETS + j - LEAN_BUCKETS) % N_BUCKETS)
+        let first = (k + N_BUCKETS - LEAN_BUCKETS) % N_BUCKETS;
+        (first..=first + 2 * LEAN_BUCKETS).map(|b| if b < N_BUCKETS { b } else { b - N_BUCKETS })
     }
 
     /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` with an index
@@ -2815,6 +2816,23 @@ mod tests {
         let all = (std::f64::consts::TAU / ANGLE_BUCKET).ceil() as usize;
         let lean = (LEAN_SINE.asin() / ANGLE_BUCKET).ceil() as usize + 1;
         assert_eq!((N_BUCKETS, LEAN_BUCKETS), (all, lean));
+    }
+
+    /// The buckets an edge leans from are the LEAN_BUCKETS on either side of its own, in
+    /// order round the circle, wrapping at both ends.
+    #[test]
+    fn the_leaning_buckets_wrap_round_the_circle() {
+        let n = N_BUCKETS as isize;
+        for k in 0..N_BUCKETS {
+            let around: Vec<usize> = (-(LEAN_BUCKETS as isize)..=LEAN_BUCKETS as isize)
+                .map(|j| (k as isize + j).rem_euclid(n) as usize)
+                .collect();
+            assert_eq!(
+                SheetState::lean_span(k).collect::<Vec<_>>(),
+                around,
+                "bucket {k}"
+            );
+        }
     }
 
     /// Some candidates too far from a new part to collide with it do take a new value from it
