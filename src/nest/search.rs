@@ -1343,26 +1343,24 @@ impl<'a> Solver<'a> {
         // Each uses an obstacle edge from `new_from` on. At the dock, a point of each of the two
         // part edges lies beside its obstacle edge, at most d + LEAN_SINE · its length from it
         // (its nearer end at d; the edges lean by LEAN_SINE at most), and the two points are
-        // within the part's diameter of each other. So the two obstacle edges' boxes are at most
-        // `apart` from each other, and both lie within the largest `apart` of the new edges'
-        // box (the clearance covers rounding).
+        // within the part's diameter of each other. So both obstacle edges lie within `reach`
+        // of the new edges' box (the clearance covers rounding).
         let edges: Vec<Edge> = (0..poly.len())
             .filter_map(|i| Edge::new(poly[i], poly[(i + 1) % poly.len()]))
             .collect();
-        let apart = |l1: f64, l2: f64| {
-            lo.distance(hi) + 2.0 * d + LEAN_SINE * (l1 + l2) + self.problem.clearance
-        };
         let (Some((new_lo, new_hi)), Some(longest)) = (
             sheet.box_from(new_from),
             edges.iter().map(|e| e.len).max_by(f64::total_cmp),
         ) else {
             return dedup_docks(out, self.problem.clearance);
         };
-        let reach = apart(longest, longest);
+        let reach = lo.distance(hi) + 2.0 * d + 2.0 * LEAN_SINE * longest + self.problem.clearance;
         let near_new = (new_lo - reach, new_hi + reach);
-        // Per part edge: the obstacle edges it leans on near the new ones, each with its box,
-        // its normal and the offset r of the part's translation along that normal at which the
-        // part edge's nearer end is at the docking distance (n · t = r).
+        // Per part edge: the obstacle edges it leans on near the new ones, each with its normal,
+        // the offset r of the part's translation along that normal at which the part edge's
+        // nearer end is at the docking distance (n · t = r), and its slots: the translations
+        // on that line at which the part edge runs along it inside the bin. A pair of them
+        // docks only where their slots meet.
         let near = |e: &Edge, n: DVec2| n.dot(e.a).min(n.dot(e.b()));
         // The translations that keep the part inside the bin, as the test below makes it.
         let c = DVec2::splat(self.problem.clearance);
