@@ -557,19 +557,19 @@ impl SheetState {
     }
 
     /// Visits the edges [`SheetState::antiparallel_from`] gives from 0 whose box meets the box
-    /// `lo`–`hi`, in the same order, with their indices and boxes.
+    /// `lo`–`hi`, in the same order, with their indices.
     fn visit_antiparallel_near(
         &self,
         k: usize,
         t: DVec2,
         (lo, hi): (DVec2, DVec2),
-        mut visit: impl FnMut(usize, &Edge, (DVec2, DVec2)),
+        mut visit: impl FnMut(usize, &Edge),
     ) {
         for b in Self::lean_span(k) {
-            self.index[b].visit_near(lo, hi, |i, bbox| {
+            self.index[b].visit_near(lo, hi, |i, _| {
                 let f = &self.edges[i];
                 if f.t.dot(t) < 0.0 {
-                    visit(i, f, bbox);
+                    visit(i, f);
                 }
             });
         }
@@ -1216,7 +1216,7 @@ impl<'a> Solver<'a> {
             let (mut along, mut leaning) = (0.0, 0.0);
             let k = self.parts[part].reversed_buckets[oi][i];
             let (lo, hi) = (p.min(q) - reach, p.max(q) + reach);
-            sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f, _| {
+            sheet.visit_antiparallel_near(k, e.t, (lo, hi), |_, f| {
                 match self.contact((p, q), &e, f, gaps) {
                     Contact::Along(l) => along += l,
                     Contact::Leaning(l) => leaning += l,
@@ -1369,7 +1369,7 @@ impl<'a> Solver<'a> {
             .iter()
             .map(|e| {
                 let mut m = Vec::new();
-                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f, _| {
+                sheet.visit_antiparallel_near(bucket_of(-e.t), e.t, near_new, |k, f| {
                     if !Self::leans(e, f) {
                         return;
                     }
