@@ -102,6 +102,9 @@ const LOCK_WEIGHT: f64 = 0.5;
 /// step's work on large jobs (1,000 panels) and leaves the choice unchanged on small ones (the
 /// jigsaw's 75 pieces: all of them).
 const GREEDY_WINDOW: usize = 96;
+/// Matches of a part edge up to which [`Slots`] scans them all: a scan of a few boxes is
+/// cheaper than a search.
+const SLOTS_SCANNED: usize = 128;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
@@ -1393,6 +1396,11 @@ impl<'a> Solver<'a> {
             .iter()
             .map(|m| m.iter().filter(|m| m.k >= new_from).copied().collect())
             .collect();
+        let (all, new): (Vec<Slots>, Vec<Slots>) = (
+            matches.iter().map(|m| Slots::new(m, c.x)).collect(),
+            new_matches.iter().map(|m| Slots::new(m, c.x)).collect(),
+        );
+        let mut hits = Vec::new();
         for i in 0..edges.len() {
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
@@ -1402,14 +1410,9 @@ impl<'a> Solver<'a> {
                 for m1 in &matches[i] {
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
-                    let partners = if m1.k < new_from {
-                        &new_matches[j]
-                    } else {
-                        &matches[j]
-                    };
-                    for m2 in partners {
-                        // The dock is a translation both edges run along their obstacle
-                        // edges at.
+                    let partners = if m1.k < new_from { &new[j] } else { &all[j] };
+                    // The dock is a translation both edges run along their obstacle edges at.
+                    for m2 in partners.around(m1.slots, &mut hits) {
                         if !meets(m1.slots, m2.slots) {
                             continue;
                         }
@@ -2083,6 +2086,73 @@ struct Match {
     r: f64,
 }
 
+/// The matches of one part edge, for finding those whose slots meet a box: scanned in order
+/// when they are few, else sorted by their slots' low x so that a box scans only those whose
+/// slots start within a slot's width of it. The widest eighth (along the sheet's walls or its
+/// long edges) are scanned apart, so that they do not widen every search. Crowded sheets need
+/// this: a type admitted to a sheet of 250 small panels matches each of its edges with hundreds
+/// of obstacle edges, and the pairs of them were most of the work of a 1,000-panel roof.
+struct Slots<'m> {
+    matches: &'m [Match],
+    /// (slots' low x, index) of the narrower ones, by x; empty when the matches are few.
+    by_x: Vec<(f64, usize)>,
+    /// The widest of those in x, and a margin more for the rounding of the differences.
+    width: f64,
+    /// The indices of the others, ascending.
+    wide: Vec<usize>,
+}
+
+impl<'m> Slots<'m> {
+    fn new(matches: &'m [Match], margin: f64) -> Self {
+        let mut slots = Slots {
+            matches,
+            by_x: Vec::new(),
+            width: 0.0,
+            wide: Vec::new(),
+        };
+        if matches.len() <= SLOTS_SCANNED {
+            return slots;
+        }
+        let width = |k: usize| matches[k].slots.1.x - matches[k].slots.0.x;
+        let mut widths: Vec<f64> = (0..matches.len()).map(width).collect();
+        let cap = *widths
+            .select_nth_unstable_by(matches.len() - matches.len() / 8 - 1, f64::total_cmp)
+            .1;
+        let (narrow, wide): (Vec<usize>, Vec<usize>) =
+            (0..matches.len()).partition(|&k| width(k) <= cap);
+        slots.by_x = narrow.iter().map(|&k| (matches[k].slots.0.x, k)).collect();
+        slots
+            .by_x
+            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        slots.width = cap + margin;
+        slots.wide = wide;
+        slots
+    }
+
+    /// The matches that may meet `b`, in order: all of them when they are few, else those whose
+    /// slots meet it (copied into `buf`). The caller tests each with [`meets`], as it does the
+    /// few.
+    fn around<'s>(&'s self, b: (DVec2, DVec2), buf: &'s mut Vec<Match>) -> &'s [Match] {
+        if self.by_x.is_empty() {
+            return self.matches;
+        }
+        let meet = |&k: &usize| meets(self.matches[k].slots, b);
+        // A narrow slot meeting b starts at most its width before b does, and before b ends.
+        let from = self.by_x.partition_point(|&(x, _)| x < b.0.x - self.width);
+        let to = self.by_x.partition_point(|&(x, _)| x <= b.1.x);
+        let mut found: Vec<usize> = self.by_x[from..to.max(from)]
+            .iter()
+            .map(|&(_, k)| k)
+            .filter(meet)
+            .collect();
+        found.extend(self.wide.iter().copied().filter(meet));
+        found.sort_unstable();
+        buf.clear();
+        buf.extend(found.iter().map(|&k| self.matches[k]));
+        buf
+    }
+}
+
 /// Whether part edge `e`, moved by `t`, and obstacle edge `f` overlap in their projections
 /// onto f.
 fn runs_along(e: &Edge, f: &Edge, t: DVec2) -> bool {
@@ -2609,6 +2679,54 @@ mod tests {
             prop_assert_eq!(found, meeting);
             let after: Vec<usize> = all.iter().map(|&(i, _)| i).filter(|&i| i >= from).collect();
             prop_assert_eq!(bucket.from(from), &after[..]);
+        }
+
+        /// `Slots::around`, filtered by `meets` as the docks filter it, gives the matches whose
+        /// slots meet a box, in order, whether it scans them (few) or searches them sorted
+        /// (many): the same as a filter of the list. The slots are segments' boxes of up to 2 m
+        /// on a 16 m sheet, some of them points.
+        #[test]
+        fn the_slots_meeting_a_box_are_those_a_scan_finds(
+            slots in prop::collection::vec(
+                (0.0..16000.0f64, 0.0..3000.0f64, 0.0..2000.0f64, 0.0..1.0f64), 0..120),
+            queries in prop::collection::vec(
+                (0.0..16000.0f64, 0.0..3000.0f64, 0.0..2000.0f64, 0.0..2000.0f64), 16),
+        ) {
+            let f = Edge::new(DVec2::ZERO, DVec2::X).expect("not degenerate");
+            let matches: Vec<Match> = slots
+                .iter()
+                .enumerate()
+                .map(|(k, &(x, y, w, h))| Match {
+                    k,
+                    f,
+                    slots: (DVec2::new(x, y), DVec2::new(x + w, y + w * h)),
+                    n: DVec2::Y,
+                    r: 0.0,
+                })
+                .collect();
+            let index = Slots::new(&matches, 1e-3);
+            prop_assert_eq!(index.by_x.is_empty(), matches.len() <= SLOTS_SCANNED);
+            prop_assert_eq!(index.by_x.len() + index.wide.len(), matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
+            let mut buf = Vec::new();
+            let mut hits = 0;
+            for (x, y, w, h) in queries {
+                let b = (DVec2::new(x, y), DVec2::new(x + w, y + h));
+                let found: Vec<usize> = index
+                    .around(b, &mut buf)
+                    .iter()
+                    .filter(|m| meets(m.slots, b))
+                    .map(|m| m.k)
+                    .collect();
+                let scanned: Vec<usize> =
+                    (0..matches.len()).filter(|&k| meets(matches[k].slots, b)).collect();
+                prop_assert_eq!(&found, &scanned);
+                hits += found.len();
+                // A point at a slot's low corner meets it (touching counts).
+                if let Some(m) = matches.get(hits % matches.len().max(1)) {
+                    let at = (m.slots.0, m.slots.0);
+                    prop_assert!(index.around(at, &mut buf).iter().any(|n| n.k == m.k));
+                }
+            }
         }
 
         /// Every translation on (or within rounding of) the line n · t = r at which a part edge
