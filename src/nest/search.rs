@@ -105,6 +105,10 @@ const GREEDY_WINDOW: usize = 96;
 /// Matches of a part edge up to which [`Slots`] scans them all: a scan of a few boxes is
 /// cheaper than a search.
 const SLOTS_SCANNED: usize = 128;
+/// Cells of a sheet's [`Cover`] along its longer side: 15.6 mm on a 16 m master panel, small
+/// beside the poles of panels half a metre across, and a bit map of 24 KB per sheet, cheap to
+/// clone with the sheet.
+const COVER_CELLS: usize = 1024;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
@@ -327,6 +331,10 @@ struct PartData {
     /// The fail-fast poles shrunk by the touching band and the clearance (see [`core_of`]), if
     /// the largest is larger than that.
     core: Option<SPSurrogate>,
+    /// Per orientation: the centres of the fail-fast poles and the corners of the raw polygon
+    /// (pose without translation), points of the part grown by half the separation: one inside
+    /// a placed part's raw polygon proves a collision (see [`Cover`]).
+    probes: Vec<Vec<DVec2>>,
     /// The touching band (see [`Solver::band`]), set with the solver's clearance.
     band: f64,
     /// Per orientation: [`Solver::touch_gaps`], set with the band (looked up for every value
@@ -338,14 +346,29 @@ impl PartData {
     /// A part's data from its imported item and its problem part.
     fn new(item: Arc<Item>, p: &PartType) -> PartData {
         let (tx, ty) = item.shape_orig().pre_transform.translation();
+        let pre = DVec2::new(f64::from(tx), f64::from(ty));
         let polys: Vec<Vec<DVec2>> = p
             .orientations
             .iter()
             .map(|o| o.at(DVec2::ZERO).apply_polygon(&p.shape))
             .collect();
+        let probes = p
+            .orientations
+            .iter()
+            .zip(&polys)
+            .map(|(o, corners)| {
+                let pose = o.at(DVec2::ZERO);
+                let centres = item.shape_cd().surrogate().ff_poles().iter();
+                centres
+                    .map(|c| pose.linear(DVec2::new(c.center.0.into(), c.center.1.into()) - pre))
+                    .chain(corners.iter().copied())
+                    .collect()
+            })
+            .collect();
         PartData {
+            probes,
             item,
-            pre: DVec2::new(f64::from(tx), f64::from(ty)),
+            pre,
             area: super::geometry::signed_area(&p.shape).abs(),
             perimeter: super::geometry::perimeter(&p.shape),
             oriented: polys.iter().map(|q| bbox(q)).collect(),
@@ -465,6 +488,8 @@ struct SheetState {
     edges: Vec<Edge>,
     /// The edges per direction bucket.
     index: Vec<Bucket>,
+    /// The cells wholly inside a placed part.
+    cover: Cover,
     /// Per part type: every dock of it against the obstacle edges below this index was tried
     /// and settles nowhere free. Placing parts only adds obstacles, so that stays true and a
     /// later fill of the sheet makes the type's docks from there on: an improvement step offers
@@ -525,6 +550,123 @@ impl Bucket {
     fn from(&self, from: usize) -> &[usize] {
         &self.edges[self.edges.partition_point(|&i| i < from)..]
     }
+}
+
+/// The cells of a square grid over a bin that lie wholly inside a placed part's raw polygon, a
+/// bit each. A point of a part grown by half the separation (a fail-fast pole's centre, or a
+/// corner of its raw polygon) in one of them lies inside the placed part grown likewise, by half
+/// the separation more than the rounding of jagua-rs's f32 shapes: a collision, found with a
+/// lookup instead of a collision test. Parts are only ever added to a sheet, so a cell once
+/// covered stays covered.
+#[derive(Clone)]
+struct Cover {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    bits: Vec<u64>,
+}
+
+impl Cover {
+    /// An empty grid over the box `lo`–`hi`, COVER_CELLS cells along its longer side.
+    fn new(lo: DVec2, hi: DVec2) -> Cover {
+        let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+        let cell = size.max_element() / COVER_CELLS as f64;
+        let (nx, ny) = (
+            ((size.x / cell).ceil() as usize).max(1),
+            ((size.y / cell).ceil() as usize).max(1),
+        );
+        Cover {
+            lo,
+            cell,
+            nx,
+            ny,
+            bits: vec![0; (nx * ny).div_ceil(64)],
+        }
+    }
+
+    /// The cell holding `p`, if it is on the grid.
+    fn cell_of(&self, p: DVec2) -> Option<usize> {
+        let q = (p - self.lo) / self.cell;
+        // (Truncation is the floor from 0 on; a NaN fails the test.)
+        if !(q.x >= 0.0 && q.y >= 0.0) {
+            return None;
+        }
+        let (i, j) = (q.x as usize, q.y as usize);
+        (i < self.nx && j < self.ny).then(|| j * self.nx + i)
+    }
+
+    /// Whether `p` lies in a covered cell.
+    fn holds(&self, p: DVec2) -> bool {
+        self.cell_of(p)
+            .is_some_and(|k| self.bits[k / 64] & (1 << (k % 64)) != 0)
+    }
+
+    /// The x of the centre of cell column `i`, and the y of row `j`'s.
+    fn centre(&self, i: usize, j: usize) -> DVec2 {
+        self.lo + (DVec2::new(i as f64, j as f64) + 0.5) * self.cell
+    }
+
+    /// Covers cells wholly inside the simple polygon `poly`: row by row, the cells whose centre
+    /// lies between two of the polygon's crossings of the row's centre line and, along the row,
+    /// farther than half a cell's diagonal beyond each edge's stretch within that much of the
+    /// line, so farther than that from the boundary. (Some cells wholly inside are missed
+    /// beside edges slanted across the row; none outside is covered.)
+    fn add(&mut self, poly: &[DVec2]) {
+        let (lo, hi) = bbox(poly);
+        let reach = self.cell * std::f64::consts::FRAC_1_SQRT_2;
+        let row = |y: f64| (y - self.lo.y) / self.cell - 0.5;
+        let (j0, j1) = (
+            row(lo.y).ceil().max(0.0) as usize,
+            (row(hi.y).floor() + 1.0).clamp(0.0, self.ny as f64) as usize,
+        );
+        let (mut cuts, mut near) = (Vec::new(), Vec::new());
+        for j in j0..j1 {
+            let y = self.centre(0, j).y;
+            cuts.clear();
+            near.clear();
+            for (k, &a) in poly.iter().enumerate() {
+                let b = poly[(k + 1) % poly.len()];
+                if (a.y > y) != (b.y > y) {
+                    cuts.push(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+                }
+                if let Some((xa, xb)) = stretch_near(a, b, y, reach) {
+                    near.push((xa - reach, xb + reach));
+                }
+            }
+            cuts.sort_by(f64::total_cmp);
+            for inside in cuts.chunks_exact(2) {
+                let col = |x: f64| (x - self.lo.x) / self.cell - 0.5;
+                let i0 = col(inside[0]).ceil().max(0.0) as usize;
+                let i1 = (col(inside[1]).floor() + 1.0).clamp(0.0, self.nx as f64) as usize;
+                for i in i0..i1 {
+                    let x = self.centre(i, j).x;
+                    if near.iter().all(|&(xa, xb)| x < xa || x > xb) {
+                        let k = j * self.nx + i;
+                        self.bits[k / 64] |= 1 << (k % 64);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The x-range of the points of segment `a`–`b` within `reach` of the line at height `y`, if
+/// any: a point on that line nearer the segment than `reach` lies within `reach` of it in x.
+fn stretch_near(a: DVec2, b: DVec2, y: f64, reach: f64) -> Option<(f64, f64)> {
+    let (ylo, yhi) = (y - reach, y + reach);
+    if a.y.max(b.y) < ylo || a.y.min(b.y) > yhi {
+        return None;
+    }
+    if a.y == b.y {
+        return Some((a.x.min(b.x), a.x.max(b.x)));
+    }
+    let at = |yy: f64| {
+        let s = ((yy - a.y) / (b.y - a.y)).clamp(0.0, 1.0);
+        a.x + s * (b.x - a.x)
+    };
+    let (x1, x2) = (at(ylo), at(yhi));
+    Some((x1.min(x2), x1.max(x2)))
 }
 
 impl SheetState {
@@ -913,6 +1055,7 @@ impl<'a> Solver<'a> {
             area: 0.0,
             edges: Vec::new(),
             index: vec![Bucket::default(); N_BUCKETS],
+            cover: Cover::new(self.bins[bin].lo, self.bins[bin].hi),
             docks_tried: vec![0; self.parts.len()],
             anchors_tried: vec![None; self.parts.len()],
         };
@@ -943,6 +1086,19 @@ impl<'a> Solver<'a> {
             return false;
         }
         !cde.detect_poly_collision(&cd.transform_clone(&t), &NoFilter)
+    }
+
+    /// [`Solver::is_free`] at the pose of `part` oriented `oi` at translation `t`, where a pole
+    /// centre or a corner in a cell wholly inside a placed part proves the collision first
+    /// (two thirds of the collision tests on the 280-panel roof end there).
+    fn is_free_at(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> bool {
+        if self.parts[part].probes[oi]
+            .iter()
+            .any(|&c| sheet.cover.holds(c + t))
+        {
+            return false;
+        }
+        self.is_free(sheet, part, &self.pose_of(part, oi, t))
     }
 
     /// Whether `part` at `pose` collides even shrunk by its band (a pole of its core collides):
@@ -1097,6 +1253,8 @@ impl<'a> Solver<'a> {
                 sheet.add_edge(e);
             }
         }
+        let placed: Vec<DVec2> = poly.iter().map(|&p| p + pose.translation).collect();
+        sheet.cover.add(&placed);
         sheet.placed.push(Placed {
             part,
             copy,
@@ -1458,7 +1616,7 @@ impl<'a> Solver<'a> {
         slide: DVec2,
         max_slide: f64,
     ) -> Option<DVec2> {
-        let free = |t: DVec2| self.is_free(sheet, part, &self.pose_of(part, oi, t));
+        let free = |t: DVec2| self.is_free_at(sheet, part, oi, t);
         if free(t) {
             return Some(t);
         }
@@ -1541,11 +1699,7 @@ impl<'a> Solver<'a> {
                 exact: true,
             } => self.settle(sheet, c.part, c.orient, c.translation, slide, max_slide),
             CandKind::Dock { .. } | CandKind::Recheck => self
-                .is_free(
-                    sheet,
-                    c.part,
-                    &self.pose_of(c.part, c.orient, c.translation),
-                )
+                .is_free_at(sheet, c.part, c.orient, c.translation)
                 .then_some(c.translation),
             CandKind::Free | CandKind::Fallback => None,
         };
@@ -2765,6 +2919,86 @@ mod tests {
                 prop_assert!(meets((t, t), (lo, hi)), "{} outside {:?}", t, (lo, hi));
             }
             prop_assert!(running > 0 && not > 0, "{} running, {} not", running, not);
+        }
+    }
+
+    /// Whether `p` lies inside polygon `poly` (even-odd crossings of a ray along +x).
+    fn point_in_polygon(p: DVec2, poly: &[DVec2]) -> bool {
+        let mut inside = false;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+
+    /// The distance from `p` to the boundary of polygon `poly`.
+    fn boundary_distance(p: DVec2, poly: &[DVec2]) -> f64 {
+        (0..poly.len())
+            .map(|i| {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                let ab = b - a;
+                let s = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                p.distance(a + ab * s)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    proptest! {
+        /// A sheet's cover holds only points inside the polygons added to it: every covered
+        /// cell's centre lies inside one, at least half the cell's diagonal from its boundary,
+        /// and so does every random point `holds` accepts; and the cover holds at least half
+        /// the cells wholly inside (of star-shaped polygons, convex or not, 20–60 cells across).
+        #[test]
+        fn a_sheet_cover_holds_only_points_inside_its_parts(
+            stars in prop::collection::vec(
+                (200.0..15800.0f64, 200.0..2800.0f64, 150.0..450.0f64,
+                 prop::collection::vec((0.6..1.0f64, -0.4..0.4f64), 3..12)),
+                1..4),
+            points in prop::collection::vec((-100.0..16100.0f64, -100.0..3100.0f64), 400),
+        ) {
+            let (lo, hi) = (DVec2::ZERO, DVec2::new(16000.0, 2950.0));
+            let mut cover = Cover::new(lo, hi);
+            let polys: Vec<Vec<DVec2>> = stars
+                .iter()
+                .map(|(x, y, r, spokes)| {
+                    let n = spokes.len() as f64;
+                    spokes
+                        .iter()
+                        .enumerate()
+                        .map(|(k, &(f, jitter))| {
+                            let a = (k as f64 + jitter) * std::f64::consts::TAU / n;
+                            DVec2::new(*x, *y) + DVec2::from_angle(a) * r * f
+                        })
+                        .collect()
+                })
+                .collect();
+            for poly in &polys {
+                cover.add(poly);
+            }
+            let reach = cover.cell * std::f64::consts::FRAC_1_SQRT_2;
+            let (mut held, mut inside) = (0, 0);
+            for j in 0..cover.ny {
+                for i in 0..cover.nx {
+                    let c = cover.centre(i, j);
+                    let wholly = polys
+                        .iter()
+                        .any(|q| point_in_polygon(c, q) && boundary_distance(c, q) >= reach);
+                    let covered = cover.holds(c);
+                    prop_assert!(!covered || wholly, "cell {} {} at {}", i, j, c);
+                    held += usize::from(covered);
+                    inside += usize::from(wholly);
+                }
+            }
+            prop_assert!(2 * held >= inside && held > 0, "{} of {} cells", held, inside);
+            for (x, y) in points {
+                let p = DVec2::new(x, y);
+                if cover.holds(p) {
+                    prop_assert!(polys.iter().any(|q| point_in_polygon(p, q)), "{}", p);
+                }
+            }
         }
     }
 
