@@ -1558,7 +1558,7 @@ impl<'a> Solver<'a> {
             matches.iter().map(|m| Slots::new(m, c.x)).collect(),
             new_matches.iter().map(|m| Slots::new(m, c.x)).collect(),
         );
-        let mut hits = Vec::new();
+        let mut hits = SlotsFound::default();
         for i in 0..edges.len() {
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
@@ -2241,69 +2241,85 @@ struct Match {
 }
 
 /// The matches of one part edge, for finding those whose slots meet a box: scanned in order
-/// when they are few, else sorted by their slots' low x so that a box scans only those whose
-/// slots start within a slot's width of it. The widest eighth (along the sheet's walls or its
-/// long edges) are scanned apart, so that they do not widen every search. Crowded sheets need
-/// this: a type admitted to a sheet of 250 small panels matches each of its edges with hundreds
-/// of obstacle edges, and the pairs of them were most of the work of a 1,000-panel roof.
+/// when they are few, else sorted by their slots' low x in levels of width (up to the median,
+/// twice that, four times, …), so that a box scans in each level only the slots that start
+/// within that level's widest of it: the long slots (along the walls, the longest edges) do
+/// not widen the search among the short ones. Crowded sheets need this: a type admitted to a
+/// sheet of 250 small panels matches each of its edges with hundreds of obstacle edges, and
+/// the pairs of them were most of the work of a 1,000-panel roof.
 struct Slots<'m> {
     matches: &'m [Match],
-    /// (slots' low x, index) of the narrower ones, by x; empty when the matches are few.
-    by_x: Vec<(f64, usize)>,
-    /// The widest of those in x, and a margin more for the rounding of the differences.
-    width: f64,
-    /// The indices of the others, ascending.
-    wide: Vec<usize>,
+    /// Per level: the widest slot it may hold in x, grown by a margin for the rounding of the
+    /// differences, and its (slots' low x, index) by x. None when the matches are few.
+    levels: Vec<(f64, Vec<(f64, usize)>)>,
 }
+
+/// Levels of [`Slots`] below the last, which holds whatever is wider.
+const SLOT_LEVELS: u32 = 30;
+
+/// The buffers [`Slots::around`] fills: indices found, and their matches.
+type SlotsFound = (Vec<usize>, Vec<Match>);
 
 impl<'m> Slots<'m> {
     fn new(matches: &'m [Match], margin: f64) -> Self {
         let mut slots = Slots {
             matches,
-            by_x: Vec::new(),
-            width: 0.0,
-            wide: Vec::new(),
+            levels: Vec::new(),
         };
         if matches.len() <= SLOTS_SCANNED {
             return slots;
         }
-        let width = |k: usize| matches[k].slots.1.x - matches[k].slots.0.x;
-        let mut widths: Vec<f64> = (0..matches.len()).map(width).collect();
-        let cap = *widths
-            .select_nth_unstable_by(matches.len() - matches.len() / 8 - 1, f64::total_cmp)
+        let width = |m: &Match| m.slots.1.x - m.slots.0.x;
+        let mut widths: Vec<f64> = matches.iter().map(width).collect();
+        let median = *widths
+            .select_nth_unstable_by(matches.len() / 2, f64::total_cmp)
             .1;
-        let (narrow, wide): (Vec<usize>, Vec<usize>) =
-            (0..matches.len()).partition(|&k| width(k) <= cap);
-        slots.by_x = narrow.iter().map(|&k| (matches[k].slots.0.x, k)).collect();
-        slots
-            .by_x
-            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        slots.width = cap + margin;
-        slots.wide = wide;
+        let base = median.max(margin);
+        let cap = |level: u32| base * f64::from(1u32 << level);
+        for (k, m) in matches.iter().enumerate() {
+            // (A slot wider than 2³⁰ medians, none on a sheet, goes in the last level.)
+            let level = (0..SLOT_LEVELS)
+                .find(|&l| width(m) <= cap(l))
+                .unwrap_or(SLOT_LEVELS);
+            let level = level as usize;
+            if slots.levels.len() <= level {
+                slots.levels.resize_with(level + 1, || (0.0, Vec::new()));
+            }
+            let widest = &mut slots.levels[level].0;
+            *widest = widest.max(cap(level as u32).max(width(m)) + margin);
+            slots.levels[level].1.push((m.slots.0.x, k));
+        }
+        for (_, by_x) in &mut slots.levels {
+            by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        }
         slots
     }
 
     /// The matches that may meet `b`, in order: all of them when they are few, else those whose
-    /// slots meet it (copied into `buf`). The caller tests each with [`meets`], as it does the
-    /// few.
-    fn around<'s>(&'s self, b: (DVec2, DVec2), buf: &'s mut Vec<Match>) -> &'s [Match] {
-        if self.by_x.is_empty() {
+    /// slots meet it (copied into `found`). The caller tests each with [`meets`], as it does
+    /// the few.
+    fn around<'s>(&'s self, b: (DVec2, DVec2), found: &'s mut SlotsFound) -> &'s [Match] {
+        if self.levels.is_empty() {
             return self.matches;
         }
-        let meet = |&k: &usize| meets(self.matches[k].slots, b);
-        // A narrow slot meeting b starts at most its width before b does, and before b ends.
-        let from = self.by_x.partition_point(|&(x, _)| x < b.0.x - self.width);
-        let to = self.by_x.partition_point(|&(x, _)| x <= b.1.x);
-        let mut found: Vec<usize> = self.by_x[from..to.max(from)]
-            .iter()
-            .map(|&(_, k)| k)
-            .filter(meet)
-            .collect();
-        found.extend(self.wide.iter().copied().filter(meet));
-        found.sort_unstable();
-        buf.clear();
-        buf.extend(found.iter().map(|&k| self.matches[k]));
-        buf
+        let (indices, hits) = found;
+        indices.clear();
+        for (cap, by_x) in &self.levels {
+            // A slot meeting b starts at most its level's width before b does, and before b
+            // ends.
+            let from = by_x.partition_point(|&(x, _)| x < b.0.x - cap);
+            let to = by_x.partition_point(|&(x, _)| x <= b.1.x);
+            indices.extend(
+                by_x[from..to.max(from)]
+                    .iter()
+                    .map(|&(_, k)| k)
+                    .filter(|&k| meets(self.matches[k].slots, b)),
+            );
+        }
+        indices.sort_unstable();
+        hits.clear();
+        hits.extend(indices.iter().map(|&k| self.matches[k]));
+        hits
     }
 }
 
@@ -2837,12 +2853,12 @@ mod tests {
 
         /// `Slots::around`, filtered by `meets` as the docks filter it, gives the matches whose
         /// slots meet a box, in order, whether it scans them (few) or searches them sorted
-        /// (many): the same as a filter of the list. The slots are segments' boxes of up to 2 m
-        /// on a 16 m sheet, some of them points.
+        /// (many): the same as a filter of the list. The slots are segments' boxes on a 16 m
+        /// sheet, most of them short, a few as long as the sheet, some of them points.
         #[test]
         fn the_slots_meeting_a_box_are_those_a_scan_finds(
             slots in prop::collection::vec(
-                (0.0..16000.0f64, 0.0..3000.0f64, 0.0..2000.0f64, 0.0..1.0f64), 0..120),
+                (0.0..16000.0f64, 0.0..3000.0f64, 0.0..1.0f64, 0.0..1.0f64), 0..400),
             queries in prop::collection::vec(
                 (0.0..16000.0f64, 0.0..3000.0f64, 0.0..2000.0f64, 0.0..2000.0f64), 16),
         ) {
@@ -2850,7 +2866,8 @@ mod tests {
             let matches: Vec<Match> = slots
                 .iter()
                 .enumerate()
-                .map(|(k, &(x, y, w, h))| Match {
+                .map(|(k, &(x, y, u, h))| (k, x, y, 16000.0 * u.powi(4), h))
+                .map(|(k, x, y, w, h)| Match {
                     k,
                     f,
                     slots: (DVec2::new(x, y), DVec2::new(x + w, y + w * h)),
@@ -2859,9 +2876,9 @@ mod tests {
                 })
                 .collect();
             let index = Slots::new(&matches, 1e-3);
-            prop_assert_eq!(index.by_x.is_empty(), matches.len() <= SLOTS_SCANNED);
-            prop_assert_eq!(index.by_x.len() + index.wide.len(), matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
-            let mut buf = Vec::new();
+            let levelled: usize = index.levels.iter().map(|(_, l)| l.len()).sum();
+            prop_assert_eq!(levelled, matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
+            let mut buf = SlotsFound::default();
             let mut hits = 0;
             for (x, y, w, h) in queries {
                 let b = (DVec2::new(x, y), DVec2::new(x + w, y + h));
