@@ -2963,6 +2963,48 @@ mod tests {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// Every probe of a part (its poles' centres, then its corners), in every orientation,
+    /// mirrored ones too, lies in the part grown by half the separation, the poles' centres
+    /// inside the raw polygon: the points the cover looks up stand for the part jagua-rs tests.
+    /// The parts lie far from the origin, so that jagua-rs's centring moves them.
+    #[test]
+    fn a_parts_probes_lie_in_the_part() {
+        let shapes: Vec<Vec<DVec2>> = pentagons(5, 6)
+            .into_iter()
+            .map(|q| {
+                q.into_iter()
+                    .map(|v| v + DVec2::new(700.0, -400.0))
+                    .collect()
+            })
+            .collect();
+        let mut problem = problem(shapes);
+        for part in &mut problem.parts {
+            part.orientations = [(0.0, false), (90.0, false), (180.0, true), (270.0, true)]
+                .map(|(rotation_deg, mirrored)| Orientation {
+                    rotation_deg,
+                    mirrored,
+                })
+                .to_vec();
+        }
+        let solver = Solver::new(&problem, 5).expect("valid parts");
+        for (p, part) in solver.parts.iter().enumerate() {
+            let poles = part.item.shape_cd().surrogate().ff_poles().len();
+            for (oi, probes) in part.probes.iter().enumerate() {
+                let poly = &part.polys[oi];
+                assert_eq!(probes.len(), poles + poly.len());
+                assert!(poles > 0);
+                for (k, &q) in probes.iter().enumerate() {
+                    let inside = point_in_polygon(q, poly);
+                    if k < poles {
+                        assert!(inside, "part {p} orientation {oi}: pole {k} at {q}");
+                    } else {
+                        assert_eq!(q, poly[k - poles]);
+                    }
+                }
+            }
+        }
+    }
+
     proptest! {
         /// A sheet's cover holds only points inside the polygons added to it: every covered
         /// cell's centre lies inside one, at least half the cell's diagonal from its boundary,
