@@ -256,6 +256,34 @@ pub fn min_rectangle_angles(poly: &[DVec2]) -> [f64; 4] {
     [base, base + 90.0, base + 180.0, base + 270.0]
 }
 
+/// Distance from `q` to the polygon's boundary.
+#[cfg(test)]
+pub(crate) fn boundary_distance(poly: &[DVec2], q: DVec2) -> f64 {
+    (0..poly.len())
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let t = ((q - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            q.distance(a + t * (b - a))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether `q` is inside the polygon (non-zero winding).
+#[cfg(test)]
+pub(crate) fn inside(poly: &[DVec2], q: DVec2) -> bool {
+    let mut winding = 0;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let side = (b - a).perp_dot(q - a);
+        if a.y <= q.y && b.y > q.y && side > 0.0 {
+            winding += 1;
+        } else if a.y > q.y && b.y <= q.y && side < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -287,32 +315,6 @@ mod tests {
         assert!(placed
             .iter()
             .any(|p| p.distance(DVec2::new(6.0, 0.0)) < 1e-12));
-    }
-
-    /// Distance from `q` to the polygon's boundary.
-    fn boundary_distance(poly: &[DVec2], q: DVec2) -> f64 {
-        (0..poly.len())
-            .map(|i| {
-                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-                let t = ((q - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-                q.distance(a + t * (b - a))
-            })
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// Whether `q` is inside the polygon (non-zero winding).
-    fn inside(poly: &[DVec2], q: DVec2) -> bool {
-        let mut winding = 0;
-        for i in 0..poly.len() {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            let side = (b - a).perp_dot(q - a);
-            if a.y <= q.y && b.y > q.y && side > 0.0 {
-                winding += 1;
-            } else if a.y > q.y && b.y <= q.y && side < 0.0 {
-                winding -= 1;
-            }
-        }
-        winding != 0
     }
 
     /// The grown polygon's corners all lie between `r` and the chords' reach from the

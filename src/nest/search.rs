@@ -2566,6 +2566,7 @@ pub fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::nest::geometry::{boundary_distance, inside};
     use proptest::prelude::*;
     use std::cmp::Reverse;
 
@@ -2939,30 +2940,6 @@ mod tests {
         }
     }
 
-    /// Whether `p` lies inside polygon `poly` (even-odd crossings of a ray along +x).
-    fn point_in_polygon(p: DVec2, poly: &[DVec2]) -> bool {
-        let mut inside = false;
-        for i in 0..poly.len() {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-                inside = !inside;
-            }
-        }
-        inside
-    }
-
-    /// The distance from `p` to the boundary of polygon `poly`.
-    fn boundary_distance(p: DVec2, poly: &[DVec2]) -> f64 {
-        (0..poly.len())
-            .map(|i| {
-                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-                let ab = b - a;
-                let s = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-                p.distance(a + ab * s)
-            })
-            .fold(f64::INFINITY, f64::min)
-    }
-
     /// Every probe of a part (its poles' centres, then its corners), in every orientation,
     /// mirrored ones too, lies in the part grown by half the separation, the poles' centres
     /// inside the raw polygon: the points the cover looks up stand for the part jagua-rs tests.
@@ -2994,7 +2971,7 @@ mod tests {
                 assert_eq!(probes.len(), poles + poly.len());
                 assert!(poles > 0);
                 for (k, &q) in probes.iter().enumerate() {
-                    let inside = point_in_polygon(q, poly);
+                    let inside = inside(poly, q);
                     if k < poles {
                         assert!(inside, "part {p} orientation {oi}: pole {k} at {q}");
                     } else {
@@ -3038,24 +3015,24 @@ mod tests {
                 cover.add(poly);
             }
             let reach = cover.cell * std::f64::consts::FRAC_1_SQRT_2;
-            let (mut held, mut inside) = (0, 0);
+            let (mut held, mut wholly_inside) = (0, 0);
             for j in 0..cover.ny {
                 for i in 0..cover.nx {
                     let c = cover.centre(i, j);
                     let wholly = polys
                         .iter()
-                        .any(|q| point_in_polygon(c, q) && boundary_distance(c, q) >= reach);
+                        .any(|q| inside(q, c) && boundary_distance(q, c) >= reach);
                     let covered = cover.holds(c);
                     prop_assert!(!covered || wholly, "cell {} {} at {}", i, j, c);
                     held += usize::from(covered);
-                    inside += usize::from(wholly);
+                    wholly_inside += usize::from(wholly);
                 }
             }
-            prop_assert!(2 * held >= inside && held > 0, "{} of {} cells", held, inside);
+            prop_assert!(2 * held >= wholly_inside && held > 0, "{} of {} cells", held, wholly_inside);
             for (x, y) in points {
                 let p = DVec2::new(x, y);
                 if cover.holds(p) {
-                    prop_assert!(polys.iter().any(|q| point_in_polygon(p, q)), "{}", p);
+                    prop_assert!(polys.iter().any(|q| inside(q, p)), "{}", p);
                 }
             }
         }
