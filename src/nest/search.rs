@@ -602,7 +602,7 @@ impl Cover {
             .is_some_and(|k| self.bits[k / 64] & (1 << (k % 64)) != 0)
     }
 
-    /// The x of the centre of cell column `i`, and the y of row `j`'s.
+    /// The centre of the cell in column `i`, row `j`.
     fn centre(&self, i: usize, j: usize) -> DVec2 {
         self.lo + (DVec2::new(i as f64, j as f64) + 0.5) * self.cell
     }
