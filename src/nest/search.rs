@@ -2337,24 +2337,38 @@ fn clip((alo, ahi): (DVec2, DVec2), (blo, bhi): (DVec2, DVec2)) -> Option<(DVec2
 }
 
 /// Docks that coincide (two edges giving the same pose, within the clearance `c`) are tried
-/// once: sorted by translation, the first of each run kept.
-fn dedup_docks(mut out: Vec<Cand>, c: f64) -> Vec<Cand> {
-    out.sort_by(|a, b| {
-        a.translation
-            .x
-            .total_cmp(&b.translation.x)
-            .then(a.translation.y.total_cmp(&b.translation.y))
-    });
-    let mut kept = 0;
-    for i in 0..out.len() {
-        if kept > 0 && out[kept - 1].translation.distance(out[i].translation) < c {
+/// once: in the order of their translations (x, then y, then the order they were made in), the
+/// first of each run kept. A crowded sheet makes tens of thousands of docks at a type's
+/// admission, so the sort moves small keys, not the candidates.
+fn dedup_docks(out: Vec<Cand>, c: f64) -> Vec<Cand> {
+    let mut keys: Vec<(u64, u64, usize)> = out
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (ordered(d.translation.x), ordered(d.translation.y), i))
+        .collect();
+    keys.sort_unstable();
+    let mut kept: Vec<Cand> = Vec::with_capacity(keys.len());
+    for &(_, _, i) in &keys {
+        if kept
+            .last()
+            .is_some_and(|k| k.translation.distance(out[i].translation) < c)
+        {
             continue;
         }
-        out[kept] = out[i];
-        kept += 1;
+        kept.push(out[i]);
     }
-    out.truncate(kept);
-    out
+    kept
+}
+
+/// `x` as an unsigned key in the order of [`f64::total_cmp`]: negative numbers' bits reversed
+/// below the positive ones'.
+fn ordered(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
 }
 
 /// Runs `work` on a thread of rayon's pool. The search's parallel steps are many and short (a
@@ -3193,6 +3207,59 @@ mod tests {
         #[test]
         fn every_live_candidate_holds_its_current_value(seed in any::<u64>()) {
             live_values_are_current(seed)?;
+        }
+    }
+
+    /// The docks' deduplication keeps what a stable sort by translation and a scan keep: the
+    /// first of each run of docks within the clearance of the last one kept.
+    fn dedup_by_stable_sort(mut docks: Vec<Cand>, c: f64) -> Vec<Cand> {
+        docks.sort_by(|a, b| {
+            (a.translation.x.total_cmp(&b.translation.x))
+                .then(a.translation.y.total_cmp(&b.translation.y))
+        });
+        let mut kept: Vec<Cand> = Vec::new();
+        for d in docks {
+            if kept
+                .last()
+                .is_none_or(|k| k.translation.distance(d.translation) >= c)
+            {
+                kept.push(d);
+            }
+        }
+        kept
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Keys in the order of `total_cmp`, over all bit patterns (NaNs, zeros, infinities).
+        #[test]
+        fn ordered_keys_sort_as_total_cmp(a in any::<u64>(), b in any::<u64>()) {
+            for (x, y) in [(a, b), (a, a ^ 1 << 63), (0, 1 << 63)] {
+                let (x, y) = (f64::from_bits(x), f64::from_bits(y));
+                prop_assert_eq!(ordered(x).cmp(&ordered(y)), x.total_cmp(&y), "{} {}", x, y);
+            }
+        }
+
+        /// Docks on a coarse grid (many equal translations, many within the clearance, of
+        /// either sign), told apart by their part: the same docks kept, in the same order.
+        #[test]
+        fn dock_dedup_keeps_what_a_stable_sort_keeps(
+            grid in prop::collection::vec((-20i32..20, -20i32..20), 0..300),
+        ) {
+            let docks: Vec<Cand> = grid
+                .iter()
+                .enumerate()
+                .map(|(i, &(x, y))| {
+                    let t = DVec2::new(f64::from(x), f64::from(y)) * 0.3;
+                    Cand::dock(i, 0, t, DVec2::ZERO, 0.0, false)
+                })
+                .collect();
+            let parts = |v: Vec<Cand>| v.iter().map(|d| d.part).collect::<Vec<_>>();
+            prop_assert_eq!(
+                parts(dedup_docks(docks.clone(), 0.5)),
+                parts(dedup_by_stable_sort(docks, 0.5))
+            );
         }
     }
 
