@@ -335,6 +335,9 @@ struct PartData {
     /// (pose without translation), points of the part grown by half the separation: one inside
     /// a placed part's raw polygon proves a collision (see [`Cover`]).
     probes: Vec<Vec<DVec2>>,
+    /// Per orientation: the centres of the core's poles, likewise: one inside a placed part's
+    /// raw polygon proves a deep collision (see [`Solver::collides_deeply`]).
+    core_probes: Vec<Vec<DVec2>>,
     /// The touching band (see [`Solver::band`]), set with the solver's clearance.
     band: f64,
     /// Per orientation: [`Solver::touch_gaps`], set with the band (looked up for every value
@@ -357,10 +360,7 @@ impl PartData {
             .iter()
             .zip(&polys)
             .map(|(o, corners)| {
-                let pose = o.at(DVec2::ZERO);
-                let centres = item.shape_cd().surrogate().ff_poles().iter();
-                centres
-                    .map(|c| pose.linear(DVec2::new(c.center.0.into(), c.center.1.into()) - pre))
+                pole_centres(item.shape_cd().surrogate(), o, pre)
                     .chain(corners.iter().copied())
                     .collect()
             })
@@ -384,10 +384,25 @@ impl PartData {
                 .collect(),
             polys,
             core: None,
+            core_probes: Vec::new(),
             band: 0.0,
             touch_gaps: Vec::new(),
         }
     }
+}
+
+/// The centres of the fail-fast poles of `surrogate` (jagua-rs's centred frame, `pre` its
+/// centring) in orientation `o`, without translation.
+fn pole_centres<'s>(
+    surrogate: &'s SPSurrogate,
+    o: &Orientation,
+    pre: DVec2,
+) -> impl Iterator<Item = DVec2> + 's {
+    let pose = o.at(DVec2::ZERO);
+    surrogate
+        .ff_poles()
+        .iter()
+        .map(move |c| pose.linear(DVec2::new(c.center.0.into(), c.center.1.into()) - pre))
 }
 
 /// `surrogate` with its fail-fast poles shrunk by `shrink`; a pole no larger than that becomes
@@ -1040,7 +1055,16 @@ impl<'a> Solver<'a> {
                 .map(|oi| solver.gaps_of(p, oi))
                 .collect();
             let shrink = solver.band(p) + problem.clearance;
-            solver.parts[p].core = core_of(solver.parts[p].item.shape_cd().surrogate(), shrink);
+            let part = &mut solver.parts[p];
+            part.core = core_of(part.item.shape_cd().surrogate(), shrink);
+            part.core_probes = problem.parts[p]
+                .orientations
+                .iter()
+                .map(|o| {
+                    let centres = part.core.iter().flat_map(|c| pole_centres(c, o, part.pre));
+                    centres.collect()
+                })
+                .collect();
         }
         Ok(solver)
     }
@@ -1101,9 +1125,18 @@ impl<'a> Solver<'a> {
         self.is_free(sheet, part, &self.pose_of(part, oi, t))
     }
 
-    /// Whether `part` at `pose` collides even shrunk by its band (a pole of its core collides):
-    /// then it collides at every pose moved by at most the band from `pose`.
-    fn collides_deeply(&self, sheet: &SheetState, part: usize, pose: &Pose) -> bool {
+    /// Whether `part` oriented `oi` at translation `t` collides even shrunk by its band (a pole
+    /// of its core collides): then it collides at every pose moved by at most the band from
+    /// there. A core pole's centre in a covered cell proves it before jagua-rs is asked.
+    fn collides_deeply(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> bool {
+        self.parts[part].core_probes[oi]
+            .iter()
+            .any(|&c| sheet.cover.holds(c + t))
+            || self.core_collides(sheet, part, &self.pose_of(part, oi, t))
+    }
+
+    /// Whether a pole of `part`'s core collides at `pose`, by jagua-rs's test.
+    fn core_collides(&self, sheet: &SheetState, part: usize, pose: &Pose) -> bool {
         self.parts[part].core.as_ref().is_some_and(|core| {
             let t = self.d_transf(part, pose).compose();
             sheet
@@ -1647,7 +1680,7 @@ impl<'a> Solver<'a> {
         // the part collides at t even shrunk by the band (almost every dock that slides nowhere
         // free: on the 280 panels of a large saddle roof, 1.6M of them, 172 of which jiggled
         // free).
-        if self.collides_deeply(sheet, part, &self.pose_of(part, oi, t)) {
+        if self.collides_deeply(sheet, part, oi, t) {
             return None;
         }
         let band = self.band(part);
@@ -1682,11 +1715,7 @@ impl<'a> Solver<'a> {
             return false;
         };
         (!exact || max_slide < self.first_slide())
-            && self.collides_deeply(
-                sheet,
-                c.part,
-                &self.pose_of(c.part, c.orient, c.translation),
-            )
+            && self.collides_deeply(sheet, c.part, c.orient, c.translation)
     }
 
     /// The free pose a docked or re-checked candidate settles at (orientation, translation), or
@@ -2654,6 +2683,15 @@ mod tests {
         (0..6).flat_map(|p| (0..n).map(move |c| (p, c))).collect()
     }
 
+    /// `shapes` moved far from the origin, so that jagua-rs's centring moves them.
+    fn far_from_the_origin(shapes: Vec<Vec<DVec2>>) -> Vec<Vec<DVec2>> {
+        let far = DVec2::new(700.0, -400.0);
+        shapes
+            .into_iter()
+            .map(|q| q.into_iter().map(|v| v + far).collect())
+            .collect()
+    }
+
     /// Convex pentagons of circumradius 40–160 mm, corners jittered, from `seed`.
     fn pentagons(seed: u64, n: usize) -> Vec<Vec<DVec2>> {
         let mut rng = Rng(seed);
@@ -2960,15 +2998,7 @@ mod tests {
     /// The parts lie far from the origin, so that jagua-rs's centring moves them.
     #[test]
     fn a_parts_probes_lie_in_the_part() {
-        let shapes: Vec<Vec<DVec2>> = pentagons(5, 6)
-            .into_iter()
-            .map(|q| {
-                q.into_iter()
-                    .map(|v| v + DVec2::new(700.0, -400.0))
-                    .collect()
-            })
-            .collect();
-        let mut problem = problem(shapes);
+        let mut problem = problem(far_from_the_origin(pentagons(5, 6)));
         for part in &mut problem.parts {
             part.orientations = [(0.0, false), (90.0, false), (180.0, true), (270.0, true)]
                 .map(|(rotation_deg, mirrored)| Orientation {
@@ -2991,6 +3021,17 @@ mod tests {
                     } else {
                         assert_eq!(q, poly[k - poles]);
                     }
+                }
+                let core = &part.core_probes[oi];
+                assert_eq!(
+                    core.len(),
+                    part.core.as_ref().map_or(0, |c| c.ff_poles().len())
+                );
+                for q in core {
+                    assert!(
+                        probes[..poles].contains(q),
+                        "part {p} orientation {oi}: {q}"
+                    );
                 }
             }
         }
@@ -3055,6 +3096,37 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(8))]
 
+        /// Where a core pole's centre lies in a covered cell, jagua-rs finds the core colliding
+        /// too: the cover's shortcut of the deep test never says what the full test would not.
+        /// Random poses of six part types over a sheet a fill placed copies of them on; some
+        /// are proved by the cover, some only by jagua-rs.
+        #[test]
+        fn a_covered_core_pole_collides_by_jagua_rs_too(seed in any::<u64>()) {
+            let problem = problem(far_from_the_origin(pentagons(seed, 6)));
+            let (solver, sheet, _) = filled(&problem, seed, six_times(2));
+            let mut rng = Rng(seed ^ 0xc0e);
+            let (lo, hi) = (solver.bins[0].lo, solver.bins[0].hi);
+            let (mut covered, mut by_jagua) = (0, 0);
+            for _ in 0..2000 {
+                let (p, oi) = (rng.below(6), rng.below(2));
+                let (a, b) = solver.parts[p].oriented[oi];
+                let t = lo + (hi - lo) * DVec2::new(rng.unit(), rng.unit()) - 0.5 * (a + b);
+                let pose = solver.pose_of(p, oi, t);
+                let probes = &solver.parts[p].core_probes[oi];
+                if probes.iter().any(|&c| sheet.cover.holds(c + t)) {
+                    covered += 1;
+                    prop_assert!(solver.core_collides(&sheet, p, &pose), "part {} at {}", p, t);
+                } else {
+                    by_jagua += usize::from(solver.core_collides(&sheet, p, &pose));
+                }
+            }
+            prop_assert!(covered > 0 && by_jagua > 0, "{} covered, {} by jagua-rs", covered, by_jagua);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(8))]
+
         /// Where a part collides even shrunk by its band, it collides at every pose within the
         /// band: at the jiggle's poses and at random ones, from poses a few bands and half a band
         /// from each dock of six part types on a sheet a fill placed three of them on; and some
@@ -3080,7 +3152,7 @@ mod tests {
                 let off = DVec2::from_angle(std::f64::consts::TAU * rng.unit()) * rng.unit();
                 let t = c.translation + off * reach * solver.band(p);
                 let pose = solver.pose_of(p, oi, t);
-                if !solver.collides_deeply(&sheet, p, &pose) {
+                if !solver.collides_deeply(&sheet, p, oi, t) {
                     shallow += usize::from(!solver.is_free(&sheet, p, &pose));
                     continue;
                 }
