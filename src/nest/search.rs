@@ -2378,10 +2378,14 @@ fn dedup_docks(out: Vec<Cand>, c: f64) -> Vec<Cand> {
     keys.sort_unstable();
     let mut kept: Vec<Cand> = Vec::with_capacity(keys.len());
     for &(_, _, i) in &keys {
-        if kept
-            .last()
-            .is_some_and(|k| k.translation.distance(out[i].translation) < c)
-        {
+        // The docks are in order of x, so most are farther than c in x alone from the last
+        // kept: no distance needed (rounded, it is at least |dx|, which c far exceeds the
+        // underflow of).
+        let near = |k: &Cand| {
+            let t = out[i].translation;
+            t.x - k.translation.x < c && k.translation.distance(t) < c
+        };
+        if kept.last().is_some_and(near) {
             continue;
         }
         kept.push(out[i]);
