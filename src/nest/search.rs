@@ -33,6 +33,7 @@ use jagua_rs::io::ext_repr::{ExtContainer, ExtItem, ExtOrientation, ExtRotation,
 use jagua_rs::io::import::Importer;
 use rayon::prelude::*;
 use std::collections::{BinaryHeap, VecDeque};
+use std::ops::RangeInclusive;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -109,6 +110,19 @@ const SLOTS_SCANNED: usize = 128;
 /// beside the poles of panels half a metre across, and a bit map of 24 KB per sheet, cheap to
 /// clone with the sheet.
 const COVER_CELLS: usize = 1024;
+/// The cells of a sheet's [`EdgeGrid`] are this many times the median part type's diagonal: a
+/// part edge's box then meets a few cells of a few edges each.
+const EDGE_CELL_PER_PART: f64 = 0.5;
+/// At most this many cells in an [`EdgeGrid`], whatever the parts (a few per part of a large
+/// job; 1.5 MB of empty lists per sheet at most).
+const EDGE_CELLS_MAX: usize = 65536;
+/// A search of the obstacle edges near a box meeting more cells of the grid than this goes
+/// through the direction buckets instead (the locked docks of a type new to a sheet search
+/// near all of it).
+const EDGE_CELLS_VISITED: usize = 16;
+/// Edges an [`EdgeGrid`] search keeps before sorting them: a part edge's box lies beside a few;
+/// a search that keeps more goes through the direction buckets instead.
+const EDGE_HITS: usize = 32;
 /// Candidates valued per parallel task: a value takes a few microseconds, a task's hand-off
 /// about as long.
 const VALUE_CHUNK: usize = 16;
@@ -478,6 +492,8 @@ fn meets((alo, ahi): (DVec2, DVec2), (blo, bhi): (DVec2, DVec2)) -> bool {
 
 /// The direction buckets: ⌈2π ÷ ANGLE_BUCKET⌉ (a test checks it; `ceil` is not a const fn).
 const N_BUCKETS: usize = 126;
+// A sheet keeps each edge's bucket in a byte.
+const _: () = assert!(N_BUCKETS <= 256);
 
 /// Direction buckets either side of a direction's own that may hold a leaning edge:
 /// ⌈asin(LEAN_SINE) ÷ ANGLE_BUCKET⌉ + 1 (a test checks it). A constant, not an asin where it
@@ -503,6 +519,10 @@ struct SheetState {
     edges: Vec<Edge>,
     /// The edges per direction bucket.
     index: Vec<Bucket>,
+    /// The direction bucket of each edge, beside `edges`.
+    buckets: Vec<u8>,
+    /// The edges by where they are.
+    grid: EdgeGrid,
     /// The cells wholly inside a placed part.
     cover: Cover,
     /// Per part type: every dock of it against the obstacle edges below this index was tried
@@ -564,6 +584,126 @@ impl Bucket {
     /// The edges with an index from `from` on, in order.
     fn from(&self, from: usize) -> &[usize] {
         &self.edges[self.edges.partition_point(|&i| i < from)..]
+    }
+}
+
+/// A few edges found near a box, as (place of their bucket in a span, index): a fixed buffer,
+/// as a search runs for every edge of every value.
+struct Hits {
+    len: usize,
+    found: [(u32, u32); EDGE_HITS],
+}
+
+impl Default for Hits {
+    fn default() -> Self {
+        Hits {
+            len: 0,
+            found: [(0, 0); EDGE_HITS],
+        }
+    }
+}
+
+impl Hits {
+    /// Adds `hit`; false if the buffer is full.
+    fn push(&mut self, hit: (u32, u32)) -> bool {
+        let Some(slot) = self.found.get_mut(self.len) else {
+            return false;
+        };
+        *slot = hit;
+        self.len += 1;
+        true
+    }
+
+    /// Sorts the hits and drops repeats (an edge lies in every cell its box meets).
+    fn sort_dedup(&mut self) {
+        let found = &mut self.found[..self.len];
+        found.sort_unstable();
+        let mut kept = 0;
+        for i in 0..found.len() {
+            if kept == 0 || found[kept - 1] != found[i] {
+                found[kept] = found[i];
+                kept += 1;
+            }
+        }
+        self.len = kept;
+    }
+
+    fn as_slice(&self) -> &[(u32, u32)] {
+        &self.found[..self.len]
+    }
+}
+
+/// The columns and rows of an [`EdgeGrid`]'s cells that a box meets.
+type CellSpan = (RangeInclusive<usize>, RangeInclusive<usize>);
+
+/// A sheet's obstacle edges by the cells of a square grid over its bin that their boxes meet
+/// (cells beyond the grid's edge clamped to it), for the edges near a small box: the touching
+/// of a value asks for those beside each part edge, and on a crowded sheet the direction
+/// buckets hold hundreds of edges each.
+#[derive(Clone)]
+struct EdgeGrid {
+    lo: DVec2,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// Per cell (row by row): the edges whose box meets it, in the order they were added.
+    cells: Vec<Vec<u32>>,
+}
+
+impl EdgeGrid {
+    /// An empty grid over the box `lo`–`hi` with cells about `cell` wide.
+    fn new(lo: DVec2, hi: DVec2, cell: f64) -> EdgeGrid {
+        let size = (hi - lo).max(DVec2::splat(f64::MIN_POSITIVE));
+        let fewest = (size.x * size.y / EDGE_CELLS_MAX as f64).sqrt();
+        let cell = cell.max(fewest).max(f64::MIN_POSITIVE);
+        let count = |l: f64| ((l / cell).ceil() as usize).clamp(1, EDGE_CELLS_MAX);
+        let (nx, ny) = (count(size.x), count(size.y));
+        EdgeGrid {
+            lo,
+            cell,
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        }
+    }
+
+    /// The columns and rows of the cells the box `lo`–`hi` meets: a point's cell is monotone
+    /// in it, so two boxes that meet share a cell.
+    fn span(&self, lo: DVec2, hi: DVec2) -> CellSpan {
+        // (Truncated: the floor of what is positive, without a call; NaN in the first cell.)
+        let at = |v: f64, o: f64, n: usize| {
+            let q = (v - o) / self.cell;
+            if q > 0.0 {
+                (q as usize).min(n - 1)
+            } else {
+                0
+            }
+        };
+        (
+            at(lo.x, self.lo.x, self.nx)..=at(hi.x, self.lo.x, self.nx),
+            at(lo.y, self.lo.y, self.ny)..=at(hi.y, self.lo.y, self.ny),
+        )
+    }
+
+    fn add(&mut self, i: usize, (lo, hi): (DVec2, DVec2)) {
+        let (xs, ys) = self.span(lo, hi);
+        for y in ys {
+            for x in xs.clone() {
+                self.cells[y * self.nx + x].push(i as u32);
+            }
+        }
+    }
+
+    /// Visits the edges in the cells `(xs, ys)` (of a box, from [`EdgeGrid::span`]), an edge
+    /// once per cell: every edge whose box meets the box among them.
+    fn visit(&self, (xs, ys): CellSpan, mut visit: impl FnMut(usize)) {
+        for y in ys {
+            for x in xs.clone() {
+                for &i in &self.cells[y * self.nx + x] {
+                    visit(i as usize);
+                }
+            }
+        }
     }
 }
 
@@ -686,7 +826,11 @@ fn stretch_near(a: DVec2, b: DVec2, y: f64, reach: f64) -> Option<(f64, f64)> {
 
 impl SheetState {
     fn add_edge(&mut self, e: Edge) {
-        self.index[bucket_of(e.t)].push(self.edges.len(), &e);
+        let b = bucket_of(e.t);
+        self.index[b].push(self.edges.len(), &e);
+        self.grid.add(self.edges.len(), e.bbox());
+        // (N_BUCKETS is at most 256, asserted where it is set.)
+        self.buckets.push(b as u8);
         self.edges.push(e);
     }
 
@@ -725,6 +869,16 @@ impl SheetState {
         (lo, hi): (DVec2, DVec2),
         mut visit: impl FnMut(usize, &Edge),
     ) {
+        let cells = self.grid.span(lo, hi);
+        if cells.0.clone().count() * cells.1.clone().count() <= EDGE_CELLS_VISITED {
+            let mut hits = Hits::default();
+            if self.antiparallel_in_grid(k, t, (lo, hi), cells, &mut hits) {
+                for &(_, i) in hits.as_slice() {
+                    visit(i as usize, &self.edges[i as usize]);
+                }
+                return;
+            }
+        }
         for b in Self::lean_span(k) {
             self.index[b].visit_near(lo, hi, |i, _| {
                 let f = &self.edges[i];
@@ -733,6 +887,31 @@ impl SheetState {
                 }
             });
         }
+    }
+
+    /// Puts in `hits` [`SheetState::visit_antiparallel_near`]'s edges found through the grid's
+    /// `cells`, as (place of the bucket in the span, index) in order; false if they are more
+    /// than EDGE_HITS.
+    fn antiparallel_in_grid(
+        &self,
+        k: usize,
+        t: DVec2,
+        (lo, hi): (DVec2, DVec2),
+        cells: CellSpan,
+        hits: &mut Hits,
+    ) -> bool {
+        let first = (k + N_BUCKETS - LEAN_BUCKETS) % N_BUCKETS;
+        let mut full = false;
+        self.grid.visit(cells, |i| {
+            let b = usize::from(self.buckets[i]) + N_BUCKETS - first;
+            let at = if b >= N_BUCKETS { b - N_BUCKETS } else { b };
+            let f = &self.edges[i];
+            if at <= 2 * LEAN_BUCKETS && meets(f.bbox(), (lo, hi)) && f.t.dot(t) < 0.0 {
+                full |= !hits.push((at as u32, i as u32));
+            }
+        });
+        hits.sort_dedup();
+        !full
     }
 
     /// The bounding box of the obstacle edges from index `from` on, if there are any.
@@ -938,6 +1117,8 @@ struct Solver<'a> {
     parts: Vec<PartData>,
     bins: Vec<BinData>,
     rng: Rng,
+    /// The cell size of the sheets' [`EdgeGrid`]s.
+    edge_cell: f64,
     /// The candidates' buffers, kept from fill to fill: a fill of a large job makes millions
     /// of candidates, and growing fresh buffers for each sheet took 13 % of the 280-panel
     /// roof's samples (page zeroing and copies as they grew); 8 % with them kept.
@@ -1038,10 +1219,17 @@ impl<'a> Solver<'a> {
                 walls,
             });
         }
+        let mut diagonals: Vec<f64> = parts
+            .iter()
+            .map(|p| p.oriented[0].0.distance(p.oriented[0].1))
+            .collect();
+        diagonals.sort_by(f64::total_cmp);
+        let median = diagonals.get(diagonals.len() / 2).copied().unwrap_or(0.0);
         let mut solver = Solver {
             problem,
             parts,
             bins,
+            edge_cell: EDGE_CELL_PER_PART * median,
             rng: Rng(seed),
             pool: Pool::default(),
         };
@@ -1079,6 +1267,8 @@ impl<'a> Solver<'a> {
             area: 0.0,
             edges: Vec::new(),
             index: vec![Bucket::default(); N_BUCKETS],
+            buckets: Vec::new(),
+            grid: EdgeGrid::new(self.bins[bin].lo, self.bins[bin].hi, self.edge_cell),
             cover: Cover::new(self.bins[bin].lo, self.bins[bin].hi),
             docks_tried: vec![0; self.parts.len()],
             anchors_tried: vec![None; self.parts.len()],
@@ -2868,6 +3058,59 @@ mod tests {
                 prop_assert_eq!(queue.pop().map(|k| k.1 .0), Some(i));
             }
             prop_assert!(queue.pop().is_none());
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A sheet's search for the anti-parallel edges near a box, through the grid (small
+        /// boxes) or the direction buckets (large ones, or more edges than the grid's buffer
+        /// holds), visits what a scan of the leaning buckets visits, in that order: the edges of
+        /// each bucket whose box meets the box and that run against the direction. The edges
+        /// are short and long, some of them piled on one spot, some beyond the bin; the boxes
+        /// small and large, some beyond the bin.
+        #[test]
+        fn a_sheets_search_near_a_box_visits_what_its_buckets_hold(
+            edges in prop::collection::vec(
+                (-100.0..1100.0f64, -100.0..1100.0f64, 0.0..6.3f64, 0.0..1.0f64), 0..300),
+            piled in 0usize..60,
+            queries in prop::collection::vec(
+                (-100.0..1100.0f64, -100.0..1100.0f64, 0.0..1.0f64, 0.0..6.3f64), 24),
+        ) {
+            let problem = problem(pentagons(1, 3));
+            let solver = Solver::new(&problem, 1).expect("valid parts");
+            let mut sheet = solver.empty_sheet(0);
+            // More edges along one direction on one spot than the grid's buffer holds.
+            let pile = (0..piled).map(|k| (500.0 + 0.1 * k as f64, 500.0, 0.001 * k as f64, 0.05));
+            for (x, y, a, l) in edges.iter().copied().chain(pile) {
+                let a0 = DVec2::new(x, y);
+                let e = Edge::new(a0, a0 + DVec2::from_angle(a) * 1000.0 * l.powi(3));
+                if let Some(e) = e {
+                    sheet.add_edge(e);
+                }
+            }
+            let mut by_grid = 0;
+            let at_the_pile = (495.0, 495.0, 0.5, std::f64::consts::PI);
+            for (x, y, size, a) in queries.into_iter().chain([at_the_pile]) {
+                let t = DVec2::from_angle(a);
+                let k = bucket_of(-t);
+                let lo = DVec2::new(x, y);
+                let b = (lo, lo + DVec2::splat(400.0 * size.powi(4)));
+                let mut found = Vec::new();
+                sheet.visit_antiparallel_near(k, t, b, |i, _| found.push(i));
+                let scanned: Vec<usize> = SheetState::lean_span(k)
+                    .flat_map(|bucket| sheet.index[bucket].edges.iter().copied())
+                    .filter(|&i| meets(sheet.edges[i].bbox(), b) && sheet.edges[i].t.dot(t) < 0.0)
+                    .collect();
+                prop_assert_eq!(&found, &scanned);
+                let cells = sheet.grid.span(b.0, b.1);
+                let small = cells.0.clone().count() * cells.1.clone().count() <= EDGE_CELLS_VISITED;
+                by_grid += usize::from(
+                    small && sheet.antiparallel_in_grid(k, t, b, cells, &mut Hits::default()),
+                );
+            }
+            prop_assert!(by_grid > 0);
         }
     }
 
