@@ -1088,6 +1088,10 @@ impl Queue {
 #[derive(Default)]
 struct Pool {
     cands: Vec<Cand>,
+    /// Per candidate, beside `cands`: its part type and the box a new part must meet to change
+    /// anything about it (see [`Solver::reach_of`]), for a scan of the live ones that reads
+    /// little of most.
+    reaches: Vec<(usize, (DVec2, DVec2))>,
     alive: Vec<bool>,
     live: Vec<usize>,
     queue: Queue,
@@ -1097,15 +1101,17 @@ impl Pool {
     /// Empties the pool, keeping its buffers.
     fn clear(&mut self) {
         self.cands.clear();
+        self.reaches.clear();
         self.alive.clear();
         self.live.clear();
         self.queue.clear();
     }
 
-    /// Adds a live candidate, queued by its value.
-    fn push(&mut self, c: Cand) {
+    /// Adds a live candidate of `solver`'s, queued by its value.
+    fn push(&mut self, c: Cand, solver: &Solver) {
         let i = self.cands.len();
         self.queue.push(Key(c.value, std::cmp::Reverse(i)));
+        self.reaches.push((c.part, solver.reach_of(&c)));
         self.cands.push(c);
         self.alive.push(true);
         self.live.push(i);
@@ -2125,9 +2131,9 @@ impl<'a> Solver<'a> {
             }
             for (&p, docks) in admitted.iter().zip(valued) {
                 for c in docks {
-                    pool.push(c);
+                    pool.push(c, self);
                 }
-                pool.push(fallback(self, p));
+                pool.push(fallback(self, p), self);
             }
             let mut chosen = None;
             let mut admit = false;
@@ -2174,7 +2180,7 @@ impl<'a> Solver<'a> {
                             break;
                         }
                         if c.from_fallback && active[c.part] {
-                            pool.push(fallback(self, c.part));
+                            pool.push(fallback(self, c.part), self);
                         }
                         None
                     }
@@ -2206,7 +2212,7 @@ impl<'a> Solver<'a> {
                         valued_with: sheet.edges.len(),
                         ..c
                     };
-                    pool.push(free);
+                    pool.push(free, self);
                 }
             }
             if admit {
@@ -2231,7 +2237,7 @@ impl<'a> Solver<'a> {
             } else if count[part] > 0 {
                 // The next copy may take the same pose's neighbourhood again.
                 if c.from_fallback {
-                    pool.push(fallback(self, part));
+                    pool.push(fallback(self, part), self);
                 }
             }
             let pose = self.pose_of(part, c.orient, c.translation);
@@ -2249,7 +2255,7 @@ impl<'a> Solver<'a> {
                 .into_iter()
                 .flatten()
             {
-                pool.push(c);
+                pool.push(c, self);
             }
         }
     }
@@ -2270,14 +2276,29 @@ impl<'a> Solver<'a> {
     ) {
         let now = sheet.edges.len();
         let Pool {
-            cands, alive, live, ..
+            cands,
+            reaches,
+            alive,
+            live,
+            ..
         } = pool;
+        let placed = *sheet.boxes.last().expect("a part was placed");
         // What the new part does to each live candidate, found in parallel (the list is long:
         // hundreds of thousands on large jobs); the changes are then made in the list's order.
+        // Those out of its reach are untouched, or gone, without a look at the candidate.
         let effects: Vec<Effect> = live
             .par_iter()
             .with_min_len(VALUE_CHUNK)
-            .map(|&i| self.effect(sheet, &cands[i], alive[i], count))
+            .map(|&i| {
+                let (part, reach) = reaches[i];
+                if !alive[i] || count[part] == 0 {
+                    Effect::Gone
+                } else if !meets(reach, placed) {
+                    Effect::Untouched
+                } else {
+                    self.effect(sheet, &cands[i], alive[i], count)
+                }
+            })
             .collect();
         let (mut near, mut leaned): (Vec<Cand>, Vec<Cand>) = (Vec::new(), Vec::new());
         let mut effect = effects.into_iter();
@@ -2307,7 +2328,7 @@ impl<'a> Solver<'a> {
         self.revalue(sheet, &mut near, bias, base);
         self.revalue(sheet, &mut leaned, bias, base);
         for c in near.into_iter().chain(leaned) {
-            pool.push(c);
+            pool.push(c, self);
         }
         // Every entry left alive is in `live`: the dead ones are dropped from the queue once
         // they are most of it (the order it pops in is the same).
@@ -2325,21 +2346,13 @@ impl<'a> Solver<'a> {
         if c.kind == CandKind::Fallback {
             return Effect::Untouched;
         }
-        let (plo, phi) = *sheet.boxes.last().expect("a part was placed");
-        let (lo, hi) = self.parts[c.part].oriented[c.orient];
-        let within = |r: f64| {
-            let r = DVec2::splat(r);
-            meets((lo + c.translation - r, hi + c.translation + r), (plo, phi))
-        };
-        let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
-        let slack = match c.kind {
-            CandKind::Dock { max_slide, .. } => max_slide,
-            _ => 0.0,
-        };
+        let placed = *sheet.boxes.last().expect("a part was placed");
+        let within = |r: f64| meets(self.grown(c, r), placed);
+        let (collide, touch) = self.reaches(c);
         // Near: it may collide with the part (a dock as far as it may slide). Farther, only
         // within the touching reach may the part touch it or lean on it.
-        let near = within(reach + slack);
-        if !near && !within(self.touch_gaps(c.part, c.orient).1) {
+        let near = within(collide);
+        if !near && !within(touch) {
             return Effect::Untouched;
         }
         if self.touched_from(sheet, c.part, c.orient, c.translation, c.valued_with) {
@@ -2347,6 +2360,36 @@ impl<'a> Solver<'a> {
         } else {
             Effect::Current { near }
         }
+    }
+
+    /// How far from candidate `c` a new part may collide with it (a dock as far as it may
+    /// slide), and how far it may touch it.
+    fn reaches(&self, c: &Cand) -> (f64, f64) {
+        let reach = self.problem.separation + self.band(c.part) + self.problem.clearance;
+        let slack = match c.kind {
+            CandKind::Dock { max_slide, .. } => max_slide,
+            _ => 0.0,
+        };
+        (reach + slack, self.touch_gaps(c.part, c.orient).1)
+    }
+
+    /// The box of candidate `c`'s part at its pose, grown by `r`.
+    fn grown(&self, c: &Cand, r: f64) -> (DVec2, DVec2) {
+        let (lo, hi) = self.parts[c.part].oriented[c.orient];
+        let r = DVec2::splat(r);
+        (lo + c.translation - r, hi + c.translation + r)
+    }
+
+    /// The box a new part's box must meet to change anything about candidate `c` (see
+    /// [`Solver::effect`]): its box grown by the larger of its reaches, which holds the box
+    /// grown by the other, rounded as it is; none for a bottom-left fallback, which no new
+    /// part changes.
+    fn reach_of(&self, c: &Cand) -> (DVec2, DVec2) {
+        if c.kind == CandKind::Fallback {
+            return (DVec2::INFINITY, DVec2::NEG_INFINITY);
+        }
+        let (collide, touch) = self.reaches(c);
+        self.grown(c, collide.max(touch))
     }
 
     /// Fills `sheets` in order with the copies, then opens new ones from the stock in `used`
@@ -2468,9 +2511,21 @@ struct Match {
 /// the pairs of them were most of the work of a 1,000-panel roof.
 struct Slots<'m> {
     matches: &'m [Match],
-    /// Per level: the widest slot it may hold in x, grown by a margin for the rounding of the
-    /// differences, and its (slots' low x, index) by x. None when the matches are few.
-    levels: Vec<(f64, Vec<(f64, usize)>)>,
+    /// The levels that hold slots, narrowest first; none when the matches are few.
+    levels: Vec<SlotLevel>,
+}
+
+/// One level of [`Slots`]: its slots by their low x (then index), side by side.
+#[derive(Default)]
+struct SlotLevel {
+    /// The widest slot it may hold in x, grown by a margin for the rounding of the differences.
+    widest: f64,
+    /// The slots' low x, in order.
+    xs: Vec<f64>,
+    /// The slots, beside `xs`: a search scans them in a row, not through the matches.
+    boxes: Vec<(DVec2, DVec2)>,
+    /// The matches' indices, beside `xs`.
+    indices: Vec<usize>,
 }
 
 /// Levels of [`Slots`] below the last, which holds whatever is wider.
@@ -2495,21 +2550,28 @@ impl<'m> Slots<'m> {
             .1;
         let base = median.max(margin);
         let cap = |level: u32| base * f64::from(1u32 << level);
+        let mut levels: Vec<(f64, Vec<(f64, usize)>)> = Vec::new();
         for (k, m) in matches.iter().enumerate() {
             // (A slot wider than 2³⁰ medians, none on a sheet, goes in the last level.)
             let level = (0..SLOT_LEVELS)
                 .find(|&l| width(m) <= cap(l))
                 .unwrap_or(SLOT_LEVELS);
             let level = level as usize;
-            if slots.levels.len() <= level {
-                slots.levels.resize_with(level + 1, || (0.0, Vec::new()));
+            if levels.len() <= level {
+                levels.resize_with(level + 1, || (0.0, Vec::new()));
             }
-            let widest = &mut slots.levels[level].0;
+            let widest = &mut levels[level].0;
             *widest = widest.max(cap(level as u32).max(width(m)) + margin);
-            slots.levels[level].1.push((m.slots.0.x, k));
+            levels[level].1.push((m.slots.0.x, k));
         }
-        for (_, by_x) in &mut slots.levels {
-            by_x.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (widest, mut by_x) in levels.into_iter().filter(|(_, l)| !l.is_empty()) {
+            by_x.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            slots.levels.push(SlotLevel {
+                widest,
+                xs: by_x.iter().map(|&(x, _)| x).collect(),
+                boxes: by_x.iter().map(|&(_, k)| matches[k].slots).collect(),
+                indices: by_x.iter().map(|&(_, k)| k).collect(),
+            });
         }
         slots
     }
@@ -2523,17 +2585,13 @@ impl<'m> Slots<'m> {
         }
         let (indices, hits) = found;
         indices.clear();
-        for (cap, by_x) in &self.levels {
+        for level in &self.levels {
             // A slot meeting b starts at most its level's width before b does, and before b
             // ends.
-            let from = by_x.partition_point(|&(x, _)| x < b.0.x - cap);
-            let to = by_x.partition_point(|&(x, _)| x <= b.1.x);
-            indices.extend(
-                by_x[from..to.max(from)]
-                    .iter()
-                    .map(|&(_, k)| k)
-                    .filter(|&k| meets(self.matches[k].slots, b)),
-            );
+            let from = level.xs.partition_point(|&x| x < b.0.x - level.widest);
+            let to = level.xs.partition_point(|&x| x <= b.1.x).max(from);
+            let meeting = (from..to).filter(|&r| meets(level.boxes[r], b));
+            indices.extend(meeting.map(|r| level.indices[r]));
         }
         indices.sort_unstable();
         hits.clear();
@@ -3176,7 +3234,7 @@ mod tests {
                 })
                 .collect();
             let index = Slots::new(&matches, 1e-3);
-            let levelled: usize = index.levels.iter().map(|(_, l)| l.len()).sum();
+            let levelled: usize = index.levels.iter().map(|l| l.xs.len()).sum();
             prop_assert_eq!(levelled, matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
             let mut buf = SlotsFound::default();
             let mut hits = 0;
@@ -3478,11 +3536,12 @@ mod tests {
                 .valued_docks(&sheet, &types, &ones, &base, false)
                 .concat()
             {
-                pool.push(c);
-                pool.push(Cand {
+                pool.push(c, &solver);
+                let free = Cand {
                     kind: CandKind::Free,
                     ..c
-                });
+                };
+                pool.push(free, &solver);
             }
             let queued = pool.cands.len();
             solver.place(
