@@ -1083,17 +1083,25 @@ impl Queue {
     }
 }
 
+/// A live candidate's entry in [`Pool::live`].
+#[derive(Clone, Copy)]
+struct Live {
+    /// Its index in the pool's candidates.
+    index: usize,
+    part: usize,
+    reach: (DVec2, DVec2),
+}
+
 /// The candidates of one fill: every one made so far (by index), whether each is still alive,
-/// the indices of those alive (and some that died since), and their queue.
+/// the entries of those alive (and some that died since), and their queue.
 #[derive(Default)]
 struct Pool {
     cands: Vec<Cand>,
-    /// Per candidate, beside `cands`: its part type and the box a new part must meet to change
-    /// anything about it (see [`Solver::reach_of`]), for a scan of the live ones that reads
-    /// little of most.
-    reaches: Vec<(usize, (DVec2, DVec2))>,
     alive: Vec<bool>,
-    live: Vec<usize>,
+    /// The live candidates, each with its part type and the box a new part must meet to change
+    /// anything about it (see [`Solver::reach_of`]): a scan of them after a placement reads
+    /// little of most.
+    live: Vec<Live>,
     queue: Queue,
 }
 
@@ -1101,7 +1109,6 @@ impl Pool {
     /// Empties the pool, keeping its buffers.
     fn clear(&mut self) {
         self.cands.clear();
-        self.reaches.clear();
         self.alive.clear();
         self.live.clear();
         self.queue.clear();
@@ -1111,10 +1118,13 @@ impl Pool {
     fn push(&mut self, c: Cand, solver: &Solver) {
         let i = self.cands.len();
         self.queue.push(Key(c.value, std::cmp::Reverse(i)));
-        self.reaches.push((c.part, solver.reach_of(&c)));
+        self.live.push(Live {
+            index: i,
+            part: c.part,
+            reach: solver.reach_of(&c),
+        });
         self.cands.push(c);
         self.alive.push(true);
-        self.live.push(i);
     }
 }
 
@@ -2276,11 +2286,7 @@ impl<'a> Solver<'a> {
     ) {
         let now = sheet.edges.len();
         let Pool {
-            cands,
-            reaches,
-            alive,
-            live,
-            ..
+            cands, alive, live, ..
         } = pool;
         let placed = *sheet.boxes.last().expect("a part was placed");
         // What the new part does to each live candidate, found in parallel (the list is long:
@@ -2289,20 +2295,25 @@ impl<'a> Solver<'a> {
         let effects: Vec<Effect> = live
             .par_iter()
             .with_min_len(VALUE_CHUNK)
-            .map(|&i| {
-                let (part, reach) = reaches[i];
-                if !alive[i] || count[part] == 0 {
-                    Effect::Gone
-                } else if !meets(reach, placed) {
-                    Effect::Untouched
-                } else {
-                    self.effect(sheet, &cands[i], alive[i], count)
-                }
-            })
+            .map(
+                |&Live {
+                     index: i,
+                     part,
+                     reach,
+                 }| {
+                    if !alive[i] || count[part] == 0 {
+                        Effect::Gone
+                    } else if !meets(reach, placed) {
+                        Effect::Untouched
+                    } else {
+                        self.effect(sheet, &cands[i], alive[i], count)
+                    }
+                },
+            )
             .collect();
         let (mut near, mut leaned): (Vec<Cand>, Vec<Cand>) = (Vec::new(), Vec::new());
         let mut effect = effects.into_iter();
-        live.retain(|&i| {
+        live.retain(|&Live { index: i, .. }| {
             let c = &mut cands[i];
             let (recheck, touched) = match effect.next() {
                 Some(Effect::Untouched) | None => return true,
