@@ -2600,7 +2600,7 @@ impl<'m> Slots<'m> {
             // A slot meeting b starts at most its level's width before b does, and before b
             // ends.
             let from = level.xs.partition_point(|&x| x < b.0.x - level.widest);
-            let to = level.xs.partition_point(|&x| x <= b.1.x).max(from);
+            let to = from + level.xs[from..].partition_point(|&x| x <= b.1.x);
             let meeting = (from..to).filter(|&r| meets(level.boxes[r], b));
             indices.extend(meeting.map(|r| level.indices[r]));
         }
