@@ -638,8 +638,8 @@ type CellSpan = (RangeInclusive<usize>, RangeInclusive<usize>);
 
 /// A sheet's obstacle edges by the cells of a square grid over its bin that their boxes meet
 /// (cells beyond the grid's edge clamped to it), for the edges near a small box: the touching
-/// of a value asks for those beside each part edge, and on a crowded sheet the direction
-/// buckets hold hundreds of edges each.
+/// of a value asks for those beside each part edge, and on a crowded sheet each of the 13
+/// direction buckets it would walk holds edges from all along the sheet.
 #[derive(Clone)]
 struct EdgeGrid {
     lo: DVec2,
@@ -2527,7 +2527,6 @@ struct Slots<'m> {
 }
 
 /// One level of [`Slots`]: its slots by their low x (then index), side by side.
-#[derive(Default)]
 struct SlotLevel {
     /// The widest slot it may hold in x, grown by a margin for the rounding of the differences.
     widest: f64,
