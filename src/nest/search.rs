@@ -1335,10 +1335,16 @@ impl<'a> Solver<'a> {
     /// of its core collides): then it collides at every pose moved by at most the band from
     /// there. A core pole's centre in a covered cell proves it before jagua-rs is asked.
     fn collides_deeply(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> bool {
+        self.covers_core(sheet, part, oi, t)
+            || self.core_collides(sheet, part, &self.pose_of(part, oi, t))
+    }
+
+    /// Whether a pole centre of `part`'s core, oriented `oi` at translation `t`, lies in a
+    /// covered cell: the cheap half of [`Solver::collides_deeply`].
+    fn covers_core(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> bool {
         self.parts[part].core_probes[oi]
             .iter()
             .any(|&c| sheet.cover.holds(c + t))
-            || self.core_collides(sheet, part, &self.pose_of(part, oi, t))
     }
 
     /// Whether a pole of `part`'s core collides at `pose`, by jagua-rs's test.
@@ -1703,6 +1709,11 @@ impl<'a> Solver<'a> {
         let d = self.problem.separation + DOCK_SLACK * self.problem.clearance;
         let poly = &self.parts[part].polys[oi];
         let mut out = Vec::new();
+        let mut keep = |c: Cand| {
+            if self.worth_keeping(sheet, &c) {
+                out.push(c);
+            }
+        };
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
@@ -1725,7 +1736,7 @@ impl<'a> Solver<'a> {
                     if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
                         continue;
                     }
-                    out.push(Cand::dock(
+                    keep(Cand::dock(
                         part,
                         oi,
                         t,
@@ -1829,7 +1840,7 @@ impl<'a> Solver<'a> {
                         if !runs_along(e1, &m1.f, t) || !runs_along(e2, &m2.f, t) {
                             continue;
                         }
-                        out.push(Cand::dock(
+                        keep(Cand::dock(
                             part,
                             oi,
                             t,
@@ -1914,14 +1925,28 @@ impl<'a> Solver<'a> {
     /// [`Solver::collides_deeply`]) and does not slide, being leaning or locked. Placing parts
     /// only adds obstacles, so it fails on the sheet from now on.
     fn hopeless(&self, sheet: &SheetState, c: &Cand) -> bool {
+        self.stays_put(c) && self.collides_deeply(sheet, c.part, c.orient, c.translation)
+    }
+
+    /// Whether `c` is a dock that does not slide, being leaning or locked (or too short to):
+    /// its check tests it where it is, and the jiggle near it.
+    fn stays_put(&self, c: &Cand) -> bool {
         let CandKind::Dock {
             max_slide, exact, ..
         } = c.kind
         else {
             return false;
         };
-        (!exact || max_slide < self.first_slide())
-            && self.collides_deeply(sheet, c.part, c.orient, c.translation)
+        !exact || max_slide < self.first_slide()
+    }
+
+    /// Whether dock `c` is worth keeping: one that does not slide and whose core lies in a
+    /// placed part is hopeless, on its sheet from now on, and is dropped when made, before the
+    /// docks are deduplicated and the rest of the deep test is asked. Most docks of a type
+    /// admitted to a crowded sheet lie on its parts: on the 1,000-panel saddle roof, 122 of the
+    /// 143 million made (81 of the 90 million locked ones).
+    fn worth_keeping(&self, sheet: &SheetState, c: &Cand) -> bool {
+        !(self.stays_put(c) && self.covers_core(sheet, c.part, c.orient, c.translation))
     }
 
     /// The free pose a docked or re-checked candidate settles at (orientation, translation), or
@@ -3436,6 +3461,42 @@ mod tests {
                 }
             }
             prop_assert!(covered > 0 && by_jagua > 0, "{} covered, {} by jagua-rs", covered, by_jagua);
+        }
+
+        /// The docks dropped when made (they do not slide and their core lies in a covered
+        /// cell) fail their check, so dropping them loses nothing; every other dock made on the
+        /// sheet without its cover is kept, or lies within the clearance of one kept. Three
+        /// pentagons and three rectangles (whose parallel edges make docks that slide) in both
+        /// orientations, on a sheet a fill placed copies of them on.
+        #[test]
+        fn a_dock_dropped_when_made_fails_its_check(seed in any::<u64>()) {
+            let mut shapes = pentagons(seed, 3);
+            let mut rng = Rng(seed ^ 0x4ec7);
+            shapes.extend((0..3).map(|_| {
+                let (w, h) = (60.0 + 200.0 * rng.unit(), 40.0 + 120.0 * rng.unit());
+                vec![DVec2::ZERO, DVec2::new(w, 0.0), DVec2::new(w, h), DVec2::new(0.0, h)]
+            }));
+            let problem = problem(shapes);
+            let (solver, sheet, _) = filled(&problem, seed, six_times(2));
+            let mut bare = sheet.clone();
+            bare.cover.bits.fill(0);
+            let c = problem.clearance;
+            let (mut dropped, mut made) = (0, 0);
+            for (p, oi) in (0..6).flat_map(|p| [(p, 0), (p, 1)]) {
+                let kept = solver.docks(&sheet, p, oi, 0);
+                prop_assert!(kept.iter().all(|k| solver.worth_keeping(&sheet, k)));
+                for d in solver.docks(&bare, p, oi, 0) {
+                    made += 1;
+                    if solver.worth_keeping(&sheet, &d) {
+                        let near = |k: &Cand| k.translation.distance(d.translation) < c;
+                        prop_assert!(kept.iter().any(near), "part {} at {}", p, d.translation);
+                    } else {
+                        dropped += 1;
+                        prop_assert!(solver.check(&sheet, &d).is_none(), "part {} at {}", p, d.translation);
+                    }
+                }
+            }
+            prop_assert!(dropped > 0 && dropped < made, "{} of {} dropped", dropped, made);
         }
     }
 
