@@ -1809,50 +1809,102 @@ impl<'a> Solver<'a> {
             new_matches.iter().map(|m| Slots::new(m, c.x)).collect(),
         );
         let mut hits = SlotsFound::default();
+        let (mut cursors_all, mut cursors_new) = (Vec::new(), Vec::new());
+        // Where a part edge's partners are searched (many), its matches are taken in order of
+        // their slots' low x (so that the partners' cursors move forward), and their docks put
+        // back in the order of the matches, which the deduplication's ties go by: `runs` holds,
+        // per match, where its docks lie in `paired`. Where they are few, in order.
+        let in_order: Vec<usize> = (0..matches.iter().map(Vec::len).max().unwrap_or(0)).collect();
+        let (mut by_x, mut paired, mut runs) = (Vec::new(), Vec::new(), Vec::new());
         for i in 0..edges.len() {
+            by_x.clear();
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
                 if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
                     continue;
                 }
-                for m1 in &matches[i] {
+                let searched = all[j].searched() || new[j].searched();
+                if searched && by_x.is_empty() {
+                    by_x.extend(0..matches[i].len());
+                    by_x.sort_unstable_by(|&a, &b| {
+                        let x = |k: usize| matches[i][k].slots.0.x;
+                        x(a).total_cmp(&x(b)).then(a.cmp(&b))
+                    });
+                }
+                let (order, sink) = if searched {
+                    (&by_x[..], &mut paired)
+                } else {
+                    (&in_order[..matches[i].len()], &mut out)
+                };
+                all[j].restart(&mut cursors_all);
+                new[j].restart(&mut cursors_new);
+                for &a in order {
+                    let m1 = &matches[i][a];
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
-                    let partners = if m1.k < new_from { &new[j] } else { &all[j] };
+                    let (partners, cursors) = if m1.k < new_from {
+                        (&new[j], &mut cursors_new)
+                    } else {
+                        (&all[j], &mut cursors_all)
+                    };
+                    let start = sink.len();
                     // The dock is a translation both edges run along their obstacle edges at.
-                    for m2 in partners.around(m1.slots, &mut hits) {
-                        if !meets(m1.slots, m2.slots) {
-                            continue;
+                    for m2 in partners.around(m1.slots, cursors, &mut hits) {
+                        let dock = self.locked_dock(part, oi, (e1, m1), (e2, m2), bin);
+                        if let Some(dock) = dock.filter(|c| self.worth_keeping(sheet, c)) {
+                            sink.push(dock);
                         }
-                        let (n1, n2) = (m1.n, m2.n);
-                        let det = n1.perp_dot(n2);
-                        if det.abs() <= LOCK_SINE {
-                            continue;
-                        }
-                        // The nearer end of each edge at the docking distance from its obstacle
-                        // edge's line: n1 · (x1 + t) = n1 · f1.a + d, and so for n2.
-                        let (r1, r2) = (m1.r, m2.r);
-                        let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
-                        if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
-                            continue;
-                        }
-                        // Both edges must actually run along their obstacle edges.
-                        if !runs_along(e1, &m1.f, t) || !runs_along(e2, &m2.f, t) {
-                            continue;
-                        }
-                        keep(Cand::dock(
-                            part,
-                            oi,
-                            t,
-                            DVec2::ZERO,
-                            0.0,
-                            self.parallel(e1, &m1.f) && self.parallel(e2, &m2.f),
-                        ));
                     }
+                    if searched && sink.len() > start {
+                        runs.push((a, start, sink.len()));
+                    }
+                }
+                if searched {
+                    runs.sort_unstable();
+                    for &(_, start, end) in &runs {
+                        out.extend_from_slice(&paired[start..end]);
+                    }
+                    paired.clear();
+                    runs.clear();
                 }
             }
         }
         dedup_docks(out, self.problem.clearance)
+    }
+
+    /// The locked dock of part edges `e1` and `e2` along the obstacle edges of matches `m1` and
+    /// `m2`, if their slots meet, the obstacle edges are not parallel, the part lies in the bin
+    /// there and both edges run along their obstacle edges.
+    fn locked_dock(
+        &self,
+        part: usize,
+        oi: usize,
+        (e1, m1): (&Edge, &Match),
+        (e2, m2): (&Edge, &Match),
+        bin: &BinData,
+    ) -> Option<Cand> {
+        if !meets(m1.slots, m2.slots) {
+            return None;
+        }
+        let (n1, n2) = (m1.n, m2.n);
+        let det = n1.perp_dot(n2);
+        if det.abs() <= LOCK_SINE {
+            return None;
+        }
+        // The nearer end of each edge at the docking distance from its obstacle edge's line:
+        // n1 · (x1 + t) = n1 · f1.a + d, and so for n2.
+        let (r1, r2) = (m1.r, m2.r);
+        let t = DVec2::new(r1 * n2.y - r2 * n1.y, n1.x * r2 - n2.x * r1) / det;
+        let (lo, hi) = self.parts[part].oriented[oi];
+        if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
+            return None;
+        }
+        // Both edges must actually run along their obstacle edges.
+        if !runs_along(e1, &m1.f, t) || !runs_along(e2, &m2.f, t) {
+            return None;
+        }
+        let parallel = self.parallel(e1, &m1.f) && self.parallel(e2, &m2.f);
+        Some(Cand::dock(part, oi, t, DVec2::ZERO, 0.0, parallel))
     }
 
     /// A free translation at or near a docked one: as docked, or slid along the docking edge
@@ -2611,28 +2663,65 @@ impl<'m> Slots<'m> {
         slots
     }
 
+    /// Whether the slots are searched in levels (many), not scanned.
+    fn searched(&self) -> bool {
+        !self.levels.is_empty()
+    }
+
+    /// Sets `cursors` to the start of every level, for a run of [`Slots::around`] calls.
+    fn restart(&self, cursors: &mut Vec<usize>) {
+        cursors.clear();
+        cursors.resize(self.levels.len(), 0);
+    }
+
     /// The matches that may meet `b`, in order: all of them when they are few, else those whose
     /// slots meet it (copied into `found`). The caller tests each with [`meets`], as it does
-    /// the few.
-    fn around<'s>(&'s self, b: (DVec2, DVec2), found: &'s mut SlotsFound) -> &'s [Match] {
-        if self.levels.is_empty() {
+    /// the few. The boxes of one run of calls after [`Slots::restart`] come in order of their
+    /// low x: each level's `cursors` entry then only moves forward (by a galloping search),
+    /// where a binary search over the whole level per box was most of a crowded sheet's docks.
+    fn around<'s>(
+        &'s self,
+        b: (DVec2, DVec2),
+        cursors: &mut [usize],
+        found: &'s mut SlotsFound,
+    ) -> &'s [Match] {
+        if !self.searched() {
             return self.matches;
         }
         let (indices, hits) = found;
         indices.clear();
-        for level in &self.levels {
+        for (level, from) in self.levels.iter().zip(cursors.iter_mut()) {
             // A slot meeting b starts at most its level's width before b does, and before b
             // ends.
-            let from = level.xs.partition_point(|&x| x < b.0.x - level.widest);
-            let to = from + level.xs[from..].partition_point(|&x| x <= b.1.x);
-            let meeting = (from..to).filter(|&r| meets(level.boxes[r], b));
-            indices.extend(meeting.map(|r| level.indices[r]));
+            *from = gallop(&level.xs, *from, b.0.x - level.widest);
+            let starting = level.xs[*from..].iter().take_while(|&&x| x <= b.1.x);
+            let meeting = (*from..)
+                .zip(starting)
+                .filter(|&(r, _)| meets(level.boxes[r], b));
+            indices.extend(meeting.map(|(r, _)| level.indices[r]));
         }
         indices.sort_unstable();
         hits.clear();
         hits.extend(indices.iter().map(|&k| self.matches[k]));
         hits
     }
+}
+
+/// The first place at or after `from` in the sorted `xs` whose value is not below `x`, found
+/// by steps doubling from `from` and a binary search within the last: a cursor moving through
+/// a sorted list pays for how far it moves, not for the list's length. `from` must be at most
+/// that place.
+fn gallop(xs: &[f64], from: usize, x: f64) -> usize {
+    if xs.get(from).is_none_or(|&v| v >= x) {
+        return from;
+    }
+    // xs[from + step / 2] < x throughout.
+    let mut step = 1;
+    while xs.get(from + step).is_some_and(|&v| v < x) {
+        step *= 2;
+    }
+    let (below, end) = (from + step / 2, (from + step).min(xs.len()));
+    below + 1 + xs[below + 1..end].partition_point(|&v| v < x)
 }
 
 /// Whether part edge `e`, moved by `t`, and obstacle edge `f` overlap in their projections
@@ -3272,25 +3361,53 @@ mod tests {
             let levelled: usize = index.levels.iter().map(|l| l.xs.len()).sum();
             prop_assert_eq!(levelled, matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
             let mut buf = SlotsFound::default();
+            let mut cursors = Vec::new();
+            let scan = |b| -> Vec<usize> {
+                (0..matches.len()).filter(|&k| meets(matches[k].slots, b)).collect()
+            };
+            let found = |b, cursors: &mut Vec<usize>, buf: &mut SlotsFound| -> Vec<usize> {
+                index.around(b, cursors, buf).iter().filter(|m| meets(m.slots, b)).map(|m| m.k).collect()
+            };
+            let boxes: Vec<(DVec2, DVec2)> = queries
+                .iter()
+                .map(|&(x, y, w, h)| (DVec2::new(x, y), DVec2::new(x + w, y + h)))
+                .collect();
             let mut hits = 0;
-            for (x, y, w, h) in queries {
-                let b = (DVec2::new(x, y), DVec2::new(x + w, y + h));
-                let found: Vec<usize> = index
-                    .around(b, &mut buf)
-                    .iter()
-                    .filter(|m| meets(m.slots, b))
-                    .map(|m| m.k)
-                    .collect();
-                let scanned: Vec<usize> =
-                    (0..matches.len()).filter(|&k| meets(matches[k].slots, b)).collect();
-                prop_assert_eq!(&found, &scanned);
-                hits += found.len();
+            for &b in &boxes {
+                // Each box on its own, from the levels' starts.
+                index.restart(&mut cursors);
+                let alone = found(b, &mut cursors, &mut buf);
+                prop_assert_eq!(&alone, &scan(b));
+                hits += alone.len();
                 // A point at a slot's low corner meets it (touching counts).
                 if let Some(m) = matches.get(hits % matches.len().max(1)) {
                     let at = (m.slots.0, m.slots.0);
-                    prop_assert!(index.around(at, &mut buf).iter().any(|n| n.k == m.k));
+                    index.restart(&mut cursors);
+                    prop_assert!(index.around(at, &mut cursors, &mut buf).iter().any(|n| n.k == m.k));
                 }
             }
+            // The boxes in order of their low x, one run of calls: the cursors move on.
+            let mut by_x = boxes.clone();
+            by_x.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
+            index.restart(&mut cursors);
+            for &b in &by_x {
+                prop_assert_eq!(found(b, &mut cursors, &mut buf), scan(b));
+            }
+        }
+
+        /// The galloping search finds, from any place at or before it, the first place whose
+        /// value is not below x: the same as a binary search of the whole list.
+        #[test]
+        fn a_gallop_finds_what_a_binary_search_finds(
+            mut xs in prop::collection::vec(0.0..100.0f64, 0..300),
+            x in -1.0..101.0f64,
+            back in 0.0..1.0f64,
+        ) {
+            xs.sort_by(f64::total_cmp);
+            let place = xs.partition_point(|&v| v < x);
+            let from = (place as f64 * back) as usize;
+            prop_assert_eq!(gallop(&xs, from, x), place);
+            prop_assert_eq!(gallop(&xs, place, x), place);
         }
 
         /// Every translation on (or within rounding of) the line n · t = r at which a part edge
