@@ -1135,6 +1135,9 @@ struct Solver<'a> {
     rng: Rng,
     /// The cell size of the sheets' [`EdgeGrid`]s.
     edge_cell: f64,
+    /// Matches of a part edge up to which [`Slots`] scans them: [`SLOTS_SCANNED`]; the tests
+    /// set it to compare the search with the scan.
+    slots_scanned: usize,
     /// The candidates' buffers, kept from fill to fill: a fill of a large job makes millions
     /// of candidates, and growing fresh buffers for each sheet took 13 % of the 280-panel
     /// roof's samples (page zeroing and copies as they grew); 8 % with them kept.
@@ -1248,6 +1251,7 @@ impl<'a> Solver<'a> {
             edge_cell: EDGE_CELL_PER_PART * median,
             rng: Rng(seed),
             pool: Pool::default(),
+            slots_scanned: SLOTS_SCANNED,
         };
         // The jiggle of `settle` moves a part by up to its band; the clearance covers the
         // rounding of jagua-rs's f32 (1e-7 of the sheet, the clearance at least 2e-5 of it).
@@ -1805,41 +1809,34 @@ impl<'a> Solver<'a> {
             .map(|m| m.iter().filter(|m| m.k >= new_from).copied().collect())
             .collect();
         let (all, new): (Vec<Slots>, Vec<Slots>) = (
-            matches.iter().map(|m| Slots::new(m, c.x)).collect(),
-            new_matches.iter().map(|m| Slots::new(m, c.x)).collect(),
+            (matches.iter())
+                .map(|m| Slots::new(m, c.x, self.slots_scanned))
+                .collect(),
+            (new_matches.iter())
+                .map(|m| Slots::new(m, c.x, self.slots_scanned))
+                .collect(),
         );
         let mut hits = SlotsFound::default();
         let (mut cursors_all, mut cursors_new) = (Vec::new(), Vec::new());
-        // Where a part edge's partners are searched (many), its matches are taken in order of
-        // their slots' low x (so that the partners' cursors move forward), and their docks put
-        // back in the order of the matches, which the deduplication's ties go by: `runs` holds,
-        // per match, where its docks lie in `paired`. Where they are few, in order.
-        let in_order: Vec<usize> = (0..matches.iter().map(Vec::len).max().unwrap_or(0)).collect();
-        let (mut by_x, mut paired, mut runs) = (Vec::new(), Vec::new(), Vec::new());
+        // A part edge's matches pair in order of their slots' low x, so that the partners'
+        // cursors move forward. (The deduplication goes by the docks' translations; the order
+        // they are made in only breaks exact ties.)
+        let mut by_x = Vec::new();
         for i in 0..edges.len() {
             by_x.clear();
+            by_x.extend(0..matches[i].len());
+            by_x.sort_unstable_by(|&a, &b| {
+                let x = |k: usize| matches[i][k].slots.0.x;
+                x(a).total_cmp(&x(b)).then(a.cmp(&b))
+            });
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
                 if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
                     continue;
                 }
-                let searched = all[j].searched() || new[j].searched();
-                if searched && by_x.is_empty() {
-                    by_x.extend(0..matches[i].len());
-                    by_x.sort_unstable_by(|&a, &b| {
-                        let x = |k: usize| matches[i][k].slots.0.x;
-                        x(a).total_cmp(&x(b)).then(a.cmp(&b))
-                    });
-                }
-                let (order, sink) = if searched {
-                    (&by_x[..], &mut paired)
-                } else {
-                    (&in_order[..matches[i].len()], &mut out)
-                };
                 all[j].restart(&mut cursors_all);
                 new[j].restart(&mut cursors_new);
-                for &a in order {
-                    let m1 = &matches[i][a];
+                for m1 in by_x.iter().map(|&a| &matches[i][a]) {
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
                     let (partners, cursors) = if m1.k < new_from {
@@ -1847,25 +1844,11 @@ impl<'a> Solver<'a> {
                     } else {
                         (&all[j], &mut cursors_all)
                     };
-                    let start = sink.len();
                     // The dock is a translation both edges run along their obstacle edges at.
                     for m2 in partners.around(m1.slots, cursors, &mut hits) {
                         let dock = self.locked_dock(part, oi, (e1, m1), (e2, m2), bin);
-                        if let Some(dock) = dock.filter(|c| self.worth_keeping(sheet, c)) {
-                            sink.push(dock);
-                        }
+                        out.extend(dock.filter(|c| self.worth_keeping(sheet, c)));
                     }
-                    if searched && sink.len() > start {
-                        runs.push((a, start, sink.len()));
-                    }
-                }
-                if searched {
-                    runs.sort_unstable();
-                    for &(_, start, end) in &runs {
-                        out.extend_from_slice(&paired[start..end]);
-                    }
-                    paired.clear();
-                    runs.clear();
                 }
             }
         }
@@ -2622,12 +2605,14 @@ const SLOT_LEVELS: u32 = 30;
 type SlotsFound = (Vec<usize>, Vec<Match>);
 
 impl<'m> Slots<'m> {
-    fn new(matches: &'m [Match], margin: f64) -> Self {
+    /// The slots of `matches`, searched when there are more than `scanned` (margin: the
+    /// rounding of the differences).
+    fn new(matches: &'m [Match], margin: f64, scanned: usize) -> Self {
         let mut slots = Slots {
             matches,
             levels: Vec::new(),
         };
-        if matches.len() <= SLOTS_SCANNED {
+        if matches.len() <= scanned {
             return slots;
         }
         let width = |m: &Match| m.slots.1.x - m.slots.0.x;
@@ -3357,7 +3342,7 @@ mod tests {
                     r: 0.0,
                 })
                 .collect();
-            let index = Slots::new(&matches, 1e-3);
+            let index = Slots::new(&matches, 1e-3, SLOTS_SCANNED);
             let levelled: usize = index.levels.iter().map(|l| l.xs.len()).sum();
             prop_assert_eq!(levelled, matches.len() * usize::from(matches.len() > SLOTS_SCANNED));
             let mut buf = SlotsFound::default();
@@ -3578,6 +3563,27 @@ mod tests {
                 }
             }
             prop_assert!(covered > 0 && by_jagua > 0, "{} covered, {} by jagua-rs", covered, by_jagua);
+        }
+
+        /// A part's docks are the same, in the same order, whether its edges' partners are
+        /// searched in the slots' levels (every one here) or scanned: the search's galloping
+        /// cursors and the docks put back in the matches' order change nothing. Six types in
+        /// both orientations on a sheet a fill placed copies of them on, against all its edges
+        /// and against the last third of them.
+        #[test]
+        fn docks_are_the_same_whether_the_slots_are_searched_or_scanned(seed in any::<u64>()) {
+            let problem = problem(pentagons(seed, 6));
+            let (mut solver, sheet, _) = filled(&problem, seed, six_times(2));
+            let key = |c: &Cand| (c.orient, c.translation.to_array().map(f64::to_bits), c.kind);
+            for (p, oi) in (0..6).flat_map(|p| [(p, 0), (p, 1)]) {
+                for new_from in [0, 2 * sheet.edges.len() / 3] {
+                    solver.slots_scanned = 0;
+                    let searched: Vec<_> = solver.docks(&sheet, p, oi, new_from).iter().map(key).collect();
+                    solver.slots_scanned = usize::MAX;
+                    let scanned: Vec<_> = solver.docks(&sheet, p, oi, new_from).iter().map(key).collect();
+                    prop_assert!(searched == scanned, "part {} orientation {} from {}", p, oi, new_from);
+                }
+            }
         }
 
         /// The docks dropped when made (they do not slide and their core lies in a covered
