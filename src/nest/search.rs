@@ -1818,17 +1818,23 @@ impl<'a> Solver<'a> {
         );
         let mut hits = SlotsFound::default();
         let (mut cursors_all, mut cursors_new) = (Vec::new(), Vec::new());
-        // A part edge's matches pair in order of their slots' low x, so that the partners'
-        // cursors move forward. (The deduplication goes by the docks' translations; the order
-        // they are made in only breaks exact ties.)
+        // A part edge's matches pair in order of their slots' low x when some partners are
+        // searched, so that their cursors move forward. (The deduplication goes by the docks'
+        // translations; the order they are made in only breaks exact ties.)
+        let searched: Vec<bool> = (0..edges.len())
+            .map(|j| all[j].searched() || new[j].searched())
+            .collect();
         let mut by_x = Vec::new();
         for i in 0..edges.len() {
-            by_x.clear();
-            by_x.extend(0..matches[i].len());
-            by_x.sort_unstable_by(|&a, &b| {
-                let x = |k: usize| matches[i][k].slots.0.x;
-                x(a).total_cmp(&x(b)).then(a.cmp(&b))
-            });
+            let sorted = searched[i + 1..].contains(&true);
+            if sorted {
+                by_x.clear();
+                by_x.extend(0..matches[i].len());
+                by_x.sort_unstable_by(|&a, &b| {
+                    let x = |k: usize| matches[i][k].slots.0.x;
+                    x(a).total_cmp(&x(b)).then(a.cmp(&b))
+                });
+            }
             for j in i + 1..edges.len() {
                 let (e1, e2) = (&edges[i], &edges[j]);
                 if e1.t.perp_dot(e2.t).abs() <= LOCK_SINE {
@@ -1836,7 +1842,8 @@ impl<'a> Solver<'a> {
                 }
                 all[j].restart(&mut cursors_all);
                 new[j].restart(&mut cursors_new);
-                for m1 in by_x.iter().map(|&a| &matches[i][a]) {
+                for n in 0..matches[i].len() {
+                    let m1 = &matches[i][if sorted { by_x[n] } else { n }];
                     // At least one of the two obstacle edges new: an old one pairs only with
                     // the new ones (in the same order).
                     let (partners, cursors) = if m1.k < new_from {
@@ -1847,7 +1854,9 @@ impl<'a> Solver<'a> {
                     // The dock is a translation both edges run along their obstacle edges at.
                     for m2 in partners.around(m1.slots, cursors, &mut hits) {
                         let dock = self.locked_dock(part, oi, (e1, m1), (e2, m2), bin);
-                        out.extend(dock.filter(|c| self.worth_keeping(sheet, c)));
+                        if let Some(dock) = dock.filter(|c| self.worth_keeping(sheet, c)) {
+                            out.push(dock);
+                        }
                     }
                 }
             }
@@ -3566,10 +3575,11 @@ mod tests {
         }
 
         /// A part's docks are the same, in the same order, whether its edges' partners are
-        /// searched in the slots' levels (every one here) or scanned: the search's galloping
-        /// cursors and the docks put back in the matches' order change nothing. Six types in
-        /// both orientations on a sheet a fill placed copies of them on, against all its edges
-        /// and against the last third of them.
+        /// searched in the slots' levels (every one here, the matches taken in order of low x)
+        /// or scanned (in the order they were found): the galloping cursors miss no slot and the
+        /// order of the pairs changes nothing after the deduplication. Six types in both
+        /// orientations on a sheet a fill placed copies of them on, against all its edges and
+        /// against the last third of them.
         #[test]
         fn docks_are_the_same_whether_the_slots_are_searched_or_scanned(seed in any::<u64>()) {
             let problem = problem(pentagons(seed, 6));
