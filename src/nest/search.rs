@@ -2672,7 +2672,8 @@ impl<'m> Slots<'m> {
     /// slots meet it (copied into `found`). The caller tests each with [`meets`], as it does
     /// the few. The boxes of one run of calls after [`Slots::restart`] come in order of their
     /// low x: each level's `cursors` entry then only moves forward (by a galloping search),
-    /// where a binary search over the whole level per box was most of a crowded sheet's docks.
+    /// where two binary searches over the whole level per box were more than half of the
+    /// locked docks' pair search on the 1,000-panel roof.
     fn around<'s>(
         &'s self,
         b: (DVec2, DVec2),
@@ -3585,6 +3586,7 @@ mod tests {
             let problem = problem(pentagons(seed, 6));
             let (mut solver, sheet, _) = filled(&problem, seed, six_times(2));
             let key = |c: &Cand| (c.orient, c.translation.to_array().map(f64::to_bits), c.kind);
+            let mut locked = 0;
             for (p, oi) in (0..6).flat_map(|p| [(p, 0), (p, 1)]) {
                 for new_from in [0, 2 * sheet.edges.len() / 3] {
                     solver.slots_scanned = 0;
@@ -3592,8 +3594,13 @@ mod tests {
                     solver.slots_scanned = usize::MAX;
                     let scanned: Vec<_> = solver.docks(&sheet, p, oi, new_from).iter().map(key).collect();
                     prop_assert!(searched == scanned, "part {} orientation {} from {}", p, oi, new_from);
+                    let is_locked = |k: &&(usize, [u64; 2], CandKind)| {
+                        matches!(k.2, CandKind::Dock { slide, .. } if slide == DVec2::ZERO)
+                    };
+                    locked += searched.iter().filter(is_locked).count();
                 }
             }
+            prop_assert!(locked > 0);
         }
 
         /// The docks dropped when made (they do not slide and their core lies in a covered
