@@ -685,6 +685,12 @@ impl EdgeGrid {
         )
     }
 
+    /// Whether a search of the cells `(xs, ys)` goes through the grid: they are at most
+    /// EDGE_CELLS_VISITED.
+    fn is_small((xs, ys): &CellSpan) -> bool {
+        xs.clone().count() * ys.clone().count() <= EDGE_CELLS_VISITED
+    }
+
     fn add(&mut self, i: usize, (lo, hi): (DVec2, DVec2)) {
         let (xs, ys) = self.span(lo, hi);
         for y in ys {
@@ -837,8 +843,13 @@ impl SheetState {
     /// The direction buckets that may hold an edge within LEAN_SINE of anti-parallel to a
     /// direction whose reverse is in bucket `k`.
     fn lean_span(k: usize) -> impl Iterator<Item = usize> {
-        let first = (k + N_BUCKETS - LEAN_BUCKETS) % N_BUCKETS;
+        let first = Self::lean_first(k);
         (first..=first + 2 * LEAN_BUCKETS).map(|b| if b < N_BUCKETS { b } else { b - N_BUCKETS })
+    }
+
+    /// The first bucket of [`SheetState::lean_span`]`(k)`.
+    fn lean_first(k: usize) -> usize {
+        (k + N_BUCKETS - LEAN_BUCKETS) % N_BUCKETS
     }
 
     /// Obstacle edges within LEAN_SINE of anti-parallel to the unit direction `t` with an index
@@ -870,7 +881,7 @@ impl SheetState {
         mut visit: impl FnMut(usize, &Edge),
     ) {
         let cells = self.grid.span(lo, hi);
-        if cells.0.clone().count() * cells.1.clone().count() <= EDGE_CELLS_VISITED {
+        if EdgeGrid::is_small(&cells) {
             let mut hits = Hits::default();
             if self.antiparallel_in_grid(k, t, (lo, hi), cells, &mut hits) {
                 for &(_, i) in hits.as_slice() {
@@ -900,7 +911,7 @@ impl SheetState {
         cells: CellSpan,
         hits: &mut Hits,
     ) -> bool {
-        let first = (k + N_BUCKETS - LEAN_BUCKETS) % N_BUCKETS;
+        let first = Self::lean_first(k);
         let mut full = false;
         self.grid.visit(cells, |i| {
             let b = usize::from(self.buckets[i]) + N_BUCKETS - first;
@@ -1713,11 +1724,6 @@ impl<'a> Solver<'a> {
         let d = self.problem.separation + DOCK_SLACK * self.problem.clearance;
         let poly = &self.parts[part].polys[oi];
         let mut out = Vec::new();
-        let mut keep = |c: Cand| {
-            if self.worth_keeping(sheet, &c) {
-                out.push(c);
-            }
-        };
         for i in 0..poly.len() {
             let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
             let Some(e) = Edge::new(p, q) else { continue };
@@ -1740,14 +1746,11 @@ impl<'a> Solver<'a> {
                     if (lo + t).cmplt(bin.lo).any() || (hi + t).cmpgt(bin.hi).any() {
                         continue;
                     }
-                    keep(Cand::dock(
-                        part,
-                        oi,
-                        t,
-                        slide,
-                        e.len.min(f.len),
-                        self.parallel(&e, f),
-                    ));
+                    let dock =
+                        Cand::dock(part, oi, t, slide, e.len.min(f.len), self.parallel(&e, f));
+                    if self.worth_keeping(sheet, &dock) {
+                        out.push(dock);
+                    }
                 }
             }
         }
@@ -3282,7 +3285,7 @@ mod tests {
                     .collect();
                 prop_assert_eq!(&found, &scanned);
                 let cells = sheet.grid.span(b.0, b.1);
-                let small = cells.0.clone().count() * cells.1.clone().count() <= EDGE_CELLS_VISITED;
+                let small = EdgeGrid::is_small(&cells);
                 by_grid += usize::from(
                     small && sheet.antiparallel_in_grid(k, t, b, cells, &mut Hits::default()),
                 );
