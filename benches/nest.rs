@@ -1,6 +1,6 @@
 //! Nesting benches: construction plus a fixed improvement budget on star-shaped parts, sweeping
 //! the number of parts; and CLT panels on 2950 × 16000 master panels (the goal: 1,000 panels
-//! within 2 sheets of the area lower bound in at most 60 s), in two sets:
+//! within 2 sheets of the area lower bound in at most 60 s), benchmarked in two sets:
 //!
 //! - `hex`: random hexagons of 1–3 m across, 100 and 1,000 of them — a stress case: most are
 //!   wider than half the sheet and their sizes vary threefold;
@@ -11,9 +11,12 @@
 //! `NEST_ONCE=1000 cargo bench --bench nest` nests that many hexagons once and prints the
 //! sheets, the lower bounds (the best and the area's) and the time instead of benchmarking;
 //! `NEST_SET=dome` nests the dome's plates instead (`NEST_ONCE` then only switches to the single
-//! run). `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the construction only),
-//! `NEST_TIME=t` its time limit in seconds (60), `NEST_SEED=s` the search's seed (1);
-//! `NEST_DUMP=path` writes the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
+//! run), and `NEST_SET=roof` or `NEST_SET=pavilion` the plates of that sample grown to 1,000
+//! panels (`cells = [40, 25]`: the roof's non-convex butterflies of about 0.1 m², some 250 to a
+//! sheet, the pavilion's convex hexagons) — single runs only, as the roof's construction takes
+//! most of a minute. `NEST_ITERATIONS=k` sets the improvement budget (the bench uses the
+//! construction only), `NEST_TIME=t` its time limit in seconds (60), `NEST_SEED=s` the search's
+//! seed (1); `NEST_DUMP=path` writes the placed polygons as JSON `[[sheet, [[x, y], …]], …]`.
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
 use glam::DVec2;
@@ -128,14 +131,42 @@ grain = "longest-edge"
 /// The footprints of the dome's plates, in their frames (grain along x).
 fn dome_panels() -> Vec<Vec<DVec2>> {
     let job = plateshell::job::parse(DOME_JOB, Path::new("dome.toml")).expect("a valid job");
+    plate_footprints(&job)
+}
+
+/// The plates of `sample` (a job in `samples/`) with its ornament's `cells` set to `cells`.
+fn sample_panels(sample: &str, cells: [u32; 2]) -> Vec<Vec<DVec2>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(sample);
+    let text = std::fs::read_to_string(&path).expect("the sample job");
+    let (mut set, mut lines) = (0, Vec::new());
+    for line in text.lines() {
+        if line.starts_with("cells = ") {
+            set += 1;
+            lines.push(format!("cells = [{}, {}]", cells[0], cells[1]));
+        } else {
+            lines.push(line.to_string());
+        }
+    }
+    assert_eq!(set, 1, "{sample} sets its ornament's cells once");
+    let job = plateshell::job::parse(&lines.join("\n"), &path).expect("a valid job");
+    plate_footprints(&job)
+}
+
+/// The footprints of `job`'s plates, in their frames (grain along x).
+fn plate_footprints(job: &plateshell::job::Job) -> Vec<Vec<DVec2>> {
     let options = Options {
         stop: Stop::AfterPlates,
         ..Options::default()
     };
-    let outcome = plateshell::pipeline::run(&job, &options, &|_| {}).expect("the dome runs");
+    let outcome = plateshell::pipeline::run(job, &options, &|_| {}).expect("the job runs");
     let plates = outcome.plates.expect("the job has [fabricate]");
     plateshell::nest::footprints(&plates)
 }
+
+/// The samples' ornaments grown to 1,000 cells for `NEST_SET=roof` and `pavilion`.
+const SHELL_CELLS: [u32; 2] = [40, 25];
 
 fn clt_spec() -> Nesting {
     Nesting {
@@ -202,11 +233,11 @@ criterion_group!(benches, bench);
 
 fn main() {
     if let Some(n) = std::env::var("NEST_ONCE").ok().and_then(|v| v.parse().ok()) {
-        let dome = std::env::var("NEST_SET").is_ok_and(|v| v == "dome");
-        let (set, ps) = if dome {
-            ("dome", dome_panels())
-        } else {
-            ("hex", clt_panels(n))
+        let (set, ps) = match std::env::var("NEST_SET").as_deref() {
+            Ok("dome") => ("dome", dome_panels()),
+            Ok("roof") => ("roof", sample_panels("saddle-roof.toml", SHELL_CELLS)),
+            Ok("pavilion") => ("pavilion", sample_panels("pavilion.toml", SHELL_CELLS)),
+            _ => ("hex", clt_panels(n)),
         };
         let t = Instant::now();
         let mut spec = clt_spec();
