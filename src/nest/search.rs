@@ -519,8 +519,6 @@ struct SheetState {
     edges: Vec<Edge>,
     /// The edges per direction bucket.
     index: Vec<Bucket>,
-    /// The direction bucket of each edge, beside `edges`.
-    buckets: Vec<u8>,
     /// The edges by where they are.
     grid: EdgeGrid,
     /// The cells wholly inside a placed part.
@@ -646,8 +644,17 @@ struct EdgeGrid {
     cell: f64,
     nx: usize,
     ny: usize,
-    /// Per cell (row by row): the edges whose box meets it, in the order they were added.
-    cells: Vec<Vec<u32>>,
+    /// Per cell (row by row): the edges whose box meets it, in the order they were added, each
+    /// with its direction bucket, so that a search tests the direction without a look-up.
+    cells: Vec<Vec<GridEdge>>,
+}
+
+/// An edge in a cell of an [`EdgeGrid`]: its index among the sheet's edges and its direction
+/// bucket.
+#[derive(Debug, Clone, Copy)]
+struct GridEdge {
+    index: u32,
+    bucket: u8,
 }
 
 impl EdgeGrid {
@@ -691,22 +698,22 @@ impl EdgeGrid {
         xs.clone().count() * ys.clone().count() <= EDGE_CELLS_VISITED
     }
 
-    fn add(&mut self, i: usize, (lo, hi): (DVec2, DVec2)) {
+    fn add(&mut self, edge: GridEdge, (lo, hi): (DVec2, DVec2)) {
         let (xs, ys) = self.span(lo, hi);
         for y in ys {
             for x in xs.clone() {
-                self.cells[y * self.nx + x].push(i as u32);
+                self.cells[y * self.nx + x].push(edge);
             }
         }
     }
 
     /// Visits the edges in the cells `(xs, ys)` (of a box, from [`EdgeGrid::span`]), an edge
     /// once per cell: every edge whose box meets the box among them.
-    fn visit(&self, (xs, ys): CellSpan, mut visit: impl FnMut(usize)) {
+    fn visit(&self, (xs, ys): CellSpan, mut visit: impl FnMut(GridEdge)) {
         for y in ys {
             for x in xs.clone() {
-                for &i in &self.cells[y * self.nx + x] {
-                    visit(i as usize);
+                for &e in &self.cells[y * self.nx + x] {
+                    visit(e);
                 }
             }
         }
@@ -834,9 +841,12 @@ impl SheetState {
     fn add_edge(&mut self, e: Edge) {
         let b = bucket_of(e.t);
         self.index[b].push(self.edges.len(), &e);
-        self.grid.add(self.edges.len(), e.bbox());
         // (N_BUCKETS is at most 256, asserted where it is set.)
-        self.buckets.push(b as u8);
+        let edge = GridEdge {
+            index: self.edges.len() as u32,
+            bucket: b as u8,
+        };
+        self.grid.add(edge, e.bbox());
         self.edges.push(e);
     }
 
@@ -913,12 +923,15 @@ impl SheetState {
     ) -> bool {
         let first = Self::lean_first(k);
         let mut full = false;
-        self.grid.visit(cells, |i| {
-            let b = usize::from(self.buckets[i]) + N_BUCKETS - first;
+        self.grid.visit(cells, |GridEdge { index, bucket }| {
+            let b = usize::from(bucket) + N_BUCKETS - first;
             let at = if b >= N_BUCKETS { b - N_BUCKETS } else { b };
-            let f = &self.edges[i];
-            if at <= 2 * LEAN_BUCKETS && meets(f.bbox(), (lo, hi)) && f.t.dot(t) < 0.0 {
-                full |= !hits.push((at as u32, i as u32));
+            if at > 2 * LEAN_BUCKETS {
+                return;
+            }
+            let f = &self.edges[index as usize];
+            if meets(f.bbox(), (lo, hi)) && f.t.dot(t) < 0.0 {
+                full |= !hits.push((at as u32, index));
             }
         });
         hits.sort_dedup();
@@ -1298,7 +1311,6 @@ impl<'a> Solver<'a> {
             area: 0.0,
             edges: Vec::new(),
             index: vec![Bucket::default(); N_BUCKETS],
-            buckets: Vec::new(),
             grid: EdgeGrid::new(self.bins[bin].lo, self.bins[bin].hi, self.edge_cell),
             cover: Cover::new(self.bins[bin].lo, self.bins[bin].hi),
             docks_tried: vec![0; self.parts.len()],
