@@ -237,7 +237,11 @@ fn main() {
             Ok("dome") => ("dome", dome_panels()),
             Ok("roof") => ("roof", sample_panels("saddle-roof.toml", SHELL_CELLS)),
             Ok("pavilion") => ("pavilion", sample_panels("pavilion.toml", SHELL_CELLS)),
-            _ => ("hex", clt_panels(n)),
+            Ok("hex") | Err(_) => ("hex", clt_panels(n)),
+            Ok(other) => {
+                eprintln!("NEST_SET={other}: the sets are hex (the default), dome, roof, pavilion");
+                std::process::exit(2);
+            }
         };
         let t = Instant::now();
         let mut spec = clt_spec();
