@@ -9,10 +9,11 @@ use super::canvas::{
 };
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
 use super::{AssemblyInput, Frame, PageDraft};
+use crate::export::dxf::deepest_point;
 use crate::export::labels::{panel_label, sheet_label};
 use crate::export::num::fixed;
 use crate::fabricate::Plates;
-use crate::nest::{sheet_drawings, Layout, SheetDrawing};
+use crate::nest::{sheet_drawings, DrawnPart, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
 use std::collections::HashMap;
@@ -21,6 +22,15 @@ use std::collections::HashMap;
 const EDGE_TEXT_ROOM_MM: f64 = 7.0;
 /// Edge text size on panel drawings, mm (about 6 pt: the smallest a crew reads on site).
 const EDGE_TEXT_MM: f64 = 2.1;
+/// Panel labels on sheet layouts: at most this size, mm (a title's size: larger ones would
+/// outweigh the drawing), ...
+const SHEET_LABEL_MAX_MM: f64 = 5.0;
+/// ... and at least this, mm (about 4 pt: still legible on a printed A3 sheet; a part too
+/// small for it gets its label over its outline, drawn on top).
+const SHEET_LABEL_MIN_MM: f64 = 1.4;
+/// Share of the part's largest inscribed circle a sheet label's box may reach to: a margin for
+/// the outline's stroke.
+const SHEET_LABEL_FILL: f64 = 0.9;
 /// Cells per panel page for growing panel counts: few large drawings for small shells, a
 /// denser grid so a 1000-panel shell stays at a few dozen pages.
 const PANEL_GRIDS_A3: [(usize, [usize; 2]); 3] = [(0, [3, 2]), (60, [4, 3]), (300, [6, 4])];
@@ -629,6 +639,43 @@ fn signed(x: f64, decimals: usize) -> String {
     }
 }
 
+/// The parts of a sheet layout through `fit`, filled and outlined (the inner face dashed), then
+/// their labels: after every part, so that no part is drawn over a neighbour's label.
+fn draw_sheet_parts(c: &mut Canvas, parts: &[DrawnPart], fit: &Fit) {
+    let drawn: Vec<Vec<DVec2>> = parts.iter().map(|p| fit.map_all(&p.polygon)).collect();
+    for (part, pts) in parts.iter().zip(&drawn) {
+        c.polygon(pts, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.25)));
+        if let Some(inner) = &part.inner {
+            c.polygon(
+                &fit.map_all(inner),
+                None,
+                Some(Stroke::dashed(BLACK, 0.15, 1.2, 0.8)),
+            );
+        }
+    }
+    for (part, pts) in parts.iter().zip(&drawn) {
+        if let Some((at, size)) = sheet_label_place(pts, &part.label) {
+            c.text(at, size, &part.label, Align::Centre, true);
+        }
+    }
+}
+
+/// Where a part's label goes on a sheet layout (page mm): its baseline's centre and its size.
+/// It is centred on the point deepest inside the part, as large as fits in the largest circle
+/// there (a label at the centroid of a bow-tie panel would lie across its waist and out over
+/// its neighbours), but never smaller than SHEET_LABEL_MIN_MM nor larger than
+/// SHEET_LABEL_MAX_MM. `None` for a degenerate outline.
+fn sheet_label_place(part: &[DVec2], label: &str) -> Option<(DVec2, f64)> {
+    let (centre, clearance) = deepest_point(part)?;
+    // The label's box, w = text width × size by h = size, within the circle of radius
+    // SHEET_LABEL_FILL × clearance: (w/2)² + (h/2)² ≤ r².
+    let width = text_width(label, 1.0);
+    let fitted = 2.0 * SHEET_LABEL_FILL * clearance / (width * width + 1.0).sqrt();
+    let size = fitted.clamp(SHEET_LABEL_MIN_MM, SHEET_LABEL_MAX_MM);
+    // Helvetica's capitals are about 0.7 em tall: the baseline 0.35 em below the centre.
+    Some((centre - DVec2::new(0.0, 0.35 * size), size))
+}
+
 fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) -> PageDraft {
     let mut c = Canvas::default();
     let use_ = &layout.sheets[index];
@@ -648,30 +695,7 @@ fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) ->
             Some(Stroke::dashed(GREY, 0.15, 2.0, 1.5)),
         );
     }
-    for part in &s.parts {
-        let pts = fit.map_all(&part.polygon);
-        c.polygon(&pts, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.25)));
-        if let Some(inner) = &part.inner {
-            c.polygon(
-                &fit.map_all(inner),
-                None,
-                Some(Stroke::dashed(BLACK, 0.15, 1.2, 0.8)),
-            );
-        }
-        let Some((plo, phi)) = bounds(pts.iter().copied()) else {
-            continue;
-        };
-        let centre = pts.iter().copied().sum::<DVec2>() / pts.len() as f64;
-        let fit_w = (phi - plo).x * 0.8 / text_width(&part.label, 1.0).max(1e-9);
-        let size = fit_w.min((phi - plo).y * 0.4).clamp(1.0, 5.0);
-        c.text(
-            centre - DVec2::new(0.0, size * 0.35),
-            size,
-            &part.label,
-            Align::Centre,
-            true,
-        );
-    }
+    draw_sheet_parts(&mut c, &s.parts, &fit);
     let label = sheet_label(index);
     let caption = format!(
         "{label}: {} ({:.0} × {:.0} mm), {} panels, utilization {:.1} %",
@@ -692,5 +716,92 @@ fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) ->
         canvas: c,
         title: format!("Sheet {label}, {}", s.name),
         scale: scale_text(n),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::dxf::contains;
+
+    /// An hourglass 40 wide and 30 tall, 8 wide at its waist, where its centroid lies.
+    fn hourglass() -> Vec<DVec2> {
+        [
+            (0., 0.),
+            (40., 0.),
+            (24., 15.),
+            (40., 30.),
+            (0., 30.),
+            (16., 15.),
+        ]
+        .map(|(x, y)| DVec2::new(x, y))
+        .to_vec()
+    }
+
+    #[test]
+    fn a_sheet_label_lies_inside_its_part_away_from_the_waist() {
+        let part = hourglass();
+        let label = "P-0001";
+        let (at, size) = sheet_label_place(&part, label).expect("a label place");
+        assert!(
+            size > SHEET_LABEL_MIN_MM && size <= SHEET_LABEL_MAX_MM,
+            "{size}"
+        );
+        // The label's box: its baseline centre `at`, one size tall from 0.35 size below the
+        // centre.
+        let half = DVec2::new(text_width(label, size) / 2.0, size / 2.0);
+        let centre = at + DVec2::new(0.0, 0.35 * size);
+        let (lo, hi) = (centre - half, centre + half);
+        // In a wing: at the waist it would fit only half as large.
+        assert!((centre.y - 15.0).abs() > 5.0, "{centre}");
+        for corner in [lo, hi, DVec2::new(lo.x, hi.y), DVec2::new(hi.x, lo.y)] {
+            assert!(contains(&part, corner), "{corner} outside the part");
+        }
+        assert!(
+            part.iter()
+                .all(|p| !(p.cmpgt(lo).all() && p.cmplt(hi).all())),
+            "a corner of the part pokes into the label"
+        );
+    }
+
+    #[test]
+    fn a_sheet_label_too_large_to_fit_keeps_a_legible_size() {
+        let tiny: Vec<DVec2> = hourglass().iter().map(|&p| p * 0.05).collect();
+        let (_, size) = sheet_label_place(&tiny, "P-0001").expect("a label place");
+        assert_eq!(size, SHEET_LABEL_MIN_MM);
+        let huge: Vec<DVec2> = hourglass().iter().map(|&p| p * 100.0).collect();
+        let (_, size) = sheet_label_place(&huge, "P-0001").expect("a label place");
+        assert_eq!(size, SHEET_LABEL_MAX_MM);
+        assert!(sheet_label_place(&[DVec2::ZERO, DVec2::X, DVec2::X * 2.0], "P-0001").is_none());
+    }
+
+    #[test]
+    fn every_part_of_a_sheet_is_drawn_before_any_label() {
+        let part = |dx: f64| DrawnPart {
+            label: "P-0001".into(),
+            polygon: hourglass()
+                .iter()
+                .map(|&p| p + DVec2::new(dx, 0.0))
+                .collect(),
+            inner: None,
+        };
+        let mut c = Canvas::default();
+        let fit = Fit::exact(
+            DVec2::ZERO,
+            DVec2::new(120.0, 30.0),
+            DVec2::ZERO,
+            DVec2::new(120.0, 30.0),
+        );
+        draw_sheet_parts(&mut c, &[part(0.0), part(40.0), part(80.0)], &fit);
+        let content = String::from_utf8(c.into_content()).expect("ASCII operators");
+        let ops: Vec<&str> = content
+            .lines()
+            .filter_map(|l| l.split(' ').next_back())
+            .collect();
+        let fills = ops.iter().filter(|&&op| op == "b").count();
+        let last_fill = ops.iter().rposition(|&op| op == "b");
+        let first_text = ops.iter().position(|&op| op == "BT");
+        assert_eq!(fills, 3);
+        assert!(last_fill < first_text, "{content}");
     }
 }
