@@ -661,10 +661,11 @@ fn draw_sheet_parts(c: &mut Canvas, parts: &[DrawnPart], fit: &Fit) {
 }
 
 /// Where a part's label goes on a sheet layout (page mm): its baseline's centre and its size.
-/// It is centred on the point deepest inside the part, as large as fits in the largest circle
-/// there (a label at the centroid of a bow-tie panel would lie across its waist and out over
-/// its neighbours), but never smaller than SHEET_LABEL_MIN_MM nor larger than
-/// SHEET_LABEL_MAX_MM. `None` for a degenerate outline.
+/// It is centred on the point deepest inside the part, as the cut files' labels are (those
+/// of the outer face), and as large as fits in the largest circle there (a label at the
+/// centroid of a bow-tie panel would lie across its waist and out over its neighbours), but
+/// never smaller than SHEET_LABEL_MIN_MM nor larger than SHEET_LABEL_MAX_MM. `None` for a
+/// degenerate outline.
 fn sheet_label_place(part: &[DVec2], label: &str) -> Option<(DVec2, f64)> {
     let (centre, clearance) = deepest_point(part)?;
     // The label's box, w = text width × size by h = size, within the circle of radius
