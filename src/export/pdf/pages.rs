@@ -766,7 +766,7 @@ mod tests {
     }
 
     #[test]
-    fn a_sheet_label_too_large_to_fit_keeps_a_legible_size() {
+    fn a_sheet_label_keeps_between_its_least_and_largest_size() {
         let tiny: Vec<DVec2> = hourglass().iter().map(|&p| p * 0.05).collect();
         let (_, size) = sheet_label_place(&tiny, "P-0001").expect("a label place");
         assert_eq!(size, SHEET_LABEL_MIN_MM);
