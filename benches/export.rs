@@ -45,9 +45,12 @@ fn bench(c: &mut Criterion) {
             out.len()
         })
     });
+    let diagnostics = outcome.diagnostics();
     let meta = model::ModelMeta {
         name: &job.meta.name,
         neighbours: outcome.strategy.name(),
+        gate: &outcome.gate,
+        diagnostics: &diagnostics,
     };
     g.bench_function(format!("model_json/{n}"), |b| {
         b.iter(|| {

@@ -4,8 +4,8 @@
 //! The module tree is the pipeline (see `DESIGN.md` §1):
 //!
 //! ```text
-//! Job (TOML) ─► Surface ─► Seeds ─► Triangulation ─► PanelMesh ─► outputs
-//!   job/        surface/   ornament/   planarize/      planarize/   export/
+//! Job (TOML) ─► Surface ─► Seeds ─► Triangulation ─► PanelMesh ─► Plates ─► Gate ─► Layout ─► outputs
+//!   job/        surface/   ornament/   planarize/      planarize/   fabricate/  gate    nest/    export/
 //! ```
 //!
 //! Every stage is a pure function from one plain, serde-serializable data type to the next; I/O
@@ -19,6 +19,7 @@
 pub mod diagnostics;
 pub mod export;
 pub mod fabricate;
+pub mod gate;
 pub mod geom;
 pub mod job;
 pub mod nest;

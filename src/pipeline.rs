@@ -9,7 +9,8 @@ use crate::export::folder::{OutputError, OutputFolder};
 use crate::export::labels::panel_label;
 use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report};
 use crate::fabricate::{self, Plates};
-use crate::job::{Job, JobError, NeighbourStrategy, OutputSpec};
+use crate::gate::Gate;
+use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec};
 use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError, SeedSet};
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
@@ -114,6 +115,8 @@ pub struct Outcome {
     pub planarized: Planarized,
     /// The plates, when the job has `[fabricate]`.
     pub plates: Option<Plates>,
+    /// Which panels can be built (both faces of the plates, or the panels without them).
+    pub gate: Gate,
     /// The nesting, when the job has `[fabricate]` and `[nest]` and the run goes that far.
     pub layout: Option<Layout>,
     /// Wall time per stage, ms.
@@ -128,6 +131,7 @@ impl Outcome {
         if let Some(p) = &self.plates {
             all.extend(p.diagnostics.iter().cloned());
         }
+        all.extend(self.gate.diagnostic());
         if let Some(l) = &self.layout {
             all.extend(l.diagnostics.iter().cloned());
         }
@@ -207,8 +211,13 @@ pub fn run(
     if plates.is_some() {
         clock.lap("plates");
     }
+    let gate = plates
+        .as_ref()
+        .map_or_else(|| Gate::of_panels(&planarized.mesh), |p| p.gate.clone());
     let layout = match (&plates, &job.nest, options.stop) {
-        (Some(p), Some(spec), Stop::Everything) => Some(nest::nest_plates(p, spec, progress)),
+        (Some(p), Some(spec), Stop::Everything) => {
+            Some(nest::nest_plates(p, &gate, spec, progress))
+        }
         _ => None,
     };
     if layout.is_some() {
@@ -221,6 +230,7 @@ pub fn run(
         seeds,
         planarized,
         plates,
+        gate,
         layout,
         timings: clock.laps,
     })
@@ -241,9 +251,12 @@ pub fn write_outputs(
 ) -> Result<f64, PipelineError> {
     let start = Instant::now();
     let mesh = &outcome.planarized.mesh;
+    let diagnostics = outcome.diagnostics();
     let meta = model::ModelMeta {
         name: &job.meta.name,
         neighbours: outcome.strategy.name(),
+        gate: &outcome.gate,
+        diagnostics: &diagnostics,
     };
     let plates = outcome.plates.as_ref();
     let layout = outcome.layout.as_ref();
@@ -351,6 +364,9 @@ fn write_layout(
     }
     if output.panel_dxf {
         for (p, label) in labels.iter().enumerate() {
+            if !plates.gate.is_buildable(p) {
+                continue;
+            }
             let panel = dxf::panel_cut(plates, p, &labels);
             folder.write(&format!("cut/panels/{label}.dxf"), |w| {
                 dxf::write_dxf(w, &panel, output)
@@ -468,14 +484,20 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
     if let Some(p) = &outcome.plates {
         let s = &p.summary;
         lines.push(format!(
-            "plates: {} mm {}, {:.1} m², {:.2} m³, {:.0} kg, bevels {:.1}°–{:.1}°",
+            "plates: {} mm {}, {:.1} m², {:.2} m³, {:.0} kg, {}",
             s.thickness_mm,
             s.material,
             s.area_outer_m2,
             s.volume_m3,
             s.mass_kg,
-            s.bevel_deg[0],
-            s.bevel_deg[2]
+            bevel_text(s)
+        ));
+    }
+    let rejected = outcome.gate.rejected_count();
+    if rejected > 0 {
+        lines.push(format!(
+            "unbuildable: {rejected} of {} panels, not nested and not cut (see unbuildable-panel)",
+            mesh.panels.len()
         ));
     }
     if let Some(l) = &outcome.layout {
@@ -491,10 +513,36 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
     lines
 }
 
+/// The bevels as the summary and the cover state them: the interior range, the boundary range
+/// and the steepest tilt, or that every cut is square.
+pub fn bevel_text(s: &fabricate::PlateSummary) -> String {
+    if s.joint == Joint::Square.name() {
+        return "square joints: every cut at 0°".to_string();
+    }
+    format!(
+        "bevels interior {:.1}°–{:.1}°, boundary {:.1}°–{:.1}°, saw tilt up to {:.1}°",
+        s.bevel_deg[0],
+        s.bevel_deg[2],
+        s.boundary_bevel_deg[0],
+        s.boundary_bevel_deg[2],
+        s.max_tilt_deg
+    )
+}
+
+/// Longest diagnostic message the command prints whole; report.json has every one in full.
+const MAX_PRINTED_MESSAGE: usize = 600;
+
 fn diagnostic_lines(diagnostics: &[Diagnostic]) -> Vec<String> {
     diagnostics
         .iter()
-        .map(|d| format!("{} {}: {}", d.level.name(), d.code, d.message))
+        .map(|d| {
+            let mut message = d.message.clone();
+            if let Some((cut, _)) = message.char_indices().nth(MAX_PRINTED_MESSAGE) {
+                message.truncate(cut);
+                message.push_str(" … (all of it in report.json)");
+            }
+            format!("{} {}: {}", d.level.name(), d.code, message)
+        })
         .collect()
 }
 

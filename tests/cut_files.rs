@@ -110,7 +110,8 @@ fn read(path: &Path) -> Read {
 }
 
 /// Checks every sheet DXF in `dir/cut` against `dir/model.json`; returns how many parts.
-fn check_sheets(dir: &Path, version: AcadVersion) -> usize {
+/// `bevelled`: mitre joints, a `CUT_BOTTOM` contour per part; square joints cut one contour.
+fn check_sheets(dir: &Path, version: AcadVersion, bevelled: bool) -> usize {
     let model: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("model.json")).unwrap()).unwrap();
     let panels: BTreeMap<String, &Value> = model["panels"]
@@ -137,7 +138,8 @@ fn check_sheets(dir: &Path, version: AcadVersion) -> usize {
         assert_eq!(r.open, 0, "{}: open contours", file.display());
         assert_eq!(r.contours["SHEET"].len(), 1);
         let tops = &r.contours["CUT_TOP"];
-        assert_eq!(tops.len(), r.contours["CUT_BOTTOM"].len());
+        let bottoms = r.contours.get("CUT_BOTTOM").map_or(0, Vec::len);
+        assert_eq!(bottoms, if bevelled { tops.len() } else { 0 });
         for ring in tops {
             let labels: Vec<&String> = r
                 .texts
@@ -208,7 +210,8 @@ fn cut_files_read_back_match_the_model_and_repeat_byte_for_byte() {
     let tmp = tempfile::tempdir().unwrap();
     job.output.panel_dxf = true;
     write(&job, &outcome, &tmp.path().join("a"));
-    let parts = check_sheets(&tmp.path().join("a"), AcadVersion::R2000);
+    // Square joints: one contour per part, no bottom copy.
+    let parts = check_sheets(&tmp.path().join("a"), AcadVersion::R2000, false);
     assert_eq!(parts, outcome.planarized.mesh.panels.len());
 
     // Per-panel files: the outline in the panel's own frame, untouched.
@@ -219,10 +222,7 @@ fn cut_files_read_back_match_the_model_and_repeat_byte_for_byte() {
         r.contours["CUT_TOP"],
         vec![plates.plates[0].outline.clone()]
     );
-    assert_eq!(
-        r.contours["CUT_BOTTOM"],
-        vec![plates.plates[0].inner_outline.clone()]
-    );
+    assert!(!r.contours.contains_key("CUT_BOTTOM"));
     assert_eq!(r.texts.iter().filter(|t| t.0 == "LABEL").count(), 1);
 
     // The same outcome written again: the same bytes in cut/.
@@ -235,9 +235,30 @@ fn cut_files_read_back_match_the_model_and_repeat_byte_for_byte() {
     job.output.dxf_version = DxfVersion::R12;
     write(&job, &outcome, &tmp.path().join("r12"));
     assert_eq!(
-        check_sheets(&tmp.path().join("r12"), AcadVersion::R12),
+        check_sheets(&tmp.path().join("r12"), AcadVersion::R12, false),
         parts
     );
     let text = std::fs::read_to_string(tmp.path().join("r12/cut/sheet-001.dxf")).unwrap();
     assert!(text.contains("POLYLINE") && !text.contains("LWPOLYLINE"));
+}
+
+/// Mitre joints: each part's bottom outline beside its top, in the sheets and per panel.
+#[test]
+fn mitre_parts_cut_a_bottom_contour_beside_the_top() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("samples/pavilion-model.toml");
+    let mut job = plateshell::job::load(&path).expect("the sample loads");
+    job.fabricate.as_mut().expect("[fabricate]").joint = plateshell::job::Joint::Mitre;
+    job.output.panel_dxf = true;
+    let outcome = pipeline::run(&job, &Options::default(), &|_| {}).expect("the job runs");
+    let tmp = tempfile::tempdir().unwrap();
+    write(&job, &outcome, tmp.path());
+    let parts = check_sheets(tmp.path(), AcadVersion::R2000, true);
+    assert_eq!(parts, outcome.planarized.mesh.panels.len());
+    let plates = outcome.plates.as_ref().unwrap();
+    let r = read(&tmp.path().join("cut/panels/P-0001.dxf"));
+    assert_eq!(
+        r.contours["CUT_BOTTOM"],
+        vec![plates.plates[0].inner_outline.clone()]
+    );
+    assert_ne!(plates.plates[0].inner_outline, plates.plates[0].outline);
 }

@@ -3,7 +3,7 @@
 //! run is refused with a one-line error, or the panel mesh keeps its invariants — finite,
 //! planar, trivalent (valence by vertex kind), watertight (every side on exactly one edge,
 //! open sides only on cuts), counter-clockwise — where the only violation allowed is a folded
-//! (clockwise) panel that an `inverted-panel` warning names; and every seed is a panel or is
+//! (clockwise) panel that the unbuildable-panel gate rejects; and every seed is a panel or is
 //! named by a diagnostic.
 
 use plateshell::pipeline::{self, Options, Stop};
@@ -50,18 +50,20 @@ fn check_job(job: &str, nurbs: Option<&str>) -> Result<(), TestCaseError> {
             p.id
         );
     }
-    let inverted: Vec<usize> = diagnostics
-        .iter()
-        .filter(|d| d.code == "inverted-panel")
-        .flat_map(|d| d.panels.iter().copied())
-        .collect();
+    let rejected = outcome.gate.rejected_ids();
+    if !rejected.is_empty() {
+        prop_assert!(
+            diagnostics.iter().any(|d| d.code == "unbuildable-panel"),
+            "rejected panels without an unbuildable-panel error"
+        );
+    }
     if let Err(bad) = mesh.sanity_check() {
         for b in bad {
             let announced = b
                 .strip_prefix("simple panel ")
                 .and_then(|r| r.strip_suffix(" is not counter-clockwise"))
                 .and_then(|id| id.parse::<usize>().ok())
-                .is_some_and(|id| inverted.contains(&id));
+                .is_some_and(|id| rejected.contains(&id));
             prop_assert!(announced, "invariant broken without a diagnostic: {b}");
         }
     }

@@ -13,6 +13,7 @@
 use crate::export::labels::{edge_label, panel_label, sheet_label};
 use crate::export::num;
 use crate::fabricate::Plates;
+use crate::gate::{Face, Reason};
 use crate::geom::{min_area_rect, REL_LENGTH_TOL};
 use crate::job::Joint;
 use crate::nest::{footprints, Layout};
@@ -113,6 +114,11 @@ pub struct PanelRow {
     pub rotation_deg: Option<Fixed<4>>,
     /// Placement: mirrored (y → −y) before the rotation, `yes`/`no`.
     pub mirrored: String,
+    /// `ok`, or `rejected` for a panel that cannot be built (never nested nor cut; its
+    /// takeoff figures are empty and it counts in no total).
+    pub status: &'static str,
+    /// Why a rejected panel cannot be built (`outer face self-intersecting`, …); else empty.
+    pub reason: String,
 }
 
 /// One row of edges.csv.
@@ -169,7 +175,7 @@ pub struct SummaryRow {
 }
 
 /// Column names of panels.csv, in order.
-pub const PANEL_COLUMNS: [&str; 24] = [
+pub const PANEL_COLUMNS: [&str; 26] = [
     "label",
     "sides",
     "material",
@@ -194,6 +200,8 @@ pub const PANEL_COLUMNS: [&str; 24] = [
     "y_mm",
     "rotation_deg",
     "mirrored",
+    "status",
+    "reason",
 ];
 /// Column names of edges.csv, in order.
 pub const EDGE_COLUMNS: [&str; 7] = [
@@ -298,6 +306,15 @@ fn panel_row(
     let placed = layout.and_then(|l| l.placements.get(id).copied().flatten());
     let spec = &plates.spec;
     let g = plate.frame.x;
+    let reason = plates.gate.reason(id);
+    // A rejected panel is not bought, cut or priced: its takeoff figures are left empty, and
+    // a face the gate found unsound has no area to give.
+    let priced = |x: f64| if reason.is_some() { f64::NAN } else { x };
+    let sound = |face: Face, x: f64| match reason.and_then(Reason::face) {
+        Some(Face::Outer) => f64::NAN,
+        Some(bad) if bad == face => f64::NAN,
+        _ => x,
+    };
     let row = PanelRow {
         label: panel_label(id),
         sides: plate.outline.len(),
@@ -308,16 +325,16 @@ fn panel_row(
         grain_x: Fixed(g.x),
         grain_y: Fixed(g.y),
         grain_z: Fixed(g.z),
-        area_top_m2: Fixed(plate.area_outer / MM2_PER_M2),
-        area_bottom_m2: Fixed(plate.area_inner / MM2_PER_M2),
+        area_top_m2: Fixed(sound(Face::Outer, plate.area_outer) / MM2_PER_M2),
+        area_bottom_m2: Fixed(sound(Face::Inner, plate.area_inner) / MM2_PER_M2),
         bbox_length_mm: Fixed(length),
         bbox_width_mm: Fixed(width),
-        gross_area_m2: Fixed(f.gross_mm2 / MM2_PER_M2),
-        volume_m3: Fixed(plate.volume / MM3_PER_M3),
-        mass_kg: Fixed(plate.volume / MM3_PER_M3 * spec.material.density_kg_m3),
-        perimeter_m: Fixed(f.perimeter_mm / MM_PER_M),
-        bevel_edge_m: Fixed(f.bevel_mm / MM_PER_M),
-        max_bevel_deg: Fixed(max_bevel),
+        gross_area_m2: Fixed(priced(f.gross_mm2) / MM2_PER_M2),
+        volume_m3: Fixed(priced(plate.volume) / MM3_PER_M3),
+        mass_kg: Fixed(priced(plate.volume) / MM3_PER_M3 * spec.material.density_kg_m3),
+        perimeter_m: Fixed(priced(f.perimeter_mm) / MM_PER_M),
+        bevel_edge_m: Fixed(priced(f.bevel_mm) / MM_PER_M),
+        max_bevel_deg: Fixed(priced(max_bevel)),
         sheet: placed.map(|p| sheet_label(p.sheet)).unwrap_or_default(),
         x_mm: placed.map(|p| Fixed(p.x)),
         y_mm: placed.map(|p| Fixed(p.y)),
@@ -326,7 +343,12 @@ fn panel_row(
             .map(|p| if p.mirrored { "yes" } else { "no" })
             .unwrap_or_default()
             .to_string(),
+        status: if reason.is_some() { "rejected" } else { "ok" },
+        reason: reason.map(|r| r.to_string()).unwrap_or_default(),
     };
+    if reason.is_some() {
+        f = PanelFigures::default();
+    }
     (row, f)
 }
 
@@ -464,7 +486,11 @@ fn summary_rows(
         unit,
     };
     let count = |n: usize| n.to_string();
-    let mut rows = vec![row("panels", "", count(plates.plates.len()), "count")];
+    let rejected = plates.gate.rejected_count();
+    let mut rows = vec![
+        row("panels", "", count(plates.plates.len()), "count"),
+        row("rejected_panels", "", count(rejected), "count"),
+    ];
     if let Some(l) = layout {
         rows.push(row("sheets", "", count(l.sheets.len()), "count"));
         let mut stocks: Vec<(usize, &str)> = l
@@ -478,10 +504,20 @@ fn summary_rows(
             let n = l.sheets.iter().filter(|s| s.stock == stock).count();
             rows.push(row("sheets", name, count(n), "count"));
         }
-        let unplaced = l.placements.iter().filter(|p| p.is_none()).count();
+        let unplaced = (0..plates.plates.len())
+            .filter(|&p| {
+                plates.gate.is_buildable(p) && l.placements.get(p).is_none_or(Option::is_none)
+            })
+            .count();
         rows.push(row("unplaced_panels", "", count(unplaced), "count"));
     }
-    let sum = |f: &dyn Fn(usize) -> f64| (0..plates.plates.len()).map(f).sum::<f64>();
+    // Totals over the panels that are built; a rejected panel's figures are zero already.
+    let sum = |f: &dyn Fn(usize) -> f64| {
+        (0..plates.plates.len())
+            .filter(|&p| plates.gate.is_buildable(p))
+            .map(f)
+            .sum::<f64>()
+    };
     let m2 = |x: f64| Fixed::<6>(x / MM2_PER_M2).text();
     let m = |x: f64| Fixed::<4>(x / MM_PER_M).text();
     let volume = sum(&|i| plates.plates[i].volume);
@@ -653,6 +689,8 @@ mod tests {
             y_mm: None,
             rotation_deg: None,
             mirrored: String::new(),
+            status: "",
+            reason: String::new(),
         };
         assert_eq!(derived_header(&panel), PANEL_COLUMNS.join(","));
     }

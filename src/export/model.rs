@@ -4,6 +4,7 @@
 use super::labels::{edge_label, panel_label, sheet_label};
 use crate::diagnostics::Diagnostic;
 use crate::fabricate::{Frame, Plates};
+use crate::gate::Gate;
 use crate::nest::Layout;
 use crate::pipeline::sheet_file_stem;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
@@ -86,6 +87,9 @@ struct PanelOut<'a> {
     sheet: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     placement: Option<PlacementOut>,
+    /// Why the panel cannot be built (then it is on no sheet and in no cut file).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rejected: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -142,6 +146,10 @@ pub struct ModelMeta<'a> {
     pub name: &'a str,
     /// The neighbour strategy that made the mesh.
     pub neighbours: &'a str,
+    /// Which panels can be built: the others carry their reason as `rejected`.
+    pub gate: &'a Gate,
+    /// Every stage's diagnostics.
+    pub diagnostics: &'a [Diagnostic],
 }
 
 fn flat(points: &[glam::DVec2]) -> Vec<[f64; 2]> {
@@ -233,6 +241,7 @@ pub fn write_model(
                         rotation: pl.rotation_deg,
                         mirrored: pl.mirrored,
                     }),
+                    rejected: meta.gate.reason(p.id).map(|r| r.to_string()),
                 }
             })
             .collect(),
@@ -249,7 +258,7 @@ pub fn write_model(
                 bevel: plates.map(|p| p.edges[e.id].bevel_deg),
             })
             .collect(),
-        diagnostics: &mesh.diagnostics,
+        diagnostics: meta.diagnostics,
     };
     // The serializer writes token by token: into a buffer of its own, a concrete writer whose
     // small writes inline, rather than through `w`'s dynamic calls.

@@ -60,10 +60,10 @@ pub fn write_cut_svg(out: &mut dyn Write, sheet: &CutSheet, face: SvgFace) -> st
         .parts
         .iter()
         .map(|part| {
-            let cut = match face {
-                SvgFace::Outer => part.top.clone(),
-                SvgFace::Inner => part.bottom.clone(),
-                SvgFace::Footprint => footprint(&part.top, &part.bottom),
+            let cut = match (face, &part.bottom) {
+                (SvgFace::Outer, _) | (_, None) => part.top.clone(),
+                (SvgFace::Inner, Some(bottom)) => bottom.clone(),
+                (SvgFace::Footprint, Some(bottom)) => footprint(&part.top, bottom),
             };
             let label = label_placement(part);
             let mut texts = vec![(part.label.clone(), label)];
@@ -268,7 +268,7 @@ mod tests {
             parts: vec![CutPart {
                 label: "P-0001".into(),
                 top: top.clone(),
-                bottom: bottom.clone(),
+                bottom: Some(bottom.clone()),
                 edges: vec![EdgeNote {
                     from: top[0],
                     to: top[1],

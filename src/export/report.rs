@@ -36,6 +36,8 @@ struct Counts {
     vertices: usize,
     edges: usize,
     merged_seeds: usize,
+    /// Panels the buildability gate rejects (named by the `unbuildable-panel` error).
+    unbuildable_panels: usize,
     removed_by_region: usize,
     dropped_seeds: usize,
     /// Dropped seeds that a diagnostic names: `panels + seeds_in_diagnostics +
@@ -143,6 +145,7 @@ pub fn write_report(w: &mut dyn Write, outcome: &Outcome, timings: bool) -> io::
             vertices: mesh.vertices.len(),
             edges: mesh.edges.len(),
             merged_seeds: outcome.seeds.merged,
+            unbuildable_panels: outcome.gate.rejected_count(),
             removed_by_region: outcome.seeds.removed_by_region,
             dropped_seeds: seeds.saturating_sub(mesh.panels.len()),
             seeds_in_diagnostics: fate.seeds_in_diagnostics,

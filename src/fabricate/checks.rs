@@ -1,31 +1,40 @@
-//! Machine checks on the plates: bevels beyond the saw's tilt, edges too short to cut or
-//! match, corners too sharp, plates that self-intersect through their thickness. Every finding
-//! names its panels and values; all of them are listed, not just the first.
+//! Machine checks on the plates: bevels beyond the saw's tilt, square joints that leave too
+//! wide a gap, edges too short to cut or match, corners too sharp. Every finding names its
+//! panels and values; all of them are listed, not just the first.
 
 use super::{EdgeCut, Plate, PlateSummary};
 use crate::diagnostics::{Diagnostic, Level};
 use crate::export::labels::{edge_label, panel_label};
-use crate::geom::is_simple;
+use crate::gate::Gate;
+use crate::gate::{length_tolerance, without_short_sides};
 use crate::job::{Fabrication, Joint};
-use crate::planarize::PanelMesh;
+use crate::planarize::{Edge, PanelMesh};
 use glam::DVec2;
 
 /// Offenders quoted in one diagnostic message before "…and N more".
 const MAX_QUOTED: usize = 8;
 
-/// Checks the plates against the job's limits; returns the summary and the diagnostics.
+/// Checks the plates the gate lets through against the job's limits; returns the summary (its
+/// totals over those plates) and the diagnostics. A face that cannot be cut at all is the
+/// gate's business ([`crate::gate`]), not a limit's, and a rejected plate is not held to the
+/// limits: it is never cut.
 pub fn check(
     mesh: &PanelMesh,
     plates: &[Plate],
     edges: &[EdgeCut],
+    gate: &Gate,
     spec: &Fabrication,
 ) -> (PlateSummary, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
-    let steep = steep_bevels(mesh, edges, spec.max_bevel_deg);
-    let short = short_edges(mesh, plates, spec.min_edge_mm);
-    let sharp = sharp_corners(plates, spec.min_angle_deg);
-    let tangled = tangled_inner_faces(plates, spec.joint);
-    let counts = [steep.count, short.count, sharp.count, tangled.count];
+    let tol = length_tolerance(mesh);
+    let steep = match spec.joint {
+        Joint::Mitre => steep_bevels(mesh, edges, gate, spec.max_bevel_deg),
+        Joint::Square => Findings::default(),
+    };
+    let gaps = wide_gaps(mesh, edges, gate, spec.max_gap_mm);
+    let short = short_edges(mesh, plates, gate, spec.min_edge_mm, tol);
+    let sharp = sharp_corners(plates, gate, spec.min_angle_deg, tol);
+    let counts = [steep.count, gaps.count, short.count, sharp.count];
     push(
         &mut diagnostics,
         Level::Error,
@@ -35,6 +44,17 @@ pub fn check(
             spec.max_bevel_deg
         ),
         steep,
+    );
+    push(
+        &mut diagnostics,
+        Level::Warning,
+        "gap-over-limit",
+        &format!(
+            "square joints leaving more than max_gap_mm = {} mm open or overlapping at the inner \
+             face",
+            spec.max_gap_mm
+        ),
+        gaps,
     );
     push(
         &mut diagnostics,
@@ -53,14 +73,7 @@ pub fn check(
         ),
         sharp,
     );
-    push(
-        &mut diagnostics,
-        Level::Error,
-        "plate-self-intersects",
-        "plates whose inner face self-intersects through the thickness",
-        tangled,
-    );
-    let summary = summarize(mesh, plates, edges, spec, counts);
+    let summary = summarize(mesh, plates, edges, gate, spec, counts);
     (summary, diagnostics)
 }
 
@@ -110,10 +123,15 @@ fn push(out: &mut Vec<Diagnostic>, level: Level, code: &str, what: &str, found: 
     out.push(Diagnostic::new(level, code, message).with_panels(panels));
 }
 
-fn steep_bevels(mesh: &PanelMesh, edges: &[EdgeCut], limit: f64) -> Findings {
+/// Whether edge `e` is cut: one of its panels is built.
+fn is_cut(e: &Edge, gate: &Gate) -> bool {
+    e.panels.iter().any(|&p| gate.is_buildable(p))
+}
+
+fn steep_bevels(mesh: &PanelMesh, edges: &[EdgeCut], gate: &Gate, limit: f64) -> Findings {
     let mut found = Findings::default();
     for (e, c) in mesh.edges.iter().zip(edges) {
-        if c.bevel_deg.abs() > limit {
+        if c.bevel_deg.abs() > limit && is_cut(e, gate) {
             found.add(&e.panels, || {
                 format!("{} {:+.2}°", edge_label(e.id), c.bevel_deg)
             });
@@ -122,12 +140,32 @@ fn steep_bevels(mesh: &PanelMesh, edges: &[EdgeCut], limit: f64) -> Findings {
     found
 }
 
-fn short_edges(mesh: &PanelMesh, plates: &[Plate], limit: f64) -> Findings {
+/// Square joints' edges whose inner-face gap or overlap exceeds `limit`.
+fn wide_gaps(mesh: &PanelMesh, edges: &[EdgeCut], gate: &Gate, limit: f64) -> Findings {
+    let mut found = Findings::default();
+    for (e, c) in mesh.edges.iter().zip(edges) {
+        match c.square_gap_mm {
+            Some(gap) if gap.abs() > limit && is_cut(e, gate) => found.add(&e.panels, || {
+                let what = if gap > 0.0 { "gap" } else { "overlap" };
+                format!("{} {what} {:.2} mm", edge_label(e.id), gap.abs())
+            }),
+            _ => {}
+        }
+    }
+    found
+}
+
+/// Sides shorter than `limit` on either face; a side shorter than the length tolerance `tol` is
+/// a repeated point (co-circular seeds), not an edge.
+fn short_edges(mesh: &PanelMesh, plates: &[Plate], gate: &Gate, limit: f64, tol: f64) -> Findings {
     let mut found = Findings::default();
     for (p, plate) in mesh.panels.iter().zip(plates) {
+        if !gate.is_buildable(p.id) {
+            continue;
+        }
         for (face, ring) in [("outer", &plate.outline), ("inner", &plate.inner_outline)] {
             for (i, len) in side_lengths(ring).enumerate() {
-                if len < limit {
+                if len < limit && len > tol {
                     found.add(&[p.id], || {
                         format!("{} side {i} ({face}) {len:.2} mm", panel_label(p.id))
                     });
@@ -160,11 +198,17 @@ pub fn corner_angles(ring: &[DVec2]) -> Vec<f64> {
         .collect()
 }
 
-fn sharp_corners(plates: &[Plate], limit: f64) -> Findings {
+/// Corners sharper than `limit`, measured with the sides shorter than `tol` dropped (a corner
+/// next to a repeated point has no angle of its own).
+fn sharp_corners(plates: &[Plate], gate: &Gate, limit: f64, tol: f64) -> Findings {
     let mut found = Findings::default();
     for (id, plate) in plates.iter().enumerate() {
-        for (i, a) in corner_angles(&plate.outline).into_iter().enumerate() {
-            if a < limit && !degenerate_corner(&plate.outline, i) {
+        if !gate.is_buildable(id) {
+            continue;
+        }
+        let ring = without_short_sides(&plate.outline, tol);
+        for (i, a) in corner_angles(&ring).into_iter().enumerate() {
+            if a < limit {
                 found.add(&[id], || format!("{} corner {i} {a:.1}°", panel_label(id)));
             }
         }
@@ -172,40 +216,8 @@ fn sharp_corners(plates: &[Plate], limit: f64) -> Findings {
     found
 }
 
-/// A corner next to a zero-length side (four co-circular seeds) has no angle of its own.
-fn degenerate_corner(ring: &[DVec2], i: usize) -> bool {
-    let n = ring.len();
-    let tiny = |a: DVec2, b: DVec2| (a - b).length() <= 1e-9 * a.length().max(b.length()).max(1.0);
-    tiny(ring[i], ring[(i + 1) % n]) || tiny(ring[i], ring[(i + n - 1) % n])
-}
-
-fn tangled_inner_faces(plates: &[Plate], joint: Joint) -> Findings {
-    let mut found = Findings::default();
-    if joint == Joint::Square {
-        return found;
-    }
-    for (id, p) in plates.iter().enumerate() {
-        if is_simple(&p.outline) && !is_simple(&p.inner_outline) {
-            found.add(&[id], || panel_label(id));
-        }
-    }
-    found
-}
-
-fn summarize(
-    mesh: &PanelMesh,
-    plates: &[Plate],
-    edges: &[EdgeCut],
-    spec: &Fabrication,
-    [steep, short, sharp, tangled]: [usize; 4],
-) -> PlateSummary {
-    let mut bevels: Vec<f64> = mesh
-        .edges
-        .iter()
-        .zip(edges)
-        .filter(|(e, _)| e.panels.len() == 2)
-        .map(|(_, c)| c.bevel_deg.abs())
-        .collect();
+/// min, median and max of the |bevels|, 0s for none.
+fn spread(mut bevels: Vec<f64>) -> [f64; 3] {
     bevels.sort_by(f64::total_cmp);
     let pick = |q: f64| {
         if bevels.is_empty() {
@@ -214,7 +226,35 @@ fn summarize(
             bevels[((bevels.len() - 1) as f64 * q).round() as usize]
         }
     };
-    let volume_mm3: f64 = plates.iter().map(|p| p.volume).sum();
+    [pick(0.0), pick(0.5), pick(1.0)]
+}
+
+fn summarize(
+    mesh: &PanelMesh,
+    plates: &[Plate],
+    edges: &[EdgeCut],
+    gate: &Gate,
+    spec: &Fabrication,
+    [steep, gaps, short, sharp]: [usize; 4],
+) -> PlateSummary {
+    let bevels = |interior: bool| -> Vec<f64> {
+        mesh.edges
+            .iter()
+            .zip(edges)
+            .filter(|(e, _)| (e.panels.len() == 2) == interior && is_cut(e, gate))
+            .map(|(_, c)| c.bevel_deg.abs())
+            .collect()
+    };
+    let bevel_deg = spread(bevels(true));
+    let boundary_bevel_deg = spread(bevels(false));
+    let built = || {
+        plates
+            .iter()
+            .enumerate()
+            .filter(|(id, _)| gate.is_buildable(*id))
+            .map(|(_, p)| p)
+    };
+    let volume_mm3: f64 = built().map(|p| p.volume).sum();
     let volume_m3 = volume_mm3 * 1e-9;
     PlateSummary {
         material: spec.material_name.clone(),
@@ -222,16 +262,18 @@ fn summarize(
         reference: spec.reference.name(),
         joint: spec.joint.name(),
         scale: spec.scale,
-        bevel_deg: [pick(0.0), pick(0.5), pick(1.0)],
+        bevel_deg,
+        boundary_bevel_deg,
+        max_tilt_deg: bevel_deg[2].max(boundary_bevel_deg[2]),
         bevels_over_limit: steep,
         short_edges: short,
         sharp_corners: sharp,
-        nonsimple_inner: tangled,
         max_square_gap_mm: edges
             .iter()
             .filter_map(|c| c.square_gap_mm)
             .fold(0.0, |m, g| m.max(g.abs())),
-        area_outer_m2: plates.iter().map(|p| p.area_outer).sum::<f64>() * 1e-6,
+        gaps_over_limit: gaps,
+        area_outer_m2: built().map(|p| p.area_outer).sum::<f64>() * 1e-6,
         volume_m3,
         mass_kg: volume_m3 * spec.material.density_kg_m3,
     }

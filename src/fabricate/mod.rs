@@ -15,6 +15,7 @@ pub use frame::Frame;
 pub use solid::{polygon_area, solid_faces, solid_volume};
 
 use crate::diagnostics::Diagnostic;
+use crate::gate::Gate;
 use crate::geom::{intersect_three_planes, Plane};
 use crate::job::{Fabrication, Joint};
 use crate::planarize::{PanelMesh, PlaneRef, VertexFlag};
@@ -52,7 +53,8 @@ pub struct Plate {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EdgeCut {
     /// Signed bevel from a square cut, degrees: + where the inner face is smaller (a ridge, a
-    /// dome), − where larger (a valley). On a cut: the tilt of the cut plane.
+    /// dome), − where larger (a valley). On a cut: the tilt of the cut plane. 0 for square
+    /// joints, which cut every edge square.
     pub bevel_deg: f64,
     /// Square joints: opening between the two prisms at the inner face, mm (+ gap,
     /// − overlap). `None` for mitres and boundary edges.
@@ -72,21 +74,27 @@ pub struct PlateSummary {
     pub joint: &'static str,
     /// Geometry scale factor applied before the offsets.
     pub scale: f64,
-    /// |bevel| over interior edges: min, median, max, degrees.
+    /// |bevel| over the interior edges (the mitres between plates): min, median, max, degrees.
+    /// All 0 for square joints.
     pub bevel_deg: [f64; 3],
-    /// Edges whose |bevel| exceeds `max_bevel_deg`.
+    /// |bevel| over the boundary edges (the cuts along the shell's border): min, median, max,
+    /// degrees. All 0 for square joints.
+    pub boundary_bevel_deg: [f64; 3],
+    /// The steepest bevel of any cut, interior or boundary: what the saw must tilt to, degrees.
+    pub max_tilt_deg: f64,
+    /// Edges whose |bevel| exceeds `max_bevel_deg` (never for square joints).
     pub bevels_over_limit: usize,
     /// Edges shorter than `min_edge_mm` (outer or inner face).
     pub short_edges: usize,
     /// Corners sharper than `min_angle_deg`.
     pub sharp_corners: usize,
-    /// Plates whose inner face self-intersects.
-    pub nonsimple_inner: usize,
     /// Square joints: the largest |gap or overlap| at the inner face, mm.
     pub max_square_gap_mm: f64,
-    /// Sum of the outer face areas, m².
+    /// Square joints: edges whose |gap or overlap| exceeds `max_gap_mm`.
+    pub gaps_over_limit: usize,
+    /// Sum of the outer face areas of the buildable plates, m².
     pub area_outer_m2: f64,
-    /// Sum of the plate volumes, m³.
+    /// Sum of the buildable plates' volumes, m³.
     pub volume_m3: f64,
     /// Mass, kg.
     pub mass_kg: f64,
@@ -108,7 +116,10 @@ pub struct Plates {
     pub thickness: f64,
     /// The resolved `[fabricate]`.
     pub spec: Fabrication,
-    /// Figures.
+    /// Which plates can be built (both faces tested).
+    #[serde(skip)]
+    pub gate: Gate,
+    /// Figures over the buildable plates.
     pub summary: PlateSummary,
     /// Limits exceeded, named by panel.
     pub diagnostics: Vec<Diagnostic>,
@@ -169,7 +180,8 @@ pub fn make_plates(mesh: Arc<PanelMesh>, surface: &dyn Surface, spec: &Fabricati
             }
         })
         .collect();
-    let (summary, diagnostics) = checks::check(&mesh, &plates, &edges, spec);
+    let gate = Gate::of_plates(&mesh, &plates, spec.joint);
+    let (summary, diagnostics) = checks::check(&mesh, &plates, &edges, &gate, spec);
     Plates {
         mesh,
         inner,
@@ -177,6 +189,7 @@ pub fn make_plates(mesh: Arc<PanelMesh>, surface: &dyn Surface, spec: &Fabricati
         edges,
         thickness: t,
         spec: spec.clone(),
+        gate,
         summary,
         diagnostics,
     }
@@ -302,18 +315,25 @@ fn edge_cut(mesh: &PanelMesh, e: &crate::planarize::Edge, t: f64, joint: Joint) 
             let fold = fold_deg(np, nq);
             let ridge = run.dot(np.cross(nq)) > 0.0;
             let sign = if ridge { 1.0 } else { -1.0 };
-            // A square cut meets its neighbour exactly at the outer face; at the inner face the
-            // two prisms' edges are t·|n_p − n_q| = 2t·sin(θ/2) apart: overlapping at a ridge,
-            // open at a valley.
-            let square_gap_mm =
-                (joint == Joint::Square).then(|| -sign * 2.0 * t * (0.5 * fold.to_radians()).sin());
-            EdgeCut {
-                bevel_deg: sign * fold / 2.0,
-                square_gap_mm,
+            match joint {
+                Joint::Mitre => EdgeCut {
+                    bevel_deg: sign * fold / 2.0,
+                    square_gap_mm: None,
+                },
+                // A square cut meets its neighbour exactly at the outer face; at the inner face
+                // the two prisms' edges are t·|n_p − n_q| = 2t·sin(θ/2) apart: overlapping at
+                // a ridge, open at a valley.
+                Joint::Square => EdgeCut {
+                    bevel_deg: 0.0,
+                    square_gap_mm: Some(-sign * 2.0 * t * (0.5 * fold.to_radians()).sin()),
+                },
             }
         }
         _ => EdgeCut {
-            bevel_deg: boundary_bevel(mesh, a, b, np),
+            bevel_deg: match joint {
+                Joint::Mitre => boundary_bevel(mesh, a, b, np),
+                Joint::Square => 0.0,
+            },
             square_gap_mm: None,
         },
     }

@@ -108,6 +108,9 @@ pub const DEFAULT_MAX_BEVEL_DEG: f64 = 45.0;
 pub const DEFAULT_MIN_EDGE_MM: f64 = 10.0;
 /// Default `min_angle_deg`: sharper corners break off in CLT and burn on a laser.
 pub const DEFAULT_MIN_ANGLE_DEG: f64 = 15.0;
+/// Default `max_gap_mm`: the widest opening (or overlap) a square joint may leave at the inner
+/// face before it is worth a warning; a glue line or a sealant bead still fills a millimetre.
+pub const DEFAULT_MAX_GAP_MM: f64 = 1.0;
 /// Density used when no material is named: spruce CLT.
 pub const DEFAULT_DENSITY_KG_M3: f64 = 470.0;
 
@@ -148,6 +151,9 @@ pub struct FabricateSpec {
     /// Smallest allowed inner corner angle, degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_angle_deg: Option<f64>,
+    /// Square joints: the widest gap or overlap allowed at the inner face, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_gap_mm: Option<f64>,
     /// Model scale: the shell's geometry is multiplied by this before the plates are made (a
     /// 1:20 model has 0.05); the thickness stays the real board's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -175,6 +181,8 @@ pub struct Fabrication {
     pub min_edge_mm: f64,
     /// Smallest allowed inner angle, degrees.
     pub min_angle_deg: f64,
+    /// Square joints: the widest gap or overlap allowed at the inner face, mm.
+    pub max_gap_mm: f64,
     /// Geometry scale factor.
     pub scale: f64,
 }
@@ -197,6 +205,18 @@ fn positive(key: &str, x: f64, why: &str) -> Result<f64, Invalid> {
         Ok(x)
     } else {
         Err(Invalid::new(format!("fabricate.{key}"), x, why))
+    }
+}
+
+fn length(key: &str, x: f64) -> Result<f64, Invalid> {
+    if x >= 0.0 && x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Invalid::new(
+            format!("fabricate.{key}"),
+            x,
+            "must be a length ≥ 0",
+        ))
     }
 }
 
@@ -272,14 +292,11 @@ impl FabricateSpec {
             0.0,
             180.0,
         )?;
-        let min_edge_mm = self.min_edge_mm.unwrap_or(DEFAULT_MIN_EDGE_MM);
-        if !(min_edge_mm >= 0.0 && min_edge_mm.is_finite()) {
-            return Err(Invalid::new(
-                "fabricate.min_edge_mm",
-                min_edge_mm,
-                "must be a length ≥ 0",
-            ));
-        }
+        let min_edge_mm = length(
+            "min_edge_mm",
+            self.min_edge_mm.unwrap_or(DEFAULT_MIN_EDGE_MM),
+        )?;
+        let max_gap_mm = length("max_gap_mm", self.max_gap_mm.unwrap_or(DEFAULT_MAX_GAP_MM))?;
         Ok(Fabrication {
             material_name,
             material,
@@ -290,6 +307,7 @@ impl FabricateSpec {
             max_bevel_deg,
             min_edge_mm,
             min_angle_deg,
+            max_gap_mm,
             scale,
         })
     }

@@ -29,7 +29,9 @@ pub use instance::{
 pub use search::Progress;
 
 use crate::diagnostics::{Diagnostic, Level};
+use crate::export::labels::panel_label;
 use crate::fabricate::Plates;
+use crate::gate::Gate;
 use crate::job::{Nesting, Rotation};
 use glam::DVec2;
 use jagua_rs::io::ext_repr::ExtShape;
@@ -208,15 +210,36 @@ pub fn footprints(plates: &Plates) -> Vec<Vec<DVec2>> {
         .collect()
 }
 
-/// Nests the plates on the stock sheets of `spec` (pure apart from the clock that caps the
-/// improvement phase). Every panel is placed exactly once or named in an error diagnostic.
-pub fn nest_plates(plates: &Plates, spec: &Nesting, progress: &dyn Fn(Progress)) -> Layout {
+/// Nests the plates the gate lets through on the stock sheets of `spec` (pure apart from the
+/// clock that caps the improvement phase). Every buildable panel is placed exactly once or
+/// named in an error diagnostic; an unbuildable one is never placed (the gate's own error
+/// names it).
+pub fn nest_plates(
+    plates: &Plates,
+    gate: &Gate,
+    spec: &Nesting,
+    progress: &dyn Fn(Progress),
+) -> Layout {
     let parts = footprints(plates);
-    nest_parts(&parts, spec, progress)
+    let buildable: Vec<usize> = (0..parts.len()).filter(|&p| gate.is_buildable(p)).collect();
+    nest_selected(&parts, &buildable, spec, progress)
 }
 
-/// [`nest_plates`] for plain footprints (panel id = index), counter-clockwise, mm.
+/// [`nest_plates`] for plain footprints (panel id = index), counter-clockwise, mm: every part
+/// is nested.
 pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progress)) -> Layout {
+    let all: Vec<usize> = (0..parts.len()).collect();
+    nest_selected(parts, &all, spec, progress)
+}
+
+/// Nests the parts whose ids (indices into `parts`, ascending) are `selected`; the layout has
+/// a placement slot for every part, `None` for those not selected.
+fn nest_selected(
+    parts: &[Vec<DVec2>],
+    selected: &[usize],
+    spec: &Nesting,
+    progress: &dyn Fn(Progress),
+) -> Layout {
     let s = spec.spacing_mm;
     let m = spec.edge_margin_mm;
     let extent = spec
@@ -253,11 +276,11 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
             }
         })
         .collect();
-    let panel_types: Vec<PartType> = parts
+    let panel_types: Vec<PartType> = selected
         .iter()
-        .map(|p| PartType {
-            shape: geometry::ccw(p.clone()),
-            orientations: orientations(spec, p),
+        .map(|&p| PartType {
+            shape: geometry::ccw(parts[p].clone()),
+            orientations: orientations(spec, &parts[p]),
             demand: 1,
         })
         .collect();
@@ -265,16 +288,27 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
     // Panels of one shape are one part type (see `congruent`). The tolerance stays well
     // inside the clearance, which is what a copy a little off the nested outline uses up.
     let shapes: Vec<Vec<DVec2>> = panel_types.iter().map(|t| t.shape.clone()).collect();
-    let panel_orientations: Vec<Vec<Orientation>> =
+    let selected_orientations: Vec<Vec<Orientation>> =
         panel_types.into_iter().map(|t| t.orientations).collect();
     let tolerance = congruent::TOLERANCE_MM.min(clearance / 4.0);
-    let groups = congruent::group(&shapes, &panel_orientations, tolerance);
+    let mut groups = congruent::group(&shapes, &selected_orientations, tolerance);
+    // From here on a member's `panel` is the part's own id; shapes and orientations are
+    // looked up by it.
+    let mut panel_orientations: Vec<Vec<Orientation>> = vec![Vec::new(); parts.len()];
+    let mut panel_shapes: Vec<Vec<DVec2>> = vec![Vec::new(); parts.len()];
+    for ((&p, o), shape) in selected.iter().zip(selected_orientations).zip(shapes) {
+        panel_orientations[p] = o;
+        panel_shapes[p] = shape;
+    }
+    for m in groups.iter_mut().flat_map(|g| g.members.iter_mut()) {
+        m.panel = selected[m.panel];
+    }
     let part_types: Vec<PartType> = groups
         .iter()
         .map(|g| {
             let first = g.members[0].panel;
             PartType {
-                shape: shapes[first].clone(),
+                shape: panel_shapes[first].clone(),
                 orientations: panel_orientations[first].clone(),
                 demand: g.members.len(),
             }
@@ -305,7 +339,7 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
                     Diagnostic::new(
                         Level::Error,
                         "nest-failed",
-                        format!("nesting could not start: panels {panels:?}: {why}"),
+                        format!("nesting could not start: panels {}: {why}", labels(&panels)),
                     )
                     .with_panels(panels)
                 }
@@ -330,8 +364,9 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
                         Level::Error,
                         "nest-not-started",
                         format!(
-                            "panels {others:?} were not nested: the nesting could not start \
-                             (see nest-failed)"
+                            "panels {} were not nested: the nesting could not start (see \
+                             nest-failed)",
+                            labels(&others)
                         ),
                     )
                     .with_panels(others),
@@ -397,8 +432,9 @@ pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progre
                     Level::Error,
                     "sheet-stock-exhausted",
                     format!(
-                        "panels {no_stock:?} fit a sheet but no stock is left: raise a sheet's \
-                         count or add a size"
+                        "panels {} fit a sheet but no stock is left: raise a sheet's count or \
+                         add a size",
+                        labels(&no_stock)
                     ),
                 )
                 .with_panels(no_stock),
@@ -482,13 +518,24 @@ fn fits_nowhere(panel: usize, part: &[DVec2], spec: &Nesting) -> Diagnostic {
         Level::Error,
         "panel-fits-no-sheet",
         format!(
-            "panel {panel} ({:.1} × {:.1} mm along its grain × across) fits no sheet in any \
+            "panel {} ({:.1} × {:.1} mm along its grain × across) fits no sheet in any \
              allowed orientation ({largest}); a part must stay clear of the margin line, so an \
              exact fit needs a slightly smaller edge_margin_mm, a larger sheet or rotation = \"free\"",
-            size.x, size.y
+            panel_label(panel),
+            size.x,
+            size.y
         ),
     )
     .with_panels(vec![panel])
+}
+
+/// The panels' labels, comma-separated.
+fn labels(panels: &[usize]) -> String {
+    panels
+        .iter()
+        .map(|&p| panel_label(p))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Drawings of the used sheets: stock outline, usable area, each panel's footprint (labelled

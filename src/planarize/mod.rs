@@ -326,7 +326,6 @@ pub fn planarize(
         ));
     }
     flag_diagnostics(&mesh, &mut diags);
-    inverted_diagnostics(&mesh, &mut diags);
     mesh.cuts = cuts;
     mesh.spacing = h;
     mesh.diagnostics = diags;
@@ -459,48 +458,6 @@ fn flag_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
             .with_panels(panels),
         );
     }
-}
-
-/// Simple panels that run clockwise seen from their normal (their neighbour planes cut the
-/// tangent plane in the wrong order: a folded panel). They are kept, since the mesh is still
-/// watertight, but named in a warning so a fabricator never receives one unannounced.
-fn inverted_diagnostics(mesh: &PanelMesh, diags: &mut Vec<Diagnostic>) {
-    let inverted: Vec<usize> = mesh
-        .panels
-        .par_iter()
-        .filter(|p| {
-            let (e1, e2) = mesh::frame(p.plane.normal);
-            let pts: Vec<DVec2> = p
-                .vertices
-                .iter()
-                .filter_map(|&v| mesh.vertices.get(v))
-                .map(|v| DVec2::new(v.point.dot(e1), v.point.dot(e2)))
-                .collect();
-            crate::geom::is_simple(&pts) && crate::geom::signed_area(&pts) <= 0.0
-        })
-        .map(|p| p.id)
-        .collect();
-    if inverted.is_empty() {
-        return;
-    }
-    let labels: Vec<String> = inverted
-        .iter()
-        .take(20)
-        .map(|&p| format!("P-{:04}", p + 1))
-        .collect();
-    diags.push(
-        Diagnostic::new(
-            Level::Warning,
-            "inverted-panel",
-            format!(
-                "{} panels are clockwise seen from their normal (folded: their neighbours' planes cut them in the wrong order): {}{}",
-                inverted.len(),
-                labels.join(", "),
-                if inverted.len() > 20 { ", …" } else { "" }
-            ),
-        )
-        .with_panels(inverted),
-    );
 }
 
 /// The seeds as (id, uv) in id order, checked: ids unique, uv inside the domain, no two at

@@ -527,7 +527,16 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
         assert!(a > 0.0, "panel {id} area {a}");
         assert!(a < 20.0e6, "panel {id} area {a} mm²");
     }
-    assert!(!m.diagnostics.iter().any(|d| d.code == "inverted-panel"));
+    // Bow-ties on the border are the gate's to reject; none is folded clockwise.
+    let gate = crate::gate::Gate::of_panels(m);
+    for p in &m.panels {
+        let reason = gate.reason(p.id);
+        assert!(
+            !matches!(reason, Some(crate::gate::Reason::Clockwise(_))),
+            "panel {} {reason:?}",
+            p.id
+        );
+    }
     // The low corners (u1, v0) and (u0, v1) are where the two rays used to cross.
     for corner in [DVec2::new(5750.0, -3500.0), DVec2::new(-5750.0, 3500.0)] {
         let seed = m
@@ -544,23 +553,16 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
     }
 }
 
-/// The stage names clockwise panels in a warning: a folded panel is never silent.
+/// A folded panel is never silent: the gate rejects every clockwise panel, naming it.
 #[test]
-fn inverted_panels_are_named_in_a_diagnostic() {
+fn inverted_panels_are_rejected_by_the_gate() {
     let (_, _, r) = saddle_non_simple(crate::job::NeighbourStrategy::Uv);
-    let inverted: Vec<usize> = simple_areas(&r.mesh)
-        .into_iter()
-        .filter(|&(_, a)| a <= 0.0)
-        .map(|(id, _)| id)
-        .collect();
-    let named: Vec<usize> = r
-        .mesh
-        .diagnostics
-        .iter()
-        .filter(|d| d.code == "inverted-panel")
-        .flat_map(|d| d.panels.clone())
-        .collect();
-    assert_eq!(named, inverted);
+    let gate = crate::gate::Gate::of_panels(&r.mesh);
+    for (id, a) in simple_areas(&r.mesh) {
+        if a <= 0.0 {
+            assert!(!gate.is_buildable(id), "panel {id} area {a}");
+        }
+    }
 }
 
 /// Hull slivers of the jittered border on a saddle put their TPI vertex across the domain;

@@ -27,8 +27,9 @@ pub struct CutPart {
     pub label: String,
     /// Outer-face contour (the panel `outline` under its placement), counter-clockwise.
     pub top: Vec<DVec2>,
-    /// Inner-face contour (`inner_outline` under the same placement), counter-clockwise.
-    pub bottom: Vec<DVec2>,
+    /// Inner-face contour (`inner_outline` under the same placement), counter-clockwise;
+    /// `None` where it is the outer one (a square-cut prism: one contour, one toolpath).
+    pub bottom: Option<Vec<DVec2>>,
     /// One note per side of the outer face.
     pub edges: Vec<EdgeNote>,
 }
@@ -163,7 +164,8 @@ fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String]) -> CutPar
     CutPart {
         label: label_of(labels, p),
         top: pose.apply_polygon(&plate.outline),
-        bottom: pose.apply_polygon(&plate.inner_outline),
+        bottom: (plate.inner_outline != plate.outline)
+            .then(|| pose.apply_polygon(&plate.inner_outline)),
         edges,
     }
 }
@@ -293,7 +295,7 @@ mod tests {
         let part = CutPart {
             label: "P-0001".into(),
             top: l.clone(),
-            bottom: l.clone(),
+            bottom: None,
             edges: vec![],
         };
         let t = label_placement(&part);
@@ -318,7 +320,7 @@ mod tests {
         let part = CutPart {
             label: "P-0001".into(),
             top: top.clone(),
-            bottom: top,
+            bottom: None,
             edges: vec![note],
         };
         let t = edge_placements(&part, 10.0, |e| e.text("°"))[0];

@@ -185,7 +185,9 @@ fn content<'a>(sheet: &'a CutSheet, spec: &'a OutputSpec) -> Content<'a> {
     }
     for part in &sheet.parts {
         // The inner face first, so that viewers draw the outer cut on top of it.
-        polylines.push((&l.cut_bottom, &part.bottom));
+        if let Some(bottom) = &part.bottom {
+            polylines.push((&l.cut_bottom, bottom));
+        }
         polylines.push((&l.cut_top, &part.top));
         texts.extend(part_texts(part, spec));
     }

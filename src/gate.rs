@@ -1,0 +1,348 @@
+//! The buildability gate (DESIGN §5): which panels can be cut, and why the others cannot.
+//!
+//! A panel is *unbuildable* when its outer face or, once plated, its inner face is
+//! self-intersecting, clockwise seen from the normal's tip or of zero area, or when one of its
+//! vertices is flagged far (its neighbours' planes meet far from the seed: the panel reaches
+//! across the shell). Sides shorter than the length tolerance are repeated points (co-circular
+//! seeds), not sides, and are dropped before the faces are tested.
+//!
+//! The gate runs once, as the plates are made (on the panels alone when the job has no
+//! `[fabricate]`); every later stage asks it. Unbuildable panels stay in model.json and the bill
+//! of materials, marked rejected with their reason, but are never nested and never reach a cut
+//! file. All of them are named in one error-level diagnostic, `unbuildable-panel`.
+
+use crate::diagnostics::{Diagnostic, Level};
+use crate::export::labels::panel_label;
+use crate::fabricate::Plate;
+use crate::geom::{is_simple, signed_area, REL_LENGTH_TOL};
+use crate::job::Joint;
+use crate::planarize::mesh::frame;
+use crate::planarize::{PanelMesh, VertexFlag};
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+use std::fmt;
+
+/// A face of less area than this cannot be cut, mm²: a hundredth of a millimetre square, far
+/// below any part a saw or a laser makes and far above the rounding of a face that closes up
+/// on itself (the same threshold the cut files are checked with).
+pub const ZERO_AREA_MM2: f64 = 1e-4;
+
+/// The shortest length that is a side, mm, at the least; the gate's length tolerance is the
+/// larger of this and [`REL_LENGTH_TOL`] × the shell's size (a micron on a kilometre shell).
+/// Below it a side is rounding between two copies of one point.
+pub const MIN_SIDE_MM: f64 = 1e-6;
+
+/// The code of the gate's diagnostic.
+pub const UNBUILDABLE_CODE: &str = "unbuildable-panel";
+
+/// A face of a plate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Face {
+    /// The outer face (the panel polygon).
+    Outer,
+    /// The inner face, `thickness` below (for square joints the prism's, i.e. the outer outline).
+    Inner,
+}
+
+impl Face {
+    fn name(self) -> &'static str {
+        match self {
+            Face::Outer => "outer",
+            Face::Inner => "inner",
+        }
+    }
+}
+
+/// Why a panel cannot be built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// Two sides of the face cross or touch (a bow-tie).
+    SelfIntersecting(Face),
+    /// The face runs clockwise seen from the normal's tip (folded, or a plate turned inside
+    /// out by its thickness).
+    Clockwise(Face),
+    /// The face encloses less than [`ZERO_AREA_MM2`].
+    ZeroArea(Face),
+    /// A vertex (this id) is flagged far: the panel reaches across the shell.
+    FarVertex(usize),
+}
+
+impl Reason {
+    /// The face the reason concerns, if any.
+    pub fn face(self) -> Option<Face> {
+        match self {
+            Reason::SelfIntersecting(f) | Reason::Clockwise(f) | Reason::ZeroArea(f) => Some(f),
+            Reason::FarVertex(_) => None,
+        }
+    }
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Reason::SelfIntersecting(face) => write!(f, "{} face self-intersecting", face.name()),
+            Reason::Clockwise(face) => write!(f, "{} face clockwise", face.name()),
+            Reason::ZeroArea(face) => write!(f, "{} face of zero area", face.name()),
+            Reason::FarVertex(v) => write!(f, "vertex {v} far from its seeds"),
+        }
+    }
+}
+
+/// The gate's verdict on every panel.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Gate {
+    /// Per panel id: why it cannot be built, `None` when it can.
+    pub rejected: Vec<Option<Reason>>,
+}
+
+impl Gate {
+    /// Judges the outer face of every panel of `mesh` (a shell without plates).
+    pub fn of_panels(mesh: &PanelMesh) -> Gate {
+        Gate::judge_all(
+            mesh,
+            |id, tol| face_defect(&in_plane(mesh, id), tol),
+            |_, _| None,
+        )
+    }
+
+    /// Judges both faces of every plate: `plates[id]` is panel `id` of `mesh` (the plates'
+    /// own mesh); a square joint's inner face is its outer outline, so only mitres have one of
+    /// their own to test.
+    pub fn of_plates(mesh: &PanelMesh, plates: &[Plate], joint: Joint) -> Gate {
+        let outline = |id: usize| plates.get(id).map(|p| p.outline.as_slice());
+        Gate::judge_all(
+            mesh,
+            |id, tol| face_defect(outline(id).unwrap_or_default(), tol),
+            |id, tol| match joint {
+                Joint::Mitre => face_defect(&plates.get(id)?.inner_outline, tol),
+                Joint::Square => None,
+            },
+        )
+    }
+
+    /// Judges every panel by its outer and inner face tests and its vertices' flags (parallel
+    /// over the panels).
+    fn judge_all(
+        mesh: &PanelMesh,
+        outer: impl Fn(usize, f64) -> Option<Defect> + Sync,
+        inner: impl Fn(usize, f64) -> Option<Defect> + Sync,
+    ) -> Gate {
+        let tol = length_tolerance(mesh);
+        let rejected = (0..mesh.panels.len())
+            .into_par_iter()
+            .map(|id| {
+                outer(id, tol)
+                    .map(|d| d(Face::Outer))
+                    .or_else(|| inner(id, tol).map(|d| d(Face::Inner)))
+                    .or_else(|| far_vertex(mesh, id).map(Reason::FarVertex))
+            })
+            .collect();
+        Gate { rejected }
+    }
+
+    /// Whether panel `id` can be built (a panel the gate has not seen can).
+    pub fn is_buildable(&self, id: usize) -> bool {
+        self.reason(id).is_none()
+    }
+
+    /// Why panel `id` cannot be built, if it cannot.
+    pub fn reason(&self, id: usize) -> Option<Reason> {
+        self.rejected.get(id).copied().flatten()
+    }
+
+    /// The ids of the unbuildable panels, ascending.
+    pub fn rejected_ids(&self) -> Vec<usize> {
+        (0..self.rejected.len())
+            .filter(|&id| !self.is_buildable(id))
+            .collect()
+    }
+
+    /// How many panels cannot be built.
+    pub fn rejected_count(&self) -> usize {
+        self.rejected.iter().filter(|r| r.is_some()).count()
+    }
+
+    /// The one `unbuildable-panel` error naming every unbuildable panel with its reason; none
+    /// when every panel can be built.
+    pub fn diagnostic(&self) -> Option<Diagnostic> {
+        let ids = self.rejected_ids();
+        if ids.is_empty() {
+            return None;
+        }
+        let named: Vec<String> = ids
+            .iter()
+            .filter_map(|&id| Some(format!("{} ({})", panel_label(id), self.reason(id)?)))
+            .collect();
+        let message = format!(
+            "{} {} cannot be built and {} left out of the nesting and the cut files (kept in \
+             model.json and the BOM as rejected): {}",
+            ids.len(),
+            if ids.len() == 1 { "panel" } else { "panels" },
+            if ids.len() == 1 { "is" } else { "are" },
+            named.join(", ")
+        );
+        Some(Diagnostic::new(Level::Error, UNBUILDABLE_CODE, message).with_panels(ids))
+    }
+}
+
+/// The gate's length tolerance for `mesh`: [`REL_LENGTH_TOL`] of its bounding box's diagonal,
+/// at least [`MIN_SIDE_MM`].
+pub fn length_tolerance(mesh: &PanelMesh) -> f64 {
+    let (lo, hi) = mesh
+        .vertices
+        .iter()
+        .map(|v| v.point)
+        .filter(|p| p.is_finite())
+        .fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        );
+    let size = (hi - lo).length();
+    if size.is_finite() {
+        (REL_LENGTH_TOL * size).max(MIN_SIDE_MM)
+    } else {
+        MIN_SIDE_MM
+    }
+}
+
+/// A face defect, to be said of either face.
+type Defect = fn(Face) -> Reason;
+
+/// The first vertex of panel `id` flagged far, if any.
+fn far_vertex(mesh: &PanelMesh, id: usize) -> Option<usize> {
+    mesh.panels[id].vertices.iter().copied().find(|&v| {
+        mesh.vertices
+            .get(v)
+            .is_some_and(|v| v.flags.contains(&VertexFlag::Far))
+    })
+}
+
+/// Panel `id`'s polygon in a right-handed basis of its plane.
+fn in_plane(mesh: &PanelMesh, id: usize) -> Vec<DVec2> {
+    let p = &mesh.panels[id];
+    let (e1, e2) = frame(p.plane.normal);
+    p.vertices
+        .iter()
+        .filter_map(|&v| mesh.vertices.get(v))
+        .map(|v| DVec2::new(v.point.dot(e1), v.point.dot(e2)))
+        .collect()
+}
+
+/// What is wrong with a face given counter-clockwise in its plane, as a reason for either face.
+fn face_defect(ring: &[DVec2], tol: f64) -> Option<Defect> {
+    let kept = without_short_sides(ring, tol);
+    if kept.len() < 3 {
+        return Some(Reason::ZeroArea);
+    }
+    if !is_simple(&kept) {
+        return Some(Reason::SelfIntersecting);
+    }
+    let area = signed_area(ring);
+    if !area.is_finite() || area < -ZERO_AREA_MM2 {
+        Some(Reason::Clockwise)
+    } else if area <= ZERO_AREA_MM2 {
+        Some(Reason::ZeroArea)
+    } else {
+        None
+    }
+}
+
+/// The ring without the points that lie within `tol` of the point before them (cyclically):
+/// each side shorter than `tol` is dropped.
+pub fn without_short_sides(ring: &[DVec2], tol: f64) -> Vec<DVec2> {
+    let n = ring.len();
+    (0..n)
+        .filter(|&i| ring[i].distance(ring[(i + n - 1) % n]) > tol)
+        .map(|i| ring[i])
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(pts: &[(f64, f64)]) -> Vec<DVec2> {
+        pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
+    }
+
+    const TOL: f64 = 1e-6;
+
+    #[test]
+    fn a_counter_clockwise_square_passes() {
+        let square = ring(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]);
+        assert_eq!(face_defect(&square, TOL).map(|d| d(Face::Outer)), None);
+    }
+
+    #[test]
+    fn a_bow_tie_is_self_intersecting() {
+        let bow_tie = ring(&[(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]);
+        assert_eq!(
+            face_defect(&bow_tie, TOL).map(|d| d(Face::Outer)),
+            Some(Reason::SelfIntersecting(Face::Outer))
+        );
+    }
+
+    #[test]
+    fn a_clockwise_square_is_clockwise_even_with_a_repeated_corner() {
+        // The repeated corner is 1e-9 mm off: not the same bits, but no side.
+        let square = ring(&[
+            (0.0, 0.0),
+            (0.0, 10.0),
+            (1e-9, 10.0),
+            (10.0, 10.0),
+            (10.0, 0.0),
+        ]);
+        assert_eq!(
+            face_defect(&square, TOL).map(|d| d(Face::Inner)),
+            Some(Reason::Clockwise(Face::Inner))
+        );
+    }
+
+    #[test]
+    fn a_doubled_segment_has_zero_area() {
+        let segment = ring(&[(0.0, 0.0), (1100.0, 0.0), (0.0, 1e-12)]);
+        assert_eq!(
+            face_defect(&segment, TOL).map(|d| d(Face::Outer)),
+            Some(Reason::ZeroArea(Face::Outer))
+        );
+        let point = ring(&[(5.0, 5.0), (5.0, 5.0 + 1e-9), (5.0 + 1e-9, 5.0)]);
+        assert_eq!(
+            face_defect(&point, TOL).map(|d| d(Face::Outer)),
+            Some(Reason::ZeroArea(Face::Outer))
+        );
+    }
+
+    #[test]
+    fn short_sides_are_dropped_relative_to_the_point_before() {
+        let pts = ring(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1e-7), (0.0, 1.0)]);
+        assert_eq!(
+            without_short_sides(&pts, TOL),
+            ring(&[(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)])
+        );
+    }
+
+    #[test]
+    fn the_diagnostic_names_every_rejected_panel_with_its_reason() {
+        let gate = Gate {
+            rejected: vec![
+                None,
+                Some(Reason::SelfIntersecting(Face::Outer)),
+                None,
+                Some(Reason::FarVertex(7)),
+            ],
+        };
+        assert!(gate.is_buildable(0) && !gate.is_buildable(1) && gate.is_buildable(9));
+        assert_eq!(gate.rejected_count(), 2);
+        let d = gate.diagnostic().expect("two rejected");
+        assert_eq!(d.level, Level::Error);
+        assert_eq!(d.code, UNBUILDABLE_CODE);
+        assert_eq!(d.panels, vec![1, 3]);
+        assert!(
+            d.message.contains("P-0002 (outer face self-intersecting)")
+                && d.message.contains("P-0004 (vertex 7 far from its seeds)"),
+            "{}",
+            d.message
+        );
+        assert_eq!(Gate::default().diagnostic(), None);
+    }
+}
