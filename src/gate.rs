@@ -58,6 +58,10 @@ impl Face {
 pub enum Reason {
     /// Two sides of the face cross or touch (a bow-tie).
     SelfIntersecting(Face),
+    /// The corner at this vertex id lies within the length tolerance of a side of the face it
+    /// does not bound: a spike of zero width or a waist pinched to a point. The vertex is
+    /// flagged [`VertexFlag::Touching`].
+    Touching(Face, usize),
     /// The face runs clockwise seen from the normal's tip (folded, or a plate turned inside
     /// out by its thickness).
     Clockwise(Face),
@@ -71,7 +75,10 @@ impl Reason {
     /// The face the reason concerns, if any.
     pub fn face(self) -> Option<Face> {
         match self {
-            Reason::SelfIntersecting(f) | Reason::Clockwise(f) | Reason::ZeroArea(f) => Some(f),
+            Reason::SelfIntersecting(f)
+            | Reason::Touching(f, _)
+            | Reason::Clockwise(f)
+            | Reason::ZeroArea(f) => Some(f),
             Reason::FarVertex(_) => None,
         }
     }
@@ -81,6 +88,9 @@ impl fmt::Display for Reason {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Reason::SelfIntersecting(face) => write!(f, "{} face self-intersecting", face.name()),
+            Reason::Touching(face, v) => {
+                write!(f, "{} face touches itself at vertex {v}", face.name())
+            }
             Reason::Clockwise(face) => write!(f, "{} face clockwise", face.name()),
             Reason::ZeroArea(face) => write!(f, "{} face of zero area", face.name()),
             Reason::FarVertex(v) => write!(f, "vertex {v} far from its seeds"),
@@ -98,46 +108,69 @@ pub struct Gate {
 impl Gate {
     /// Judges the outer face of every panel of `mesh` (a shell without plates).
     pub fn of_panels(mesh: &PanelMesh) -> Gate {
-        Gate::judge_all(
-            mesh,
-            |id, tol| face_defect(&in_plane(mesh, id), tol),
-            |_, _| None,
-        )
+        Gate::judge_all(mesh, |id| Some(in_plane(mesh, id)), |_| None)
     }
 
     /// Judges both faces of every plate: `plates[id]` is panel `id` of `mesh` (the plates'
     /// own mesh); a square joint's inner face is its outer outline, so only mitres have one of
     /// their own to test.
     pub fn of_plates(mesh: &PanelMesh, plates: &[Plate], joint: Joint) -> Gate {
-        let outline = |id: usize| plates.get(id).map(|p| p.outline.as_slice());
         Gate::judge_all(
             mesh,
-            |id, tol| face_defect(outline(id).unwrap_or_default(), tol),
-            |id, tol| match joint {
-                Joint::Mitre => face_defect(&plates.get(id)?.inner_outline, tol),
+            |id| Some(plates.get(id)?.outline.clone()),
+            |id| match joint {
+                Joint::Mitre => Some(plates.get(id)?.inner_outline.clone()),
                 Joint::Square => None,
             },
         )
     }
 
-    /// Judges every panel by its outer and inner face tests and its vertices' flags (parallel
-    /// over the panels).
+    /// Judges every panel by its outer and inner face (each a ring with one point per vertex
+    /// of the panel, when there is one to test) and its vertices' flags (parallel over the
+    /// panels).
     fn judge_all(
         mesh: &PanelMesh,
-        outer: impl Fn(usize, f64) -> Option<Defect> + Sync,
-        inner: impl Fn(usize, f64) -> Option<Defect> + Sync,
+        outer: impl Fn(usize) -> Option<Vec<DVec2>> + Sync,
+        inner: impl Fn(usize) -> Option<Vec<DVec2>> + Sync,
     ) -> Gate {
         let tol = length_tolerance(mesh);
+        let vertices = |id: usize| mesh.panels[id].vertices.as_slice();
+        let judge = |id: usize, face: Face, ring: Option<Vec<DVec2>>| {
+            face_defect(&ring?, tol).map(|d| d.reason(face, vertices(id)))
+        };
         let rejected = (0..mesh.panels.len())
             .into_par_iter()
             .map(|id| {
-                outer(id, tol)
-                    .map(|d| d(Face::Outer))
-                    .or_else(|| inner(id, tol).map(|d| d(Face::Inner)))
+                judge(id, Face::Outer, outer(id))
+                    .or_else(|| judge(id, Face::Inner, inner(id)))
                     .or_else(|| far_vertex(mesh, id).map(Reason::FarVertex))
             })
             .collect();
         Gate { rejected }
+    }
+
+    /// Flags [`VertexFlag::Touching`] on every vertex where a rejected face touches itself,
+    /// so model.json shows where.
+    pub fn mark_touching(&self, mesh: &mut PanelMesh) {
+        for v in self.touching_vertices() {
+            if let Some(vertex) = mesh.vertices.get_mut(v) {
+                if !vertex.flags.contains(&VertexFlag::Touching) {
+                    vertex.flags.push(VertexFlag::Touching);
+                    vertex.flags.sort_unstable();
+                }
+            }
+        }
+    }
+
+    /// The vertices where a rejected face touches itself.
+    pub fn touching_vertices(&self) -> Vec<usize> {
+        self.rejected
+            .iter()
+            .filter_map(|r| match r {
+                Some(Reason::Touching(_, v)) => Some(*v),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Whether panel `id` can be built (a panel the gate has not seen can).
@@ -205,8 +238,27 @@ pub fn length_tolerance(mesh: &PanelMesh) -> f64 {
     }
 }
 
-/// A face defect, to be said of either face.
-type Defect = fn(Face) -> Reason;
+/// What is wrong with a face, before it is said of a face and a vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Defect {
+    SelfIntersecting,
+    /// At the ring's corner with this index.
+    Touching(usize),
+    Clockwise,
+    ZeroArea,
+}
+
+impl Defect {
+    /// The reason for `face` of a panel whose ring corners are `vertices`.
+    fn reason(self, face: Face, vertices: &[usize]) -> Reason {
+        match self {
+            Defect::SelfIntersecting => Reason::SelfIntersecting(face),
+            Defect::Touching(i) => Reason::Touching(face, vertices.get(i).copied().unwrap_or(i)),
+            Defect::Clockwise => Reason::Clockwise(face),
+            Defect::ZeroArea => Reason::ZeroArea(face),
+        }
+    }
+}
 
 /// The first vertex of panel `id` flagged far, if any.
 fn far_vertex(mesh: &PanelMesh, id: usize) -> Option<usize> {
@@ -228,32 +280,91 @@ fn in_plane(mesh: &PanelMesh, id: usize) -> Vec<DVec2> {
         .collect()
 }
 
-/// What is wrong with a face given counter-clockwise in its plane, as a reason for either face.
+/// What is wrong with a face given counter-clockwise in its plane, if anything.
 fn face_defect(ring: &[DVec2], tol: f64) -> Option<Defect> {
-    let kept = without_short_sides(ring, tol);
-    if kept.len() < 3 {
-        return Some(Reason::ZeroArea);
+    let kept = kept_corners(ring, tol);
+    let points: Vec<DVec2> = kept.iter().map(|&i| ring[i]).collect();
+    if points.len() < 3 {
+        return Some(Defect::ZeroArea);
     }
-    if !is_simple(&kept) {
-        return Some(Reason::SelfIntersecting);
+    if !is_simple(&points) {
+        return Some(Defect::SelfIntersecting);
     }
     let area = signed_area(ring);
     if !area.is_finite() || area < -ZERO_AREA_MM2 {
-        Some(Reason::Clockwise)
+        Some(Defect::Clockwise)
     } else if area <= ZERO_AREA_MM2 {
-        Some(Reason::ZeroArea)
+        Some(Defect::ZeroArea)
     } else {
-        None
+        touching_corner(&points, tol).map(|k| Defect::Touching(kept[k]))
     }
+}
+
+/// Why an outline of either winding — a part handed to `plateshell nest` — cannot be cut, if
+/// it cannot: its sides cross, it touches itself, or it encloses no area. Its length tolerance
+/// is [`REL_LENGTH_TOL`] of its own size, at least [`MIN_SIDE_MM`].
+pub fn outline_defect(ring: &[DVec2]) -> Option<String> {
+    let (lo, hi) = ring.iter().fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let tol = (REL_LENGTH_TOL * (hi - lo).length()).max(MIN_SIDE_MM);
+    let mut ccw = ring.to_vec();
+    if signed_area(&ccw) < 0.0 {
+        ccw.reverse();
+    }
+    face_defect(&ccw, tol).map(|d| match d {
+        Defect::SelfIntersecting => "is self-intersecting (two sides cross)".to_string(),
+        Defect::Touching(i) => format!(
+            "touches itself at ({}, {}): a corner on a side it does not bound",
+            ccw[i].x, ccw[i].y
+        ),
+        Defect::Clockwise | Defect::ZeroArea => {
+            format!("encloses no area (less than {ZERO_AREA_MM2} square units)")
+        }
+    })
+}
+
+/// The first corner of `ring` that lies within `tol` of a side it does not bound: a spike of
+/// zero width or a waist pinched to a point. Exactly simple, such a face still touches itself
+/// once its coordinates are placed on a sheet and rounded, and no tool cuts it. (Two sides
+/// that do not cross come closest at a corner of one of them, so corners against sides cover
+/// every pair.)
+fn touching_corner(ring: &[DVec2], tol: f64) -> Option<usize> {
+    let n = ring.len();
+    (0..n).find(|&i| {
+        (0..n)
+            .filter(|&j| j != i && (j + 1) % n != i)
+            .any(|j| point_segment_distance(ring[i], ring[j], ring[(j + 1) % n]) <= tol)
+    })
+}
+
+/// The distance from `p` to the segment `a`–`b`.
+fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + ab * t)
 }
 
 /// The ring without the points that lie within `tol` of the point before them (cyclically):
 /// each side shorter than `tol` is dropped.
 pub fn without_short_sides(ring: &[DVec2], tol: f64) -> Vec<DVec2> {
+    kept_corners(ring, tol)
+        .into_iter()
+        .map(|i| ring[i])
+        .collect()
+}
+
+/// The indices of the corners [`without_short_sides`] keeps.
+fn kept_corners(ring: &[DVec2], tol: f64) -> Vec<usize> {
     let n = ring.len();
     (0..n)
         .filter(|&i| ring[i].distance(ring[(i + n - 1) % n]) > tol)
-        .map(|i| ring[i])
         .collect()
 }
 
@@ -267,19 +378,44 @@ mod tests {
 
     const TOL: f64 = 1e-6;
 
+    /// A square with a corner at (5, 1e-12) on its bottom side's line: exactly simple, but a
+    /// zero-width spike no tool cuts and rounding on a sheet closes.
+    fn spike() -> Vec<DVec2> {
+        ring(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (5.0, 1e-12),
+            (10.0, 10.0),
+            (0.0, 10.0),
+        ])
+    }
+
     #[test]
     fn a_counter_clockwise_square_passes() {
         let square = ring(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]);
-        assert_eq!(face_defect(&square, TOL).map(|d| d(Face::Outer)), None);
+        assert_eq!(face_defect(&square, TOL), None);
     }
 
     #[test]
     fn a_bow_tie_is_self_intersecting() {
         let bow_tie = ring(&[(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]);
-        assert_eq!(
-            face_defect(&bow_tie, TOL).map(|d| d(Face::Outer)),
-            Some(Reason::SelfIntersecting(Face::Outer))
-        );
+        assert_eq!(face_defect(&bow_tie, TOL), Some(Defect::SelfIntersecting));
+    }
+
+    #[test]
+    fn a_zero_width_spike_touches_itself_at_its_corner() {
+        let spike = spike();
+        assert!(is_simple(&spike));
+        assert_eq!(face_defect(&spike, TOL), Some(Defect::Touching(2)));
+        // A notch a millimetre deep is a face.
+        let notch = ring(&[
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (5.0, 1.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+        ]);
+        assert_eq!(face_defect(&notch, TOL), None);
     }
 
     #[test]
@@ -292,23 +428,35 @@ mod tests {
             (10.0, 10.0),
             (10.0, 0.0),
         ]);
-        assert_eq!(
-            face_defect(&square, TOL).map(|d| d(Face::Inner)),
-            Some(Reason::Clockwise(Face::Inner))
-        );
+        assert_eq!(face_defect(&square, TOL), Some(Defect::Clockwise));
     }
 
     #[test]
     fn a_doubled_segment_has_zero_area() {
         let segment = ring(&[(0.0, 0.0), (1100.0, 0.0), (0.0, 1e-12)]);
-        assert_eq!(
-            face_defect(&segment, TOL).map(|d| d(Face::Outer)),
-            Some(Reason::ZeroArea(Face::Outer))
-        );
+        assert_eq!(face_defect(&segment, TOL), Some(Defect::ZeroArea));
         let point = ring(&[(5.0, 5.0), (5.0, 5.0 + 1e-9), (5.0 + 1e-9, 5.0)]);
-        assert_eq!(
-            face_defect(&point, TOL).map(|d| d(Face::Outer)),
-            Some(Reason::ZeroArea(Face::Outer))
+        assert_eq!(face_defect(&point, TOL), Some(Defect::ZeroArea));
+    }
+
+    #[test]
+    fn an_outline_of_either_winding_is_judged_alike() {
+        let square = ring(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]);
+        let mut clockwise = square.clone();
+        clockwise.reverse();
+        assert_eq!(outline_defect(&square), None);
+        assert_eq!(outline_defect(&clockwise), None);
+        let bow_tie = ring(&[(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)]);
+        assert!(outline_defect(&bow_tie)
+            .unwrap()
+            .contains("self-intersecting"));
+        let segment = ring(&[(0.0, 0.0), (550.0, 0.0), (1100.0, 0.0), (550.0, 1e-7)]);
+        assert!(outline_defect(&segment).unwrap().contains("no area"));
+        let spike = spike();
+        let why = outline_defect(&spike).unwrap();
+        assert!(
+            why.contains("touches itself at (5, 0.000000000001)"),
+            "{why}"
         );
     }
 
@@ -329,17 +477,21 @@ mod tests {
                 Some(Reason::SelfIntersecting(Face::Outer)),
                 None,
                 Some(Reason::FarVertex(7)),
+                Some(Reason::Touching(Face::Inner, 12)),
             ],
         };
         assert!(gate.is_buildable(0) && !gate.is_buildable(1) && gate.is_buildable(9));
-        assert_eq!(gate.rejected_count(), 2);
+        assert_eq!(gate.rejected_count(), 3);
+        assert_eq!(gate.touching_vertices(), vec![12]);
         let d = gate.diagnostic().expect("two rejected");
         assert_eq!(d.level, Level::Error);
         assert_eq!(d.code, UNBUILDABLE_CODE);
-        assert_eq!(d.panels, vec![1, 3]);
+        assert_eq!(d.panels, vec![1, 3, 4]);
         assert!(
             d.message.contains("P-0002 (outer face self-intersecting)")
-                && d.message.contains("P-0004 (vertex 7 far from its seeds)"),
+                && d.message.contains("P-0004 (vertex 7 far from its seeds)")
+                && d.message
+                    .contains("P-0005 (inner face touches itself at vertex 12)"),
             "{}",
             d.message
         );

@@ -197,12 +197,13 @@ pub fn run(
     };
     let mut spec = job.planarize.clone();
     spec.neighbours = strategy;
-    let planarized = planarize::planarize(surface.as_ref(), &input, &spec).map_err(|source| {
-        PipelineError::Planarize {
-            path: job.path.clone(),
-            source,
-        }
-    })?;
+    let mut planarized =
+        planarize::planarize(surface.as_ref(), &input, &spec).map_err(|source| {
+            PipelineError::Planarize {
+                path: job.path.clone(),
+                source,
+            }
+        })?;
     clock.lap("planarize");
     let plates = job
         .fabricate
@@ -211,9 +212,16 @@ pub fn run(
     if plates.is_some() {
         clock.lap("plates");
     }
-    let gate = plates
-        .as_ref()
-        .map_or_else(|| Gate::of_panels(&planarized.mesh), |p| p.gate.clone());
+    let gate = match &plates {
+        Some(p) => p.gate.clone(),
+        None => {
+            let gate = Gate::of_panels(&planarized.mesh);
+            if !gate.touching_vertices().is_empty() {
+                gate.mark_touching(Arc::make_mut(&mut planarized.mesh));
+            }
+            gate
+        }
+    };
     let layout = match (&plates, &job.nest, options.stop) {
         (Some(p), Some(spec), Stop::Everything) => {
             Some(nest::nest_plates(p, &gate, spec, progress))

@@ -634,6 +634,39 @@ fn cases() -> Vec<Case> {
             &["inst.json", "items[0] (id 0).shape", "three points"],
         ),
         instance(
+            "instance bow-tie item",
+            good_instance(|v| {
+                v["items"][0]["shape"]["data"] =
+                    serde_json::json!([[0, 0], [100, 50], [100, 0], [0, 50]]);
+            }),
+            &["inst.json", "items[0] (id 0).shape", "self-intersecting"],
+        ),
+        instance(
+            "instance doubled segment item",
+            good_instance(|v| {
+                v["items"][0]["shape"]["data"] = serde_json::json!([[0, 0], [550, 0], [1100, 0], [550, 1e-7]]);
+            }),
+            &["inst.json", "items[0] (id 0).shape", "no area"],
+        ),
+        instance(
+            "instance item with a zero-width spike",
+            good_instance(|v| {
+                v["items"][0]["shape"]["data"] =
+                    serde_json::json!([[0, 0], [100, 0], [50, 1e-9], [100, 50], [0, 50]]);
+            }),
+            &["inst.json", "items[0] (id 0).shape", "touches itself at (50, "],
+        ),
+        instance(
+            "instance self-intersecting bin",
+            good_instance(|v| {
+                v["bins"][0]["shape"] = serde_json::json!({
+                    "type": "simple_polygon",
+                    "data": [[0, 0], [600, 400], [600, 0], [0, 400]]
+                });
+            }),
+            &["inst.json", "bins[0] (id 0).shape", "self-intersecting"],
+        ),
+        instance(
             "instance negative separation",
             good_instance(|v| v["min_item_separation"] = (-2.0).into()),
             &["inst.json", "min_item_separation", "-2"],

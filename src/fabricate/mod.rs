@@ -133,7 +133,7 @@ pub struct Plates {
 pub fn make_plates(mesh: Arc<PanelMesh>, surface: &dyn Surface, spec: &Fabrication) -> Plates {
     let t = spec.thickness();
     let outer_shift = spec.reference.depth() * t;
-    let mesh = if spec.scale == 1.0 && outer_shift == 0.0 {
+    let mut mesh = if spec.scale == 1.0 && outer_shift == 0.0 {
         mesh
     } else {
         let owned = Arc::unwrap_or_clone(mesh);
@@ -181,6 +181,9 @@ pub fn make_plates(mesh: Arc<PanelMesh>, surface: &dyn Surface, spec: &Fabricati
         })
         .collect();
     let gate = Gate::of_plates(&mesh, &plates, spec.joint);
+    if !gate.touching_vertices().is_empty() {
+        gate.mark_touching(Arc::make_mut(&mut mesh));
+    }
     let (summary, diagnostics) = checks::check(&mesh, &plates, &edges, &gate, spec);
     Plates {
         mesh,

@@ -5,6 +5,7 @@
 use super::geometry::{ccw, signed_area};
 use super::search::{self, BinType, Budget, Orientation, PartType, Problem, Progress};
 use super::{DrawnPart, SheetDrawing, FREE_ROTATION_STEPS};
+use crate::gate::outline_defect;
 use glam::DVec2;
 use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
 use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};
@@ -131,8 +132,9 @@ fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
 }
 
 /// Parses and checks an `ExtBPInstance`: a finite separation ≥ 0, finite coordinates, every
-/// item and bin shape with at least three points enclosing an area, usable rotations, and at
-/// most a million copies in all.
+/// item and bin shape a simple outline of at least three points enclosing an area (no
+/// crossing sides, no corner on a side it does not bound: the cut-file gate's test), usable
+/// rotations, and at most a million copies in all.
 pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
     let instance: ExtBPInstance = serde_json::from_str(json)?;
     let bad = |what: String, why: &str| NestError::Invalid {
@@ -159,11 +161,13 @@ pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
                 "coordinates must be finite numbers (within ±3.4e38)",
             ));
         }
-        let area = signed_area(&outline).abs();
-        if outline.len() < 3 || area.is_nan() || area == 0.0 {
+        if outline.len() < 3 {
             return Err(bad(what, "needs at least three points enclosing an area"));
         }
-        Ok(())
+        match outline_defect(&outline) {
+            Some(why) => Err(bad(what, &why)),
+            None => Ok(()),
+        }
     };
     for (i, item) in instance.items.iter().enumerate() {
         let what = format!("items[{i}] (id {})", item.base.id);
@@ -227,22 +231,10 @@ pub fn nest_instance_within(
 ) -> Result<InstanceResult, NestError> {
     let instance = parse_instance(json)?;
     let spacing = f64::from(instance.min_item_separation);
-    if !(spacing >= 0.0 && spacing.is_finite()) {
-        return Err(NestError::Invalid {
-            what: "min_item_separation".into(),
-            why: format!("{spacing} must be a finite distance ≥ 0"),
-        });
-    }
     let mut parts = Vec::with_capacity(instance.items.len());
     for (i, item) in instance.items.iter().enumerate() {
         let what = format!("items[{i}] (id {})", item.base.id);
         let shape = ccw(shape_outline(&item.base.shape));
-        if shape.len() < 3 || signed_area(&shape).abs() == 0.0 {
-            return Err(NestError::Invalid {
-                what: format!("{what}.shape"),
-                why: "needs at least three points enclosing an area".into(),
-            });
-        }
         let rot = angles(
             &item.base.orientation.rotation,
             &format!("{what}.orientation"),

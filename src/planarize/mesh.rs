@@ -46,6 +46,9 @@ pub enum VertexFlag {
     Far,
     /// Placed by the least-squares fallback, not an exact intersection.
     LeastSquares,
+    /// A panel's face touches itself here: the corner lies on a side of the face it does not
+    /// bound (set by the buildability gate, [`crate::gate`]).
+    Touching,
 }
 
 /// A plane a vertex lies on: a seed's tangent plane or a boundary cut.

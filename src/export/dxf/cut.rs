@@ -3,6 +3,7 @@
 //! the texts go, so the DXF and the laser SVG put them in the same places.
 
 use crate::fabricate::Plates;
+use crate::gate::{length_tolerance, without_short_sides};
 use crate::geom::boundary_distance;
 use crate::nest::{Layout, Pose};
 use glam::DVec2;
@@ -99,6 +100,7 @@ const LABEL_REFINE_ROUNDS: usize = 12;
 /// The sheets of `layout` as the cut files draw them, in sheet order; `labels[p]` names panel p.
 pub fn cut_sheets(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<CutSheet> {
     let m = layout.summary.edge_margin_mm;
+    let tol = length_tolerance(&plates.mesh);
     layout
         .sheets
         .iter()
@@ -112,7 +114,7 @@ pub fn cut_sheets(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<Cu
                 .iter()
                 .filter_map(|&p| {
                     let pose = layout.placements.get(p).copied().flatten()?.pose();
-                    Some(cut_part(plates, p, &pose, labels))
+                    Some(cut_part(plates, p, &pose, labels, tol))
                 })
                 .collect(),
         })
@@ -126,7 +128,13 @@ pub fn panel_cut(plates: &Plates, panel: usize, labels: &[String]) -> CutSheet {
         mirrored: false,
         translation: DVec2::ZERO,
     };
-    let part = cut_part(plates, panel, &identity, labels);
+    let part = cut_part(
+        plates,
+        panel,
+        &identity,
+        labels,
+        length_tolerance(&plates.mesh),
+    );
     CutSheet {
         name: part.label.clone(),
         stock: None,
@@ -139,11 +147,15 @@ fn label_of(labels: &[String], p: usize) -> String {
     labels.get(p).cloned().unwrap_or_else(|| format!("{p}"))
 }
 
-fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String]) -> CutPart {
+/// Panel `p` under `pose`. Sides no longer than `tol` (repeated points where seeds are
+/// co-circular) are left out of the contours and get no note: a zero-length segment is no
+/// toolpath, and a reader would see the contour touch itself there.
+fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String], tol: f64) -> CutPart {
     let plate = &plates.plates[p];
     let neighbours = plates.mesh.panels.get(p).map(|panel| &panel.neighbours);
     let n = plate.outline.len();
     let edges = (0..n)
+        .filter(|&i| plate.outline[i].distance(plate.outline[(i + 1) % n]) > tol)
         .map(|i| {
             let (a, b) = (
                 pose.apply(plate.outline[i]),
@@ -161,11 +173,11 @@ fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String]) -> CutPar
             }
         })
         .collect();
+    let contour = |ring: &[DVec2]| pose.apply_polygon(&without_short_sides(ring, tol));
     CutPart {
         label: label_of(labels, p),
-        top: pose.apply_polygon(&plate.outline),
-        bottom: (plate.inner_outline != plate.outline)
-            .then(|| pose.apply_polygon(&plate.inner_outline)),
+        top: contour(&plate.outline),
+        bottom: (plate.inner_outline != plate.outline).then(|| contour(&plate.inner_outline)),
         edges,
     }
 }

@@ -343,6 +343,19 @@ impl Canvas {
     /// label fitted into a degenerate outline) draws nothing: a zero font size makes the
     /// text matrix singular.
     pub fn text(&mut self, at: DVec2, size_mm: f64, text: &str, align: Align, bold: bool) {
+        self.text_in(BLACK, at, size_mm, text, align, bold);
+    }
+
+    /// [`Canvas::text`] in `colour`.
+    pub fn text_in(
+        &mut self,
+        colour: Rgb3,
+        at: DVec2,
+        size_mm: f64,
+        text: &str,
+        align: Align,
+        bold: bool,
+    ) {
         if text.is_empty() || units(size_mm * PT_PER_MM) <= 0 {
             return;
         }
@@ -362,7 +375,7 @@ impl Canvas {
             out.extend_from_slice(b"BT\n");
             [0, 0]
         });
-        self.state.fill(out, BLACK);
+        self.state.fill(out, colour);
         self.state.font(out, bold, size_mm);
         write_units(out, start[0] - from[0]);
         out.push(b' ');

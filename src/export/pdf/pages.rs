@@ -12,7 +12,8 @@ use super::{AssemblyInput, Frame, PageDraft};
 use crate::export::dxf::deepest_point;
 use crate::export::labels::{panel_label, sheet_label};
 use crate::export::num::fixed;
-use crate::fabricate::Plates;
+use crate::fabricate::{PlateSummary, Plates};
+use crate::job::Joint;
 use crate::nest::{sheet_drawings, DrawnPart, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
@@ -49,6 +50,8 @@ const ORNAMENT_PALETTE: [Rgb3; 8] = [
     [0.99, 0.80, 0.90],
 ];
 const ORNAMENT_ADDED: Rgb3 = [0.85, 0.85, 0.85];
+/// Fill of an unbuildable panel's drawing: pale red, so its edge notes stay legible.
+const REJECTED_FILL: Rgb3 = [0.98, 0.80, 0.80];
 
 /// One page of the document.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,7 +146,7 @@ fn shell_view(
     let (lo, hi) = shell_bounds(&plates.mesh, view);
     let n = n.unwrap_or_else(|| fit_scale(hi - lo, room));
     let fit = Fit::centred(lo, hi, at, room, n);
-    draw_shell(c, &plates.mesh, view, &fit, labels, None, 0.18);
+    draw_shell(c, &plates.mesh, view, &fit, labels, &plates.gate, 0.18);
     n
 }
 
@@ -182,13 +185,10 @@ fn cover(input: &AssemblyInput, frame: &Frame) -> PageDraft {
             format!("{}, {:.0} mm", s.material, s.thickness_mm),
         ),
         ("Joint", s.joint.to_string()),
-        (
-            "Bevel min / median / max",
-            format!(
-                "{:.1}° / {:.1}° / {:.1}°",
-                s.bevel_deg[0], s.bevel_deg[1], s.bevel_deg[2]
-            ),
-        ),
+        ("Bevels, interior", bevel_range(s, s.bevel_deg)),
+        ("Bevels, boundary", bevel_range(s, s.boundary_bevel_deg)),
+        ("Saw tilt, max", format!("{:.1}°", s.max_tilt_deg)),
+        ("Unbuildable", p.gate.rejected_count().to_string()),
     ];
     let mut y = left.y - 22.0;
     for (k, v) in rows {
@@ -196,6 +196,7 @@ fn cover(input: &AssemblyInput, frame: &Frame) -> PageDraft {
         c.text(DVec2::new(left.x + 52.0, y), 3.2, &v, Align::Left, true);
         y -= 6.0;
     }
+    rejected_list(&mut c, p, DVec2::new(left.x, y - 2.0), frame.at.y + 6.0);
     let view_at = frame.at + DVec2::new(frame.room.x * 0.34, 0.0);
     let room = DVec2::new(frame.room.x * 0.66, frame.room.y - 8.0);
     let axo = View::axonometric();
@@ -215,6 +216,67 @@ fn cover(input: &AssemblyInput, frame: &Frame) -> PageDraft {
         canvas: c,
         title: "Cover".to_string(),
         scale: scale_text(n),
+    }
+}
+
+/// A bevel range `[min, median, max]` as the cover shows it; square joints cut at 0°.
+fn bevel_range(s: &PlateSummary, range: [f64; 3]) -> String {
+    if s.joint == Joint::Square.name() {
+        return "0° (square joints)".to_string();
+    }
+    format!(
+        "{:.1}° / {:.1}° / {:.1}° (min / median / max)",
+        range[0], range[1], range[2]
+    )
+}
+
+/// Size of the cover's list of unbuildable panels, mm.
+const REJECTED_TEXT_MM: f64 = 2.8;
+
+/// Lists the unbuildable panels in red from `at` down to `bottom`: label and reason, one per
+/// line, the rest counted on the last line.
+fn rejected_list(c: &mut Canvas, plates: &Plates, at: DVec2, bottom: f64) {
+    let ids = plates.gate.rejected_ids();
+    if ids.is_empty() {
+        return;
+    }
+    let line = REJECTED_TEXT_MM * 1.5;
+    let title = "Unbuildable panels: not nested, not cut (panels.csv, report.json)";
+    c.text_in(HIGHLIGHT, at, REJECTED_TEXT_MM, title, Align::Left, true);
+    let room = ((at.y - bottom) / line).floor().max(1.0) as usize - 1;
+    let shown = if ids.len() <= room {
+        ids.len()
+    } else {
+        room.saturating_sub(1)
+    };
+    let mut y = at.y - line;
+    for &id in &ids[..shown] {
+        let reason = plates
+            .gate
+            .reason(id)
+            .map(|r| r.to_string())
+            .unwrap_or_default();
+        let text = format!("{}  {reason}", panel_label(id));
+        c.text_in(
+            HIGHLIGHT,
+            DVec2::new(at.x, y),
+            REJECTED_TEXT_MM,
+            &text,
+            Align::Left,
+            false,
+        );
+        y -= line;
+    }
+    if shown < ids.len() {
+        let more = format!("… and {} more", ids.len() - shown);
+        c.text_in(
+            HIGHLIGHT,
+            DVec2::new(at.x, y),
+            REJECTED_TEXT_MM,
+            &more,
+            Align::Left,
+            false,
+        );
     }
 }
 
@@ -556,7 +618,35 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
         .unwrap_or((DVec2::ZERO, DVec2::ONE));
     let fit = Fit::centred(lo, hi, draw_at, cells.draw_room, n);
     let outer = fit.map_all(&plate.outline);
-    c.polygon(&outer, Some(FRONT_FILL), Some(Stroke::solid(BLACK, 0.35)));
+    let reason = plates.gate.reason(id);
+    let fill = if reason.is_some() {
+        REJECTED_FILL
+    } else {
+        FRONT_FILL
+    };
+    c.polygon(&outer, Some(fill), Some(Stroke::solid(BLACK, 0.35)));
+    if let Some(reason) = reason {
+        // Two lines under the label, clear of the data column.
+        let line = at + DVec2::new(2.5, cell.y - 10.5);
+        let heading = "UNBUILDABLE: not nested, not cut";
+        c.text_in(
+            HIGHLIGHT,
+            line,
+            REJECTED_TEXT_MM,
+            heading,
+            Align::Left,
+            true,
+        );
+        let why = line - DVec2::new(0.0, REJECTED_TEXT_MM * 1.4);
+        c.text_in(
+            HIGHLIGHT,
+            why,
+            REJECTED_TEXT_MM,
+            &reason.to_string(),
+            Align::Left,
+            false,
+        );
+    }
     if plate.inner_outline != plate.outline {
         c.polygon(
             &fit.map_all(&plate.inner_outline),
@@ -606,11 +696,22 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
         .and_then(|l| l.placements.get(id).copied().flatten())
         .map_or("-".to_string(), |p| sheet_label(p.sheet));
     let max_bevel = plate.bevels.iter().fold(0.0_f64, |m, b| m.max(b.abs()));
+    // An unbuildable plate's area and mass mean nothing (a folded face has a negative one).
+    let priced = |figure: String| {
+        if reason.is_some() {
+            "-".to_string()
+        } else {
+            figure
+        }
+    };
     let rows: [(&str, String); DATA_ROWS] = [
         ("Panel", label.clone()),
         ("Sheet", sheet),
-        ("Area", fixed(plate.area_outer * 1e-6, 3) + " m²"),
-        ("Mass", fixed(plate.volume * 1e-9 * density, 1) + " kg"),
+        ("Area", priced(fixed(plate.area_outer * 1e-6, 3) + " m²")),
+        (
+            "Mass",
+            priced(fixed(plate.volume * 1e-9 * density, 1) + " kg"),
+        ),
         ("Thickness", fixed(plates.thickness, 0) + " mm"),
         ("Max bevel", fixed(max_bevel, 1) + "°"),
     ];

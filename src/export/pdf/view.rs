@@ -3,10 +3,9 @@
 //! front (painter's order by centroid depth); a panel faces the viewer when its outward normal
 //! points towards the eye.
 
-use super::canvas::{
-    bounds, Align, Canvas, Fit, Stroke, BACK_FILL, BLACK, FRONT_FILL, GREY, HIGHLIGHT,
-};
+use super::canvas::{bounds, Align, Canvas, Fit, Stroke, BACK_FILL, BLACK, FRONT_FILL, HIGHLIGHT};
 use crate::export::labels::panel_label;
+use crate::gate::Gate;
 use crate::planarize::PanelMesh;
 use glam::{DVec2, DVec3};
 
@@ -125,15 +124,15 @@ fn label_size(points: &[DVec2], max_mm: f64) -> f64 {
     (r * 0.4).min(max_mm)
 }
 
-/// Draws the whole shell through `fit`, back to front, panels filled and outlined. With
-/// `highlight` that panel is red and the others are light, unlabelled context.
+/// Draws the whole shell through `fit`, back to front, panels filled and outlined; the panels
+/// the gate rejects are filled red, so the site crew sees what will not arrive.
 pub fn draw_shell(
     canvas: &mut Canvas,
     mesh: &PanelMesh,
     view: &View,
     fit: &Fit,
     labels: Labels,
-    highlight: Option<usize>,
+    gate: &Gate,
     line_mm: f64,
 ) {
     let screen = projected(mesh, view);
@@ -152,18 +151,17 @@ pub fn draw_shell(
         })
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let outline = Stroke::solid(if highlight.is_some() { GREY } else { BLACK }, line_mm);
+    let outline = Stroke::solid(BLACK, line_mm);
     for &(_, id) in &order {
         let facing = mesh.panels[id].plane.normal.dot(view.eye);
-        let fill = match highlight {
-            Some(h) if h == id => HIGHLIGHT,
-            _ if facing >= 0.0 => FRONT_FILL,
-            _ => BACK_FILL,
+        let fill = if !gate.is_buildable(id) {
+            HIGHLIGHT
+        } else if facing >= 0.0 {
+            FRONT_FILL
+        } else {
+            BACK_FILL
         };
         canvas.polygon(&fit.map_all(&screen[id]), Some(fill), Some(outline));
-    }
-    if highlight.is_some() {
-        return;
     }
     for &(_, id) in &order {
         let show = match labels {
