@@ -4,7 +4,7 @@
 //! still written); 2 bad usage, bad input or an I/O failure (nothing is written).
 
 use clap::{Args, Parser, Subcommand};
-use plateshell::export::folder::OutputFolder;
+use plateshell::export::folder::{OutputError, OutputFolder, Replace};
 use plateshell::job::NeighbourStrategy;
 use plateshell::nest::Progress;
 use plateshell::pipeline::{self, Options, Stop};
@@ -64,6 +64,10 @@ struct NestArgs {
     /// Search seed.
     #[arg(long, value_name = "N", default_value_t = 1)]
     seed: u64,
+    /// Replace the output folder even if it holds files plateshell did not write (never one
+    /// that holds the job's own input files).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -80,6 +84,10 @@ struct RunArgs {
     /// between runs).
     #[arg(long)]
     timings: bool,
+    /// Replace the output folder even if it holds files plateshell did not write (never one
+    /// that holds the job's own input files).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -95,6 +103,10 @@ struct CheckArgs {
     /// Run all five neighbour strategies and print their quality side by side.
     #[arg(long)]
     compare: bool,
+    /// Replace the output folder even if it holds files plateshell did not write (never one
+    /// that holds the job's own input files).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -150,6 +162,12 @@ fn default_output(job: &Path) -> PathBuf {
     Path::new("out").join(stem)
 }
 
+/// The output folder `dir`, refused when it holds what plateshell did not write (unless
+/// `force`) or any of `inputs`.
+fn output_folder(dir: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputFolder, OutputError> {
+    OutputFolder::create_replacing(dir, Replace { force, inputs })
+}
+
 fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let job = plateshell::job::load(&a.job)?;
     let options = Options {
@@ -158,7 +176,7 @@ fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
         timings: a.timings,
     };
     let dir = a.output.unwrap_or_else(|| default_output(&a.job));
-    let folder = OutputFolder::create(&dir)?;
+    let folder = output_folder(&dir, a.force, &job.inputs)?;
     let bar = ProgressBar::new(quiet);
     let outcome = pipeline::run(&job, &options, &|p| bar.show(&p))?;
     bar.finish();
@@ -185,7 +203,11 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         neighbours: a.neighbours,
         timings: false,
     };
-    let folder = a.output.as_deref().map(OutputFolder::create).transpose()?;
+    let folder = a
+        .output
+        .as_deref()
+        .map(|dir| output_folder(dir, a.force, &job.inputs))
+        .transpose()?;
     let outcome = pipeline::run(&job, &options, &|_| {})?;
     if let Some(folder) = folder {
         pipeline::write_outputs(folder, &job, &outcome, &options)?;
@@ -237,7 +259,7 @@ fn init(a: InitArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
 
 fn nest(a: NestArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let dir = a.output.unwrap_or_else(|| default_output(&a.instance));
-    let folder = OutputFolder::create(&dir)?;
+    let folder = output_folder(&dir, a.force, std::slice::from_ref(&a.instance))?;
     let bar = ProgressBar::new(quiet);
     let result =
         pipeline::nest_instance_file(&a.instance, a.time_limit, a.seed, &|p| bar.show(&p))?;

@@ -2,7 +2,7 @@
 //! reads (job TOML, NURBS JSON, seeds CSV, nest instance JSON) and the output path.
 //!
 //! Each case runs the binary in a fresh folder that holds the case's files and a previous
-//! output `out/previous.txt`. A bad input must exit 2 with one line on stderr that names the
+//! output `out/previous.txt` (listed in its manifest). A bad input must exit 2 with one line on stderr that names the
 //! file and the key or line and the bad value, must not panic, and must leave the previous
 //! output exactly as it was and no new file anywhere. Problems found only while running (a
 //! panel that fits no sheet) exit 1 with a diagnostic naming them, and every output written.
@@ -723,6 +723,12 @@ fn check(case: &Case) -> Result<(), String> {
     }
     fs::create_dir(dir.join("out")).map_err(|e| e.to_string())?;
     fs::write(dir.join("out/previous.txt"), b"the previous output").map_err(|e| e.to_string())?;
+    // A previous output of plateshell's: its manifest lists what it wrote.
+    fs::write(
+        dir.join("out/.plateshell-manifest"),
+        b"# files\nprevious.txt\n",
+    )
+    .map_err(|e| e.to_string())?;
     let before = common::tree(dir, true);
     let o: Output = Command::new(env!("CARGO_BIN_EXE_plateshell"))
         .args(&case.args)

@@ -313,3 +313,50 @@ fn an_output_path_that_is_a_file_is_refused() {
     assert!(stderr(&o).contains("taken"));
     assert_eq!(fs::read(tmp.path().join("taken")).unwrap(), b"x");
 }
+
+/// A job quick enough to run many times: a small dome, panels only.
+const SMALL_JOB: &str = "[job]\nname = \"Small\"\nunits = \"m\"\n[surface]\ntype = \"sphere\"\n\
+radius = 5.0\n[surface.domain]\nu = [-40.0, 40.0]\nv = [20.0, 60.0]\n[ornament]\ncells = [4, 3]\n";
+
+#[test]
+fn output_folders_never_lose_what_plateshell_did_not_write() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("p");
+    fs::create_dir(&p).unwrap();
+    fs::write(p.join("job.toml"), SMALL_JOB).unwrap();
+    fs::write(p.join("notes.txt"), b"x").unwrap();
+    // The job's own folder: refused, with or without --force, and nothing touched.
+    for force in [false, true] {
+        let mut args = vec!["run", "p/job.toml", "-o", "p"];
+        if force {
+            args.push("--force");
+        }
+        let o = plateshell(&args, tmp.path());
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("job.toml"), "{}", stderr(&o));
+        assert_eq!(stderr(&o).lines().count(), 1);
+        assert_eq!(fs::read(p.join("notes.txt")).unwrap(), b"x");
+        assert!(p.join("job.toml").exists());
+    }
+    // A folder of the user's: refused naming the first file; --force replaces it.
+    fs::create_dir(tmp.path().join("q")).unwrap();
+    fs::write(tmp.path().join("q/notes.txt"), b"x").unwrap();
+    let o = plateshell(&["run", "p/job.toml", "-o", "q"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("notes.txt") && stderr(&o).contains("--force"));
+    assert!(tmp.path().join("q/notes.txt").exists());
+    let o = plateshell(&["run", "p/job.toml", "-o", "q", "--force"], tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!tmp.path().join("q/notes.txt").exists());
+    // Its own output is replaced on a rerun; a file added since is not.
+    let o = plateshell(&["run", "p/job.toml", "-o", "q"], tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    fs::write(tmp.path().join("q/added.txt"), b"x").unwrap();
+    let o = plateshell(&["run", "p/job.toml", "-o", "q"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("added.txt"));
+    // `-o .` is refused clearly, not with an OS error.
+    let o = plateshell(&["run", "job.toml", "-o", "."], &p);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("current folder"), "{}", stderr(&o));
+}

@@ -1,10 +1,36 @@
-//! Atomic output folders: everything is written into a temporary folder beside the target and
-//! renamed into place at the end, so a failed or killed run leaves either the previous complete
-//! output or none — never a half-written file.
+//! Atomic, safe output folders: everything is written into a temporary folder beside the target
+//! and renamed into place at the end, so a failed or killed run leaves either the previous
+//! complete output or none — never a half-written file.
+//!
+//! A run replaces its whole output folder, so it must never replace anything plateshell did not
+//! write. Each folder carries a manifest ([`MANIFEST`]) of the files written there; an existing
+//! folder is replaced only when it holds nothing but those files (or nothing at all). Anything
+//! else — the job file, a surface file, the user's notes, a file added after the last run — is
+//! refused before any work. `force` replaces such a folder anyway, but never one that holds a
+//! job's own input files or the current folder.
 
+use std::collections::BTreeSet;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The file in every output folder that lists the files plateshell wrote there, one relative
+/// path (with `/`) per line after a comment line.
+pub const MANIFEST: &str = ".plateshell-manifest";
+
+/// The manifest's first line.
+const MANIFEST_HEADER: &str =
+    "# files plateshell wrote here; a rerun replaces this folder only while it holds no others";
+
+/// What an output folder may replace.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Replace<'a> {
+    /// Replace a folder that holds files plateshell did not write.
+    pub force: bool,
+    /// Files the run reads (the job and its side files): a folder holding one is never replaced.
+    pub inputs: &'a [PathBuf],
+}
 
 /// Why an output folder could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -23,6 +49,34 @@ pub enum OutputError {
         /// The output path.
         path: PathBuf,
     },
+    /// The output folder holds a file plateshell did not write there.
+    #[error(
+        "{path}: holds {file}, which plateshell did not write; a run replaces the whole \
+         folder, so choose another -o (or add --force to replace it anyway)"
+    )]
+    NotOurs {
+        /// The output folder.
+        path: PathBuf,
+        /// The first such file, relative to the folder.
+        file: String,
+    },
+    /// The output folder holds one of the job's input files.
+    #[error("{path}: holds the input {input}, which a run would delete; choose another -o")]
+    HoldsInput {
+        /// The output folder.
+        path: PathBuf,
+        /// The input file.
+        input: PathBuf,
+    },
+    /// The output folder is the current folder or one of its parents.
+    #[error(
+        "{path}: is the current folder or holds it, which a run cannot replace; choose a new \
+         folder such as out/NAME"
+    )]
+    HoldsCurrentFolder {
+        /// The output folder.
+        path: PathBuf,
+    },
 }
 
 fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
@@ -37,16 +91,26 @@ fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
 pub struct OutputFolder {
     target: PathBuf,
     staging: PathBuf,
+    written: Mutex<BTreeSet<String>>,
     committed: bool,
 }
 
 impl OutputFolder {
-    /// Starts writing the folder `target` (created or replaced on commit).
+    /// Starts writing the folder `target` (created, or replaced on commit): refused when
+    /// `target` holds anything plateshell did not write there.
     pub fn create(target: &Path) -> Result<Self, OutputError> {
+        OutputFolder::create_replacing(target, Replace::default())
+    }
+
+    /// [`OutputFolder::create`] under the rules of `replace`.
+    pub fn create_replacing(target: &Path, replace: Replace) -> Result<Self, OutputError> {
         if target.exists() && !target.is_dir() {
             return Err(OutputError::NotAFolder {
                 path: target.to_path_buf(),
             });
+        }
+        if target.is_dir() {
+            may_replace(target, replace)?;
         }
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -66,6 +130,7 @@ impl OutputFolder {
         Ok(OutputFolder {
             target: target.to_path_buf(),
             staging,
+            written: Mutex::new(BTreeSet::new()),
             committed: false,
         })
     }
@@ -83,11 +148,23 @@ impl OutputFolder {
         let mut w = BufWriter::new(file);
         write(&mut w).map_err(io_at(&path))?;
         w.flush().map_err(io_at(&path))?;
+        self.written
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(relative.replace('\\', "/"));
         Ok(())
     }
 
-    /// Moves the finished folder into place, replacing a previous output.
+    /// Writes the manifest and moves the finished folder into place, replacing a previous
+    /// output.
     pub fn commit(mut self) -> Result<PathBuf, OutputError> {
+        let written = std::mem::take(&mut *self.written.lock().unwrap_or_else(|e| e.into_inner()));
+        let manifest = self.staging.join(MANIFEST);
+        let text: String = std::iter::once(MANIFEST_HEADER)
+            .chain(written.iter().map(String::as_str))
+            .map(|line| format!("{line}\n"))
+            .collect();
+        fs::write(&manifest, text).map_err(io_at(&manifest))?;
         let target = self.target.clone();
         if target.exists() {
             let old = self.staging.with_extension("old");
@@ -106,6 +183,79 @@ impl OutputFolder {
         self.committed = true;
         Ok(target)
     }
+}
+
+/// Whether the existing folder `target` may be replaced under `replace`.
+fn may_replace(target: &Path, replace: Replace) -> Result<(), OutputError> {
+    let here = fs::canonicalize(target).map_err(io_at(target))?;
+    if std::env::current_dir()
+        .and_then(fs::canonicalize)
+        .is_ok_and(|cwd| cwd.starts_with(&here))
+    {
+        return Err(OutputError::HoldsCurrentFolder {
+            path: target.to_path_buf(),
+        });
+    }
+    if let Some(input) = replace
+        .inputs
+        .iter()
+        .find(|i| fs::canonicalize(i).is_ok_and(|i| i.starts_with(&here)))
+    {
+        return Err(OutputError::HoldsInput {
+            path: target.to_path_buf(),
+            input: input.clone(),
+        });
+    }
+    if replace.force {
+        return Ok(());
+    }
+    let ours = manifest_files(target);
+    match files_under(target).into_iter().find(|f| !ours.contains(f)) {
+        Some(file) => Err(OutputError::NotOurs {
+            path: target.to_path_buf(),
+            file,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The files the manifest of `dir` lists, with the manifest itself; none without one.
+fn manifest_files(dir: &Path) -> BTreeSet<String> {
+    let Ok(text) = fs::read_to_string(dir.join(MANIFEST)) else {
+        return BTreeSet::new();
+    };
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.is_empty())
+        .map(str::to_string)
+        .chain(std::iter::once(MANIFEST.to_string()))
+        .collect()
+}
+
+/// Every file (anything but a folder, links not followed) under `dir`, relative with `/`,
+/// sorted; an unreadable folder counts as a file, so it is never replaced unseen.
+fn files_under(dir: &Path) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let relative = |p: &Path| {
+            p.strip_prefix(dir)
+                .map(|r| r.to_string_lossy().replace('\\', "/"))
+                .unwrap_or_default()
+        };
+        let Ok(entries) = fs::read_dir(&d) else {
+            out.insert(relative(&d) + "/");
+            continue;
+        };
+        for entry in entries.flatten() {
+            let p = entry.path();
+            if entry.file_type().is_ok_and(|t| t.is_dir()) {
+                stack.push(p);
+            } else {
+                out.insert(relative(&p));
+            }
+        }
+    }
+    out
 }
 
 /// Removes the staging folders (`.NAME.partial-PID`) that killed runs left beside the target:
@@ -184,8 +334,9 @@ mod tests {
     fn a_stale_old_copy_does_not_block_the_commit() {
         let tmp = tempfile::tempdir().unwrap();
         let target = tmp.path().join("out");
-        fs::create_dir(&target).unwrap();
-        fs::write(target.join("a.txt"), b"previous").unwrap();
+        let f = OutputFolder::create(&target).unwrap();
+        f.write("a.txt", |w| w.write_all(b"previous")).unwrap();
+        f.commit().unwrap();
         let old = tmp.path().join(".out.old");
         fs::create_dir(&old).unwrap();
         fs::write(old.join("a.txt"), b"older").unwrap();
@@ -194,6 +345,53 @@ mod tests {
         f.commit().unwrap();
         assert_eq!(fs::read(target.join("a.txt")).unwrap(), b"new");
         assert!(!old.exists());
+    }
+
+    #[test]
+    fn only_what_plateshell_wrote_is_replaced() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("out");
+        let f = OutputFolder::create(&target).unwrap();
+        f.write("cut/sheet-001.dxf", |w| w.write_all(b"one"))
+            .unwrap();
+        f.commit().unwrap();
+        let manifest = fs::read_to_string(target.join(MANIFEST)).unwrap();
+        assert!(manifest.ends_with("\ncut/sheet-001.dxf\n"), "{manifest}");
+        // A file the user added is never replaced unasked.
+        fs::write(target.join("cut/notes.txt"), b"mine").unwrap();
+        match OutputFolder::create(&target) {
+            Err(OutputError::NotOurs { file, .. }) => assert_eq!(file, "cut/notes.txt"),
+            other => panic!("{other:?}"),
+        }
+        // --force replaces it, but never a folder holding an input.
+        let input = target.join("cut/notes.txt");
+        let inputs = [input.clone()];
+        let forced = Replace {
+            force: true,
+            inputs: &inputs,
+        };
+        assert!(matches!(
+            OutputFolder::create_replacing(&target, forced),
+            Err(OutputError::HoldsInput { .. })
+        ));
+        let forced = Replace {
+            force: true,
+            inputs: &[],
+        };
+        OutputFolder::create_replacing(&target, forced)
+            .unwrap()
+            .commit()
+            .unwrap();
+        assert!(!input.exists());
+        // A folder of the user's without a manifest is refused too; an empty one is not.
+        let theirs = tmp.path().join("theirs");
+        fs::create_dir_all(theirs.join("sub")).unwrap();
+        OutputFolder::create(&theirs).unwrap();
+        fs::write(theirs.join("sub/job.toml"), b"").unwrap();
+        assert!(matches!(
+            OutputFolder::create(&theirs),
+            Err(OutputError::NotOurs { .. })
+        ));
     }
 
     #[test]

@@ -107,6 +107,9 @@ pub struct JobFile {
 pub struct Job {
     /// The job file it came from.
     pub path: PathBuf,
+    /// Every file the job was read from: the job file and its side files (NURBS JSON, seeds
+    /// CSV). An output folder may never hold one of them.
+    pub inputs: Vec<PathBuf>,
     /// `[job]`.
     pub meta: JobMeta,
     /// The surface, ready to build.
@@ -175,8 +178,13 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         None => None,
     };
     file.output.validate().map_err(invalid)?;
+    let inputs = std::iter::once(path.to_path_buf())
+        .chain(file.surface.file.as_deref().map(|f| base.join(f)))
+        .chain(file.ornament.points.as_deref().map(|f| base.join(f)))
+        .collect();
     Ok(Job {
         path: path.to_path_buf(),
+        inputs,
         meta: file.job,
         surface,
         ornament,
