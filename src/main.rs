@@ -181,6 +181,7 @@ fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let outcome = pipeline::run(&job, &options, &|p| bar.show(&p))?;
     bar.finish();
     let write_ms = pipeline::write_outputs(folder, &job, &outcome, &options)?;
+    print_diagnostics(&outcome, quiet);
     if !quiet {
         print_lines(&pipeline::summary_lines(&outcome));
         if a.timings {
@@ -212,6 +213,7 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
     if let Some(folder) = folder {
         pipeline::write_outputs(folder, &job, &outcome, &options)?;
     }
+    print_diagnostics(&outcome, quiet);
     if !quiet {
         print_lines(&pipeline::quality_table(&outcome));
         if let Some(dir) = &a.output {
@@ -219,6 +221,18 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         }
     }
     Ok(exit_code(&outcome))
+}
+
+/// The run's diagnostics on stderr, where a user looks for problems (`> log` keeps the
+/// results); with `quiet` the errors only.
+fn print_diagnostics(outcome: &pipeline::Outcome, quiet: bool) {
+    let lines = pipeline::diagnostic_lines(&outcome.diagnostics(), quiet);
+    let mut err = std::io::stderr().lock();
+    for line in lines {
+        if writeln!(err, "{line}").is_err() {
+            return;
+        }
+    }
 }
 
 fn exit_code(outcome: &pipeline::Outcome) -> ExitCode {

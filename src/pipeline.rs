@@ -4,7 +4,7 @@
 //! function of the previous stage's data; this module is the only place that strings them
 //! together, and (through [`crate::export::folder`]) the only place that decides file names.
 
-use crate::diagnostics::{has_errors, Diagnostic};
+use crate::diagnostics::{has_errors, Diagnostic, Level};
 use crate::export::folder::{OutputError, OutputFolder};
 use crate::export::labels::panel_label;
 use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report};
@@ -517,7 +517,6 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
             100.0 * s.utilization
         ));
     }
-    lines.extend(diagnostic_lines(&outcome.diagnostics()));
     lines
 }
 
@@ -540,18 +539,58 @@ pub fn bevel_text(s: &fabricate::PlateSummary) -> String {
 /// Longest diagnostic message the command prints whole; report.json has every one in full.
 const MAX_PRINTED_MESSAGE: usize = 600;
 
-fn diagnostic_lines(diagnostics: &[Diagnostic]) -> Vec<String> {
-    diagnostics
+/// Diagnostics of one code the command prints before it counts the rest: a sheet too small for
+/// every panel makes one error per panel, and a screenful of near-identical lines hides the
+/// others.
+const MAX_PRINTED_PER_CODE: usize = 3;
+
+/// The diagnostics as the command prints them (on stderr), errors only when `errors_only`: one
+/// line each, a long message cut short, and past [`MAX_PRINTED_PER_CODE`] of a code one line
+/// counting the rest. report.json has every one in full.
+pub fn diagnostic_lines(diagnostics: &[Diagnostic], errors_only: bool) -> Vec<String> {
+    let shown: Vec<&Diagnostic> = diagnostics
         .iter()
-        .map(|d| {
-            let mut message = d.message.clone();
-            if let Some((cut, _)) = message.char_indices().nth(MAX_PRINTED_MESSAGE) {
-                message.truncate(cut);
-                message.push_str(" … (all of it in report.json)");
+        .filter(|d| !errors_only || d.level == Level::Error)
+        .collect();
+    let mut per_code: Vec<(&str, Level, usize)> = Vec::new();
+    let mut lines = Vec::new();
+    for d in &shown {
+        let seen = match per_code
+            .iter_mut()
+            .find(|(c, l, _)| *c == d.code && *l == d.level)
+        {
+            Some(entry) => {
+                entry.2 += 1;
+                entry.2
             }
-            format!("{} {}: {}", d.level.name(), d.code, message)
-        })
-        .collect()
+            None => {
+                per_code.push((d.code.as_str(), d.level, 1));
+                1
+            }
+        };
+        if seen <= MAX_PRINTED_PER_CODE {
+            lines.push(diagnostic_line(d));
+        }
+    }
+    for (code, level, n) in per_code {
+        if n > MAX_PRINTED_PER_CODE {
+            lines.push(format!(
+                "{} {code}: … and {} more (every one in report.json)",
+                level.name(),
+                n - MAX_PRINTED_PER_CODE
+            ));
+        }
+    }
+    lines
+}
+
+fn diagnostic_line(d: &Diagnostic) -> String {
+    let mut message = d.message.clone();
+    if let Some((cut, _)) = message.char_indices().nth(MAX_PRINTED_MESSAGE) {
+        message.truncate(cut);
+        message.push_str(" … (all of it in report.json)");
+    }
+    format!("{} {}: {}", d.level.name(), d.code, message)
 }
 
 /// The wall time per stage as table lines (`--timings`), with the output writing's when given.
@@ -715,6 +754,26 @@ fn format_figure(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn many_diagnostics_of_one_code_are_counted_past_the_first_few() {
+        let d = |level, code: &str, n: usize| Diagnostic::new(level, code, format!("panel {n}"));
+        let mut all: Vec<Diagnostic> = (0..120)
+            .map(|n| d(Level::Error, "panel-fits-no-sheet", n))
+            .collect();
+        all.insert(1, d(Level::Warning, "far-vertex", 0));
+        let lines = diagnostic_lines(&all, false);
+        assert_eq!(lines.len(), MAX_PRINTED_PER_CODE + 2, "{lines:?}");
+        assert_eq!(lines[0], "error panel-fits-no-sheet: panel 0");
+        assert_eq!(lines[1], "warning far-vertex: panel 0");
+        assert_eq!(
+            lines.last().unwrap(),
+            "error panel-fits-no-sheet: … and 117 more (every one in report.json)"
+        );
+        let errors = diagnostic_lines(&all, true);
+        assert!(errors.iter().all(|l| l.starts_with("error")), "{errors:?}");
+        assert_eq!(errors.len(), MAX_PRINTED_PER_CODE + 1);
+    }
 
     #[test]
     fn figures_print_with_four_significant_digits() {

@@ -360,3 +360,21 @@ fn output_folders_never_lose_what_plateshell_did_not_write() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("current folder"), "{}", stderr(&o));
 }
+
+#[test]
+fn diagnostics_go_to_stderr_and_quiet_keeps_the_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let job = repo().join("tests/unbuildable/egg-crate.toml");
+    let job = job.to_str().unwrap();
+    let o = plateshell(&["check", job], tmp.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stdout(&o).contains("all.panels"), "{}", stdout(&o));
+    assert!(!stdout(&o).contains("error unbuildable-panel"));
+    assert!(stderr(&o).contains("error unbuildable-panel: 9 panels"));
+    assert!(stderr(&o).contains("warning far-vertex"));
+    let o = plateshell(&["check", job, "-q"], tmp.path());
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stdout(&o), "");
+    assert!(stderr(&o).contains("error unbuildable-panel"));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
