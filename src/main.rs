@@ -244,27 +244,31 @@ fn exit_code(outcome: &pipeline::Outcome) -> ExitCode {
 }
 
 fn init(a: InitArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
-    use plateshell::job::templates::{template, TEMPLATES};
+    use plateshell::job::templates::{names, template, TEMPLATES};
     if a.list {
         let lines: Vec<String> = TEMPLATES
             .iter()
-            .map(|(name, about, _)| format!("{name:<10} {about}"))
+            .map(|t| format!("{:<10} {}", t.name, t.about))
             .collect();
         print_lines(&lines);
         return Ok(ExitCode::SUCCESS);
     }
-    let text = template(&a.template).ok_or_else(|| pipeline::PipelineError::UnknownTemplate {
+    let t = template(&a.template).ok_or_else(|| pipeline::PipelineError::UnknownTemplate {
         name: a.template.clone(),
+        names: names(),
     })?;
     let path = a
         .path
         .unwrap_or_else(|| PathBuf::from(format!("{}.toml", a.template)));
-    pipeline::write_new_file(&path, text)?;
+    let files = t.files(&path);
+    pipeline::write_new_files(&files)?;
     if !quiet {
+        let written: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
         print_lines(&[format!(
-            "wrote {} (template {}); next: plateshell check {}",
-            path.display(),
+            "wrote {} (template {}); next: plateshell check {}, then plateshell run {}",
+            written.join(" and "),
             a.template,
+            path.display(),
             path.display()
         )]);
     }

@@ -87,10 +87,12 @@ pub enum PipelineError {
         source: nest::NestError,
     },
     /// `init --template` with a name that is no template.
-    #[error("no template {name:?}; `plateshell init --list` shows them")]
+    #[error("no template {name:?} (templates: {names}; `plateshell init --list` describes them)")]
     UnknownTemplate {
         /// The name given.
         name: String,
+        /// The templates' names.
+        names: String,
     },
     /// `init` would overwrite a file.
     #[error("{path}: already exists; plateshell init never overwrites a file")]
@@ -437,8 +439,25 @@ pub fn instance_lines(result: &nest::InstanceResult) -> Vec<String> {
     lines
 }
 
-/// Writes a new file, refusing to overwrite one (for `init`).
-pub fn write_new_file(path: &Path, text: &str) -> Result<(), PipelineError> {
+/// Writes new files (for `init`): none when any of them exists, and none left behind when one
+/// cannot be written.
+pub fn write_new_files(files: &[(PathBuf, String)]) -> Result<(), PipelineError> {
+    if let Some((path, _)) = files.iter().find(|(p, _)| p.exists()) {
+        return Err(PipelineError::Exists { path: path.clone() });
+    }
+    for (i, (path, text)) in files.iter().enumerate() {
+        if let Err(e) = write_new_file(path, text) {
+            for (written, _) in &files[..i] {
+                let _ = std::fs::remove_file(written);
+            }
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+/// Writes a new file, refusing to overwrite one.
+fn write_new_file(path: &Path, text: &str) -> Result<(), PipelineError> {
     use std::io::Write;
     let io = |source| {
         PipelineError::Output(OutputError::Io {
@@ -491,13 +510,15 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
     )];
     if let Some(p) = &outcome.plates {
         let s = &p.summary;
+        // Four significant digits: a 1:20 model's 0.2 m² and 0.45 kg read as well as a
+        // shell's 4,106 kg.
         lines.push(format!(
-            "plates: {} mm {}, {:.1} m², {:.2} m³, {:.0} kg, {}",
+            "plates: {} mm {}, {} m², {} m³, {} kg, {}",
             s.thickness_mm,
             s.material,
-            s.area_outer_m2,
-            s.volume_m3,
-            s.mass_kg,
+            format_figure(s.area_outer_m2),
+            format_figure(s.volume_m3),
+            format_figure(s.mass_kg),
             bevel_text(s)
         ));
     }

@@ -534,6 +534,11 @@ fn cases() -> Vec<Case> {
         ),
         // --- nesting ---
         job(
+            "nest without fabricate",
+            format!("{SPHERE}[nest]\n{SHEETS}"),
+            &["job.toml", "nest", "[fabricate]"],
+        ),
+        job(
             "spacing wider than the sheet",
             format!("{SPHERE}{FABRICATE}[nest]\n{SHEETS}spacing_mm = 5000.0\n"),
             &["nest.spacing_mm", "5000", "\"A\""],
