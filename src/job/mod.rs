@@ -174,6 +174,14 @@ pub fn resolve(file: JobFile, path: &Path) -> Result<Job, JobError> {
         None => None,
     };
     let nest = match &file.nest {
+        Some(_) if fabricate.is_none() => {
+            return Err(invalid(Invalid::new(
+                "nest",
+                "(without [fabricate])",
+                "the plates are what is nested: add [fabricate] with a material, or leave out \
+                 [nest]",
+            )))
+        }
         Some(n) => Some(n.resolve(fabricate.as_ref()).map_err(invalid)?),
         None => None,
     };

@@ -161,14 +161,6 @@ fn length(key: &str, x: f64, positive: bool) -> Result<f64, Invalid> {
 impl NestSpec {
     /// Validates `[nest]`; `fabricate` tells whether the layup allows mirrored parts.
     pub fn resolve(&self, fabricate: Option<&Fabrication>) -> Result<Nesting, Invalid> {
-        if fabricate.is_none() {
-            return Err(Invalid::new(
-                "nest",
-                "(without [fabricate])",
-                "the plates are what is nested: add [fabricate] with a material, or leave out \
-                 [nest]",
-            ));
-        }
         if self.sheets.is_empty() {
             return Err(Invalid::new(
                 "nest.sheets",
