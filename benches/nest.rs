@@ -182,7 +182,7 @@ fn clt_spec() -> Nesting {
         mirror: false,
         time_limit_s: 60.0,
         random_seed: 1,
-        max_iterations: 0,
+        max_iterations: Some(0),
     }
 }
 
@@ -200,7 +200,7 @@ fn bench(c: &mut Criterion) {
         mirror: false,
         time_limit_s: 60.0,
         random_seed: 1,
-        max_iterations: 10,
+        max_iterations: Some(10),
     };
     let sets: Vec<_> = [10usize, 30, 60]
         .into_iter()
@@ -249,7 +249,7 @@ fn main() {
             .ok()
             .and_then(|v| v.parse().ok())
         {
-            spec.max_iterations = it;
+            spec.max_iterations = Some(it);
         }
         if let Some(seed) = std::env::var("NEST_SEED").ok().and_then(|v| v.parse().ok()) {
             spec.random_seed = seed;

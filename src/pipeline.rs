@@ -433,6 +433,13 @@ pub fn instance_lines(result: &nest::InstanceResult) -> Vec<String> {
         result.sheets.len(),
         result.iterations
     )];
+    if result.time_limit_reached {
+        lines.push(
+            "warning nest-time-limit: the time limit stopped the search; the solution depends \
+             on the machine's speed (--time-limit)"
+                .to_string(),
+        );
+    }
     lines.extend(result.unplaced.iter().map(|(id, copies)| {
         format!("error unplaced: item {id}: {copies} copies fit no bin or found no stock left")
     }));

@@ -182,7 +182,7 @@ fn spec(rotation: Rotation, mirror: bool) -> Nesting {
         mirror,
         time_limit_s: 20.0,
         random_seed: 7,
-        max_iterations: 30,
+        max_iterations: Some(30),
     }
 }
 
@@ -293,7 +293,7 @@ fn panels_wider_than_half_the_sheet_prove_their_layout_optimal() {
         mirror: false,
         time_limit_s: 20.0,
         random_seed: 1,
-        max_iterations: 30,
+        max_iterations: Some(30),
     };
     let layout = nest_parts(&ps, &spec, &|_| {});
     check(&layout, &ps, &spec);
@@ -387,4 +387,35 @@ fn a_degenerate_footprint_is_named_with_its_copies() {
         .diagnostics
         .iter()
         .all(|d| d.code != "sheet-stock-exhausted"));
+}
+
+/// A search the time limit stops short says so; one that runs its budget does not.
+#[test]
+fn a_search_stopped_by_the_clock_is_flagged_and_warned() {
+    let ps = parts(60, 110.0, 5);
+    let mut capped = spec(Rotation::Free, false);
+    capped.time_limit_s = 1e-9;
+    let layout = nest_parts(&ps, &capped, &|_| {});
+    assert!(layout.summary.sheets_used > layout.summary.lower_bound);
+    assert!(layout.summary.time_limit_reached);
+    assert_eq!(layout.summary.iterations, 0);
+    let warning = layout
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "nest-time-limit")
+        .expect("the cut-short search is warned");
+    assert!(
+        warning.message.contains("after 0 of 30 iterations"),
+        "{}",
+        warning.message
+    );
+    let mut free = spec(Rotation::Free, false);
+    free.max_iterations = Some(3);
+    let layout = nest_parts(&ps, &free, &|_| {});
+    assert!(!layout.summary.time_limit_reached);
+    assert_eq!(layout.summary.max_iterations, 3);
+    assert!(!layout
+        .diagnostics
+        .iter()
+        .any(|d| d.code == "nest-time-limit"));
 }

@@ -9,12 +9,21 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_SPACING_MM: f64 = 10.0;
 /// Default `edge_margin_mm`: the sawn edge of a CLT master panel is not square to the mm.
 pub const DEFAULT_EDGE_MARGIN_MM: f64 = 10.0;
-/// Default `time_limit_s`: a safety cap; the default result is set by the iteration budget.
-pub const DEFAULT_TIME_LIMIT_S: f64 = 60.0;
+/// Default `time_limit_s`: a safety cap; the default result is set by the iteration budget,
+/// which finishes well inside it (a 1,000-panel CLT job in well under a minute on two cores).
+pub const DEFAULT_TIME_LIMIT_S: f64 = 300.0;
 /// Default `random_seed`.
 pub const DEFAULT_RANDOM_SEED: u64 = 1;
-/// Default `max_iterations` of the improvement phase: enough to empty a weak last sheet on the
-/// samples within seconds, small enough that the time cap is rarely what stops the search.
+/// The default improvement budget is this many part insertions: `max_iterations` =
+/// this ÷ the number of panels, within [`DEFAULT_MIN_ITERATIONS`, `DEFAULT_MAX_ITERATIONS`].
+/// An iteration re-nests two or three sheets, so it costs more the more panels a job has; a
+/// fixed number of insertions shared out over the panels keeps the budget a number (same job,
+/// same layout on any machine) that ends far inside the time cap on a 1,000-panel job, which
+/// gets fewer, dearer iterations than a small one.
+pub const DEFAULT_ITERATION_PARTS: usize = 4_000;
+/// The fewest default iterations (1,000 panels and more).
+pub const DEFAULT_MIN_ITERATIONS: usize = 4;
+/// The most default iterations (a few dozen panels): enough to empty a weak last sheet.
 pub const DEFAULT_MAX_ITERATIONS: usize = 300;
 
 /// One stock sheet size as written.
@@ -137,8 +146,21 @@ pub struct Nesting {
     pub time_limit_s: f64,
     /// Search seed.
     pub random_seed: u64,
-    /// Improvement iterations.
-    pub max_iterations: usize,
+    /// Improvement iterations as written; `None` sizes them to the job
+    /// ([`Nesting::iterations_for`]).
+    pub max_iterations: Option<usize>,
+}
+
+impl Nesting {
+    /// The improvement budget for `parts` panels: `max_iterations` as written, or the default
+    /// [`DEFAULT_ITERATION_PARTS`] ÷ `parts` within its bounds. It depends on the job alone,
+    /// never on the machine.
+    pub fn iterations_for(&self, parts: usize) -> usize {
+        self.max_iterations.unwrap_or_else(|| {
+            (DEFAULT_ITERATION_PARTS / parts.max(1))
+                .clamp(DEFAULT_MIN_ITERATIONS, DEFAULT_MAX_ITERATIONS)
+        })
+    }
 }
 
 /// Tolerance for "the step divides 360": steps are written to a few decimals in degrees.
@@ -280,7 +302,7 @@ impl NestSpec {
             mirror: self.mirror,
             time_limit_s,
             random_seed: self.random_seed.unwrap_or(DEFAULT_RANDOM_SEED),
-            max_iterations: self.max_iterations.unwrap_or(DEFAULT_MAX_ITERATIONS),
+            max_iterations: self.max_iterations,
         })
     }
 }
@@ -302,7 +324,10 @@ mod tests {
         assert_eq!(n.rotation, Rotation::Grain);
         assert_eq!(n.spacing_mm, DEFAULT_SPACING_MM);
         assert_eq!(n.sheets[0].count, None);
-        assert_eq!(n.max_iterations, DEFAULT_MAX_ITERATIONS);
+        assert_eq!(n.max_iterations, None);
+        assert_eq!(n.iterations_for(10), DEFAULT_MAX_ITERATIONS);
+        assert_eq!(n.iterations_for(384), DEFAULT_ITERATION_PARTS / 384);
+        assert_eq!(n.iterations_for(100_000), DEFAULT_MIN_ITERATIONS);
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub struct InstanceResult {
     pub unplaced: Vec<(u64, usize)>,
     /// Improvement iterations done.
     pub iterations: usize,
+    /// The time limit stopped the search before its iteration budget, so the solution
+    /// depends on the machine's speed.
+    pub time_limit_reached: bool,
 }
 
 /// Iterations of the improvement phase for `plateshell nest` (the time limit caps it).
@@ -379,5 +382,6 @@ pub fn nest_instance_within(
         sheets,
         unplaced,
         iterations: solved.iterations,
+        time_limit_reached: solved.time_capped,
     })
 }

@@ -12,8 +12,9 @@
 //! rotate by `rotation_deg` counter-clockwise about the frame origin, then translate by (x, y).
 //!
 //! Determinism: the improvement phase runs a fixed, seeded number of iterations
-//! (`max_iterations`); the time limit only caps it. The same job therefore gives the same layout
-//! on any machine fast enough to finish the iterations within the limit.
+//! (`max_iterations`, by default sized to the number of panels); the time limit only caps it,
+//! and says so in a `nest-time-limit` warning. The same job therefore gives the same layout on
+//! any machine fast enough to finish the iterations within the limit.
 
 mod bound;
 mod congruent;
@@ -111,8 +112,14 @@ pub struct NestSummary {
     /// Distinct outlines nested: panels of one shape in an allowed orientation, vertex for
     /// vertex within a micron (the pairs of a symmetric shell), count once.
     pub part_types: usize,
-    /// Improvement iterations done (equal to the budget unless the time limit stopped it).
+    /// Improvement iterations done (equal to the budget unless the time limit stopped it, or
+    /// the layout reached its lower bound first).
     pub iterations: usize,
+    /// The improvement budget, `max_iterations`.
+    pub max_iterations: usize,
+    /// The time limit stopped the search before its budget: the layout depends on the
+    /// machine's speed (a `nest-time-limit` warning says so).
+    pub time_limit_reached: bool,
     /// Search seed.
     pub random_seed: u64,
     /// Seconds spent (not part of the reproducible output).
@@ -321,8 +328,9 @@ fn nest_selected(
         clearance,
         min_bins: bounds.best(),
     };
+    let max_iterations = spec.iterations_for(selected.len());
     let budget = Budget {
-        max_iterations: spec.max_iterations,
+        max_iterations,
         time_limit_s: spec.time_limit_s,
         seed: spec.random_seed,
     };
@@ -377,6 +385,7 @@ fn nest_selected(
                 unplaced: Vec::new(),
                 fits_nowhere: Vec::new(),
                 iterations: 0,
+                time_capped: false,
                 time_s: 0.0,
             }
         }
@@ -441,6 +450,13 @@ fn nest_selected(
             );
         }
     }
+    if solved.time_capped {
+        diagnostics.push(time_limit_warning(
+            solved.iterations,
+            max_iterations,
+            spec.time_limit_s,
+        ));
+    }
     let placed_area: f64 = sheets
         .iter()
         .flat_map(|s| s.panels.iter())
@@ -463,6 +479,8 @@ fn nest_selected(
             clearance_mm: clearance,
             part_types: groups.len(),
             iterations: solved.iterations,
+            max_iterations,
+            time_limit_reached: solved.time_capped,
             random_seed: spec.random_seed,
             time_s: solved.time_s,
         },
@@ -527,6 +545,19 @@ fn fits_nowhere(panel: usize, part: &[DVec2], spec: &Nesting) -> Diagnostic {
         ),
     )
     .with_panels(vec![panel])
+}
+
+/// The warning that the time limit cut the search short, so the layout depends on the machine.
+fn time_limit_warning(done: usize, budget: usize, limit_s: f64) -> Diagnostic {
+    Diagnostic::new(
+        Level::Warning,
+        "nest-time-limit",
+        format!(
+            "time limit reached after {done} of {budget} iterations; the layout depends on the \
+             machine's speed (raise time_limit_s = {limit_s} or lower max_iterations for \
+             identical reruns)"
+        ),
+    )
 }
 
 /// The panels' labels, comma-separated.

@@ -282,6 +282,9 @@ pub struct Solved {
     pub fits_nowhere: Vec<usize>,
     /// Iterations done.
     pub iterations: usize,
+    /// The time limit stopped the search before its iteration budget: the layout then
+    /// depends on the machine's speed.
+    pub time_capped: bool,
     /// Seconds spent.
     pub time_s: f64,
 }
@@ -2910,11 +2913,13 @@ pub fn solve(
         area_bound
     };
     let mut iterations = 0;
+    let mut time_capped = false;
     while iterations < budget.max_iterations
         && sheets.len() > 1
         && !(best.1.is_empty() && best.0.len() <= lower_bound)
     {
         if start.elapsed().as_secs_f64() > budget.time_limit_s {
+            time_capped = true;
             break;
         }
         iterations += 1;
@@ -2988,6 +2993,7 @@ pub fn solve(
         unplaced,
         fits_nowhere,
         iterations,
+        time_capped,
         time_s: start.elapsed().as_secs_f64(),
     })
 }
