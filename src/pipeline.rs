@@ -271,6 +271,7 @@ pub fn write_outputs(
     let plates = outcome.plates.as_ref();
     let layout = outcome.layout.as_ref();
     let flat = ornament::flat_ornament(&job.ornament, &outcome.seeds);
+    let seed_panels = seed_panels(outcome);
     let shell = plates.map_or(mesh, |p| &p.mesh);
     // The writers are pure and independent, each file its own: all run in parallel, the
     // longest first.
@@ -305,7 +306,7 @@ pub fn write_outputs(
     }
     files.push(Box::new(|| {
         dir.write("ornament.svg", |mut w| {
-            ornament_svg::write_ornament_svg(&mut w, &flat)
+            ornament_svg::write_ornament_svg(&mut w, &flat, &seed_panels)
         })
     }));
     if let Some(p) = plates.filter(|_| options.stop == Stop::Everything) {
@@ -461,6 +462,20 @@ pub fn write_new_files(files: &[(PathBuf, String)]) -> Result<(), PipelineError>
         }
     }
     Ok(())
+}
+
+/// Per seed id, the panel it became (label, and whether the gate rejects it).
+fn seed_panels(outcome: &Outcome) -> Vec<Option<ornament_svg::SeedPanel>> {
+    let mesh = &outcome.planarized.mesh;
+    let seeds = mesh.panels.iter().map(|p| p.seed + 1).max().unwrap_or(0);
+    let mut out = vec![None; seeds];
+    for p in &mesh.panels {
+        out[p.seed] = Some(ornament_svg::SeedPanel {
+            label: panel_label(p.id),
+            rejected: !outcome.gate.is_buildable(p.id),
+        });
+    }
+    out
 }
 
 /// Writes a new file, refusing to overwrite one.

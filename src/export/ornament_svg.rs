@@ -1,6 +1,7 @@
 //! The flat ornament as SVG (`ornament.svg`, the paper's Fig. 10, left): the uv domain, each
 //! seed's Voronoi cell filled by the symmetry copy it came from, the seeds as dots labelled with
-//! their ids (what `[[ornament.adjust]]` refers to) and the region's border.
+//! their ids (what `[[ornament.adjust]]` refers to) and their panels' labels (what the
+//! diagnostics name), unbuildable panels in red, and the region's border.
 //!
 //! The drawing is 200 mm wide; u runs right and v up, both at the same scale. Numbers have
 //! fixed decimals and elements come in seed order, so the same job gives the same bytes.
@@ -29,8 +30,22 @@ fn num(x: f64) -> String {
     fixed(x, DECIMALS)
 }
 
-/// Writes `flat` as a standalone SVG document.
-pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result<()> {
+/// The panel a seed became, as the ornament shows it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SeedPanel {
+    /// The panel's label, `P-0001` ….
+    pub label: String,
+    /// The gate rejects the panel: its seed is the one to move.
+    pub rejected: bool,
+}
+
+/// Writes `flat` as a standalone SVG document; `panels[seed id]` is the panel the seed became
+/// (none for a seed that became no panel, or past the end).
+pub fn write_ornament_svg(
+    w: &mut impl Write,
+    flat: &FlatOrnament,
+    panels: &[Option<SeedPanel>],
+) -> io::Result<()> {
     let d = flat.domain;
     let (du, dv) = (d.width(), d.height());
     let s = if du > 0.0 {
@@ -123,9 +138,14 @@ pub fn write_ornament_svg(w: &mut impl Write, flat: &FlatOrnament) -> io::Result
     )?;
     for sd in &flat.seeds {
         let (x, y) = ((sd.uv.x - d.u[0]) * s, (d.v[1] - sd.uv.y) * s);
+        let (label, fill) = match panels.get(sd.id).and_then(Option::as_ref) {
+            Some(p) if p.rejected => (format!(" {}", p.label), r##" fill="#d62728""##),
+            Some(p) => (format!(" {}", p.label), ""),
+            None => (String::new(), ""),
+        };
         writeln!(
             w,
-            r#"<circle cx="{}" cy="{}" r="{}"/><text x="{}" y="{}">{}</text>"#,
+            r#"<circle cx="{}" cy="{}" r="{}"{fill}/><text x="{}" y="{}"{fill}>{}{label}</text>"#,
             num(x),
             num(y),
             num(r),

@@ -548,16 +548,34 @@ fn same_job_gives_the_same_svg_bytes() {
     let svg = || {
         let set = generate(&o, &Plane, &dom).unwrap();
         let mut out = Vec::new();
-        crate::export::ornament_svg::write_ornament_svg(&mut out, &flat_ornament(&o, &set))
-            .unwrap();
-        (set.seeds.len(), String::from_utf8(out).unwrap())
+        // The first seed became P-0001, rejected; the others no panel.
+        let mut panels = vec![None; set.seeds[0].id + 1];
+        panels[set.seeds[0].id] = Some(crate::export::ornament_svg::SeedPanel {
+            label: "P-0001".into(),
+            rejected: true,
+        });
+        crate::export::ornament_svg::write_ornament_svg(
+            &mut out,
+            &flat_ornament(&o, &set),
+            &panels,
+        )
+        .unwrap();
+        let ids = (set.seeds[0].id, set.seeds[1].id);
+        (set.seeds.len(), ids, String::from_utf8(out).unwrap())
     };
-    let (n, a) = svg();
-    let (_, b) = svg();
+    let (n, (first, second), a) = svg();
+    let (_, _, b) = svg();
     assert_eq!(a, b);
     assert_eq!(a.matches("<polygon id=\"cell-").count(), n);
     assert_eq!(a.matches("<circle").count(), n);
     assert!(a.contains("id=\"region\"") && a.contains("#d9d9d9"));
+    // The first seed carries its panel's label, in red as the panel is rejected; the next its
+    // id alone.
+    assert!(
+        a.contains(&format!(" fill=\"#d62728\">{first} P-0001</text>")),
+        "{a}"
+    );
+    assert!(a.contains(&format!(">{second}</text>")));
     assert!(!a.contains("NaN") && !a.contains("-0.000"));
 }
 

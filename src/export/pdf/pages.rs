@@ -491,7 +491,7 @@ impl Locator {
 }
 
 /// Rows in a panel cell's data column.
-const DATA_ROWS: usize = 6;
+const DATA_ROWS: usize = 7;
 /// Line pitch of the data rows at the largest text size (2.4 mm), mm.
 const DATA_LINE_MM: f64 = 3.0;
 
@@ -706,6 +706,8 @@ fn panel_cell(c: &mut Canvas, input: &AssemblyInput, cells: &Cells, id: usize, a
     };
     let rows: [(&str, String); DATA_ROWS] = [
         ("Panel", label.clone()),
+        // The seed id is what [[ornament.adjust]] takes.
+        ("Seed", panel.seed.to_string()),
         ("Sheet", sheet),
         ("Area", priced(fixed(plate.area_outer * 1e-6, 3) + " m²")),
         (
