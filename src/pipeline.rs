@@ -107,6 +107,8 @@ pub enum PipelineError {
 pub struct Outcome {
     /// The job's name.
     pub name: String,
+    /// What the job itself deserves a word on (texts the PDF cannot show, implausible sizes).
+    pub job_diagnostics: Vec<Diagnostic>,
     /// The neighbour strategy used.
     pub strategy: NeighbourStrategy,
     /// Bounding box and curvature figures of the surface over its domain.
@@ -128,7 +130,8 @@ pub struct Outcome {
 impl Outcome {
     /// Every diagnostic of every stage, in stage order.
     pub fn diagnostics(&self) -> Vec<Diagnostic> {
-        let mut all = self.seeds.diagnostics.clone();
+        let mut all = self.job_diagnostics.clone();
+        all.extend(self.seeds.diagnostics.iter().cloned());
         all.extend(self.planarized.mesh.diagnostics.iter().cloned());
         if let Some(p) = &self.plates {
             all.extend(p.diagnostics.iter().cloned());
@@ -144,6 +147,30 @@ impl Outcome {
     pub fn has_errors(&self) -> bool {
         has_errors(&self.diagnostics())
     }
+}
+
+/// The job's own warnings: title-block texts with a character the PDF's Helvetica cannot show
+/// (only when a PDF is written).
+fn job_diagnostics(job: &Job) -> Vec<Diagnostic> {
+    if job.fabricate.is_none() {
+        return Vec::new();
+    }
+    job.output
+        .pdf
+        .unprintable(&job.meta.name)
+        .into_iter()
+        .map(|(key, c)| {
+            Diagnostic::new(
+                Level::Warning,
+                "pdf-text-replaced",
+                format!(
+                    "{key}: {c:?} (U+{:04X}) is not in the PDF's font (Helvetica, Windows-1252 \
+                     letters and punctuation); it is drawn as ?",
+                    c as u32
+                ),
+            )
+        })
+        .collect()
 }
 
 struct Clock {
@@ -235,6 +262,7 @@ pub fn run(
     }
     Ok(Outcome {
         name: job.meta.name.clone(),
+        job_diagnostics: job_diagnostics(job),
         strategy,
         surface: summary,
         seeds,

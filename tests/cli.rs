@@ -378,3 +378,21 @@ fn diagnostics_go_to_stderr_and_quiet_keeps_the_errors() {
     assert!(stderr(&o).contains("error unbuildable-panel"));
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_title_text_the_font_lacks_is_drawn_as_a_question_mark_with_a_warning() {
+    let tmp = tempfile::tempdir().unwrap();
+    let job = format!(
+        "{SMALL_JOB}[fabricate]\nmaterial = \"clt-3\"\nmax_bevel_deg = 60\n[output.pdf]\n\
+         client = \"Stadt Zürich – Hochbau\"\ndrawn_by = \"Жанна\"\n"
+    );
+    fs::write(tmp.path().join("job.toml"), job).unwrap();
+    let o = plateshell(&["check", "job.toml"], tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning pdf-text-replaced: output.pdf.drawn_by: 'Ж' (U+0416)"),
+        "{err}"
+    );
+    assert!(!err.contains("output.pdf.client"), "{err}");
+}

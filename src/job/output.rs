@@ -97,34 +97,102 @@ pub struct PdfSpec {
 }
 
 impl PdfSpec {
-    /// Validates the texts: the PDF's builtin Helvetica shows Latin-1 only.
+    /// The texts by key (`project` is `project_default` when not given).
+    fn texts<'a>(&'a self, project_default: &'a str) -> [(&'static str, &'a str); 5] {
+        let or = |t: &'a Option<String>| t.as_deref().unwrap_or("");
+        [
+            (
+                "project",
+                self.project.as_deref().unwrap_or(project_default),
+            ),
+            ("client", or(&self.client)),
+            ("drawn_by", or(&self.drawn_by)),
+            ("date", or(&self.date)),
+            ("revision", or(&self.revision)),
+        ]
+    }
+
+    /// Validates the texts: a control character (a tab, a line break) has no place in a title
+    /// block.
     pub fn validate(&self) -> Result<(), Invalid> {
-        let texts = [
-            ("project", &self.project),
-            ("client", &self.client),
-            ("drawn_by", &self.drawn_by),
-            ("date", &self.date),
-            ("revision", &self.revision),
-        ];
-        for (key, text) in texts {
-            if let Some(t) = text {
-                if !t.chars().all(pdf_printable) {
-                    return Err(Invalid::new(
-                        format!("output.pdf.{key}"),
-                        format!("{t:?}"),
-                        "the PDF's Helvetica shows Latin-1 letters only (no Greek, no CJK, \
-                         no control characters)",
-                    ));
-                }
+        for (key, text) in self.texts("") {
+            if text.chars().any(char::is_control) {
+                return Err(Invalid::new(
+                    format!("output.pdf.{key}"),
+                    format!("{text:?}"),
+                    "a title block line has no control characters (tabs, line breaks)",
+                ));
             }
         }
         Ok(())
     }
+
+    /// Each text's first character the PDF's Helvetica cannot show (it is drawn `?`), by key,
+    /// as `(key, character)`; `project_default` is the job's name.
+    pub fn unprintable(&self, project_default: &str) -> Vec<(String, char)> {
+        self.texts(project_default)
+            .into_iter()
+            .filter_map(|(key, text)| {
+                let c = text.chars().find(|&c| !pdf_printable(c))?;
+                Some((format!("output.pdf.{key}"), c))
+            })
+            .collect()
+    }
 }
 
-/// Whether the builtin Helvetica (WinAnsi encoding) can show `c`: printable ASCII and Latin-1.
+/// The characters of Windows-1252 between 0x80 and 0x9F, by byte: the builtin fonts'
+/// WinAnsiEncoding puts typographic punctuation there (`–`, `—`, `…`, `„`, `€`); `None` where
+/// the code is unused.
+const WIN_ANSI_HIGH: [Option<char>; 32] = [
+    Some('€'),
+    None,
+    Some('‚'),
+    Some('ƒ'),
+    Some('„'),
+    Some('…'),
+    Some('†'),
+    Some('‡'),
+    Some('ˆ'),
+    Some('‰'),
+    Some('Š'),
+    Some('‹'),
+    Some('Œ'),
+    None,
+    Some('Ž'),
+    None,
+    None,
+    Some('‘'),
+    Some('’'),
+    Some('“'),
+    Some('”'),
+    Some('•'),
+    Some('–'),
+    Some('—'),
+    Some('˜'),
+    Some('™'),
+    Some('š'),
+    Some('›'),
+    Some('œ'),
+    None,
+    Some('ž'),
+    Some('Ÿ'),
+];
+
+/// The byte of `c` in WinAnsiEncoding (the builtin Helvetica's), if it has one: printable
+/// ASCII, Latin-1, and the typographic characters of Windows-1252.
+pub fn win_ansi(c: char) -> Option<u8> {
+    match c as u32 {
+        code @ (0x20..=0x7E | 0xA0..=0xFF) => u8::try_from(code).ok(),
+        _ => WIN_ANSI_HIGH
+            .iter()
+            .position(|&w| w == Some(c))
+            .and_then(|i| u8::try_from(0x80 + i).ok()),
+    }
+}
+
+/// Whether the builtin Helvetica (WinAnsi encoding) can show `c`.
 pub fn pdf_printable(c: char) -> bool {
-    matches!(c as u32, 0x20..=0x7E | 0xA0..=0xFF)
+    win_ansi(c).is_some()
 }
 
 /// Default `gross_area_step_mm`: CLT is priced by the enclosing rectangle rounded up to 50 mm.
@@ -249,8 +317,19 @@ mod tests {
         let s = spec("[pdf]\nclient = \"Stadt Zürich\"\npage = \"A4\"\n");
         assert_eq!(s.pdf.page, Some(PageSize::A4));
         assert!(s.validate().is_ok());
-        let e = spec("[pdf]\nproject = \"Ωmega\"\n").validate().unwrap_err();
-        assert_eq!(e.key, "output.pdf.project");
+        // A letter the font lacks is drawn `?` (a warning names it); a line break is refused.
+        let greek = spec("[pdf]\nproject = \"Ωmega – Halle\"\n");
+        assert!(greek.validate().is_ok());
+        assert_eq!(
+            greek.pdf.unprintable("job"),
+            vec![("output.pdf.project".to_string(), 'Ω')]
+        );
+        assert!(spec("[pdf]\nclient = \"A – B\"\n")
+            .pdf
+            .unprintable("job")
+            .is_empty());
+        let e = spec("[pdf]\nclient = \"A\\nB\"\n").validate().unwrap_err();
+        assert_eq!(e.key, "output.pdf.client");
         assert!(toml::from_str::<OutputSpec>("[pdf]\npage = \"A5\"\n").is_err());
     }
 }

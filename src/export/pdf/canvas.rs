@@ -131,15 +131,10 @@ fn path(out: &mut Vec<u8>, points: &[DVec2]) {
     }
 }
 
-/// The byte of `c` in WinAnsiEncoding (the builtin fonts' encoding), which for the characters
-/// Helvetica can show ([`crate::job::pdf_printable`]) is its Latin-1 code; anything else is
-/// `?`.
+/// The byte of `c` in WinAnsiEncoding (the builtin fonts' encoding, [`crate::job::win_ansi`]);
+/// a character Helvetica cannot show is `?`.
 fn win_ansi(c: char) -> u8 {
-    if crate::job::pdf_printable(c) {
-        c as u8
-    } else {
-        b'?'
-    }
+    crate::job::win_ansi(c).unwrap_or(b'?')
 }
 
 /// Appends `text` in WinAnsiEncoding as a literal PDF string: `(`, `)` and `\` escaped with a
@@ -506,9 +501,9 @@ mod tests {
         string(&mut out, "P-0001 +0.5° (a\\b) 100%");
         assert_eq!(out, b"(P-0001 +0.5\\260 \\(a\\\\b\\) 100%)".to_vec());
         out.clear();
-        // Outside Latin-1: shown as `?`.
-        string(&mut out, "αé");
-        assert_eq!(out, b"(?\\351)".to_vec());
+        // Outside Windows-1252: shown as `?`; its typographic characters keep their codes.
+        string(&mut out, "αé – … €");
+        assert_eq!(out, b"(?\\351 \\226 \\205 \\200)".to_vec());
     }
 
     /// How often each operator occurs in `c`'s content stream.
