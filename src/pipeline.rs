@@ -13,8 +13,10 @@ use crate::gate::Gate;
 use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec};
 use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError, SeedSet};
+use crate::planarize::PanelMesh;
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
 use crate::surface::{self, SurfaceSummary};
+use glam::DVec3;
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -173,6 +175,62 @@ fn job_diagnostics(job: &Job) -> Vec<Diagnostic> {
         .collect()
 }
 
+/// A shell smaller than this across, mm, is taken for a unit slip: no plate shell is the size
+/// of a hand, and a surface drawn in metres but read as `units = "mm"` is a thousandth of its
+/// size. (A scale model keeps its full-size geometry; `[fabricate] scale` shrinks the plates.)
+const MIN_SHELL_MM: f64 = 100.0;
+/// Plates thicker than this share of their typical panel's width are taken for a slip of
+/// units, scale or material: a plate that is more edge than face cannot be mitred.
+const MAX_THICKNESS_SHARE: f64 = 0.5;
+
+/// Warnings on implausible sizes, naming the key and the likely cause: a shell the size of a
+/// hand, plates thicker than half a panel's width.
+fn plausibility(
+    job: &Job,
+    mesh: &PanelMesh,
+    plates: Option<&fabricate::Plates>,
+) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let (lo, hi) = mesh.vertices.iter().map(|v| v.point).fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    let across = (hi - lo).length();
+    let units = job.meta.units.name();
+    if across.is_finite() && across < MIN_SHELL_MM {
+        out.push(Diagnostic::new(
+            Level::Warning,
+            "implausible-size",
+            format!(
+                "the shell is only {across:.1} mm across: is [job] units = \"{units}\" right for \
+                 this surface? (a surface drawn in metres needs units = \"m\")"
+            ),
+        ));
+    }
+    if let Some(p) = plates {
+        let mut widths: Vec<f64> = p
+            .plates
+            .iter()
+            .map(|pl| pl.area_outer.abs().sqrt())
+            .collect();
+        widths.sort_by(f64::total_cmp);
+        let typical = widths.get(widths.len() / 2).copied().unwrap_or(0.0);
+        if typical > 0.0 && p.thickness > MAX_THICKNESS_SHARE * typical {
+            out.push(Diagnostic::new(
+                Level::Warning,
+                "implausible-size",
+                format!(
+                    "the {:.0} mm plates are thicker than half the typical panel ({typical:.0} mm \
+                     across): check [job] units = \"{units}\", [fabricate] scale = {} and the \
+                     material",
+                    p.thickness, p.spec.scale
+                ),
+            ));
+        }
+    }
+    out
+}
+
 struct Clock {
     start: Instant,
     laps: Vec<(&'static str, f64)>,
@@ -262,7 +320,10 @@ pub fn run(
     }
     Ok(Outcome {
         name: job.meta.name.clone(),
-        job_diagnostics: job_diagnostics(job),
+        job_diagnostics: job_diagnostics(job)
+            .into_iter()
+            .chain(plausibility(job, &planarized.mesh, plates.as_ref()))
+            .collect(),
         strategy,
         surface: summary,
         seeds,

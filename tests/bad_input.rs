@@ -532,6 +532,11 @@ fn cases() -> Vec<Case> {
             format!("{SPHERE}[ornament]\nmax_seeds = 0\n"),
             &["ornament.max_seeds", "0"],
         ),
+        job(
+            "spacing in the wrong unit",
+            format!("{SPHERE}[ornament]\nspacing = 800\n"),
+            &["job.toml", "ornament.spacing = 800", "larger than the surface", "units"],
+        ),
         // --- nesting ---
         job(
             "nest without fabricate",

@@ -396,3 +396,23 @@ fn a_title_text_the_font_lacks_is_drawn_as_a_question_mark_with_a_warning() {
     );
     assert!(!err.contains("output.pdf.client"), "{err}");
 }
+
+#[test]
+fn a_surface_read_in_the_wrong_unit_is_warned_naming_the_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let job = SMALL_JOB.replace("units = \"m\"", "units = \"mm\"")
+        + "[fabricate]\nmaterial = \"clt-3\"\n";
+    fs::write(tmp.path().join("job.toml"), job).unwrap();
+    let o = plateshell(&["check", "job.toml"], tmp.path());
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning implausible-size: the shell is only")
+            && err.contains("units = \"mm\""),
+        "{err}"
+    );
+    assert!(err.contains("thicker than half the typical panel"), "{err}");
+    // The same shell in metres: no such warning.
+    fs::write(tmp.path().join("m.toml"), SMALL_JOB).unwrap();
+    let o = plateshell(&["check", "m.toml"], tmp.path());
+    assert!(!stderr(&o).contains("implausible-size"), "{}", stderr(&o));
+}

@@ -49,6 +49,15 @@ impl Units {
             Units::M => 1000.0,
         }
     }
+
+    /// The name as written in the job (`"mm"`, `"cm"`, `"m"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Mm => "mm",
+            Units::Cm => "cm",
+            Units::M => "m",
+        }
+    }
 }
 
 /// `[job]`: project metadata.

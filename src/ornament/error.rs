@@ -74,6 +74,23 @@ pub enum OrnamentError {
         /// What went wrong.
         detail: String,
     },
+    /// The spacing is larger than the surface: no two seeds fit along it (a spacing written in
+    /// the wrong unit, most often).
+    #[error(
+        "ornament.spacing = {spacing}: {spacing_mm:.0} mm, larger than the surface, which is \
+         about {width_mm:.0} × {height_mm:.0} mm along u × v; are [job] units right for this \
+         spacing?"
+    )]
+    SpacingExceedsSurface {
+        /// The spacing as written (job units).
+        spacing: f64,
+        /// The spacing, mm.
+        spacing_mm: f64,
+        /// The surface's mean extent along u, mm.
+        width_mm: f64,
+        /// The surface's mean extent along v, mm.
+        height_mm: f64,
+    },
     /// The pattern would be too large to be meant.
     #[error(
         "{key}: the ornament would have about {count} seeds (the limit is ornament.max_seeds = \

@@ -258,8 +258,17 @@ fn cells_for_spacing(
     let per_seed = area / distinct_in_cell(&p.motif, ops) as f64;
     // Hexagonal packing: a seed's area is (√3/2)·d² for neighbour distance d.
     let unit_mm = mm / (per_seed * 2.0 / 3f64.sqrt()).sqrt();
-    let nu = (domain.width() * su / unit_mm).round();
-    let nv = (domain.height() * sv / (unit_mm * p.lattice.row_height())).round();
+    let (width_mm, height_mm) = (domain.width() * su, domain.height() * sv);
+    if mm > width_mm.max(height_mm) {
+        return Err(OrnamentError::SpacingExceedsSurface {
+            spacing: written,
+            spacing_mm: mm,
+            width_mm,
+            height_mm,
+        });
+    }
+    let nu = (width_mm / unit_mm).round();
+    let nv = (height_mm / (unit_mm * p.lattice.row_height())).round();
     let est = nu.max(1.0) * nv.max(1.0) * (p.motif.len() * ops.len()) as f64;
     if !est.is_finite() || est > max_seeds as f64 {
         return Err(OrnamentError::TooManySeeds {
