@@ -11,6 +11,8 @@ use plateshell::pipeline::{self, Options, Stop};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -170,10 +172,12 @@ fn output_folder(dir: &Path, force: bool, inputs: &[PathBuf]) -> Result<OutputFo
 
 fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let job = plateshell::job::load(&a.job)?;
+    let interrupt = interrupt_on_ctrl_c(quiet);
     let options = Options {
         stop: Stop::Everything,
         neighbours: a.neighbours,
         timings: a.timings,
+        interrupt: Some(&interrupt),
     };
     let dir = a.output.unwrap_or_else(|| default_output(&a.job));
     let folder = output_folder(&dir, a.force, &job.inputs)?;
@@ -203,6 +207,7 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         stop: Stop::AfterPlates,
         neighbours: a.neighbours,
         timings: false,
+        interrupt: None,
     };
     let folder = a
         .output
@@ -221,6 +226,26 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         }
     }
     Ok(exit_code(&outcome))
+}
+
+/// A flag the first Ctrl-C sets: the nesting then stops after its current iteration and the
+/// run writes the best layout found so far (marked interrupted). A second Ctrl-C aborts at
+/// once, as without the handler. Without a handler (none could be installed) the flag stays
+/// clear and Ctrl-C aborts.
+fn interrupt_on_ctrl_c(quiet: bool) -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let seen = Arc::clone(&flag);
+    let _ = ctrlc::set_handler(move || {
+        if seen.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        if !quiet {
+            eprintln!(
+                "\nplateshell: stopping the nesting with the best layout so far (Ctrl-C again aborts)"
+            );
+        }
+    });
+    flag
 }
 
 /// The run's diagnostics on stderr, where a user looks for problems (`> log` keeps the
@@ -279,8 +304,11 @@ fn nest(a: NestArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let dir = a.output.unwrap_or_else(|| default_output(&a.instance));
     let folder = output_folder(&dir, a.force, std::slice::from_ref(&a.instance))?;
     let bar = ProgressBar::new(quiet);
+    let interrupt = interrupt_on_ctrl_c(quiet);
     let result =
-        pipeline::nest_instance_file(&a.instance, a.time_limit, a.seed, &|p| bar.show(&p))?;
+        pipeline::nest_instance_file(&a.instance, a.time_limit, a.seed, Some(&interrupt), &|p| {
+            bar.show(&p)
+        })?;
     bar.finish();
     pipeline::write_instance_outputs(folder, &result)?;
     if !quiet {

@@ -20,6 +20,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -38,13 +39,16 @@ pub enum Stop {
 
 /// How to run a job.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Options {
+pub struct Options<'a> {
     /// Where to stop.
     pub stop: Stop,
     /// Overrides `[planarize] neighbours`.
     pub neighbours: Option<NeighbourStrategy>,
     /// Record wall times into report.json (making it differ between runs).
     pub timings: bool,
+    /// Set from outside (the command's Ctrl-C) to stop the nesting search early and keep the
+    /// best layout found so far.
+    pub interrupt: Option<&'a AtomicBool>,
 }
 
 /// Why a job did not run to the end.
@@ -310,9 +314,13 @@ pub fn run(
         }
     };
     let layout = match (&plates, &job.nest, options.stop) {
-        (Some(p), Some(spec), Stop::Everything) => {
-            Some(nest::nest_plates(p, &gate, spec, progress))
-        }
+        (Some(p), Some(spec), Stop::Everything) => Some(nest::nest_plates(
+            p,
+            &gate,
+            spec,
+            progress,
+            options.interrupt,
+        )),
         _ => None,
     };
     if layout.is_some() {
@@ -486,13 +494,14 @@ pub fn nest_instance_file(
     path: &Path,
     time_limit_s: f64,
     seed: u64,
+    interrupt: Option<&AtomicBool>,
     progress: &dyn Fn(Progress),
 ) -> Result<nest::InstanceResult, PipelineError> {
     let json = std::fs::read_to_string(path).map_err(|source| PipelineError::Read {
         path: path.to_path_buf(),
         source,
     })?;
-    nest::nest_instance(&json, time_limit_s, seed, progress).map_err(|source| {
+    nest::nest_instance(&json, time_limit_s, seed, interrupt, progress).map_err(|source| {
         PipelineError::Instance {
             path: path.to_path_buf(),
             source,
@@ -527,6 +536,13 @@ pub fn instance_lines(result: &nest::InstanceResult) -> Vec<String> {
         lines.push(
             "warning nest-time-limit: the time limit stopped the search; the solution depends \
              on the machine's speed (--time-limit)"
+                .to_string(),
+        );
+    }
+    if result.interrupted {
+        lines.push(
+            "warning nest-interrupted: Ctrl-C stopped the search; the solution is the best \
+             found so far"
                 .to_string(),
         );
     }
@@ -601,6 +617,7 @@ pub fn compare(job: &Job) -> Result<Vec<(NeighbourStrategy, Outcome)>, PipelineE
                 stop: Stop::AfterPlates,
                 neighbours: Some(s),
                 timings: false,
+                interrupt: None,
             };
             run(job, &options, &|_| {}).map(|o| (s, o))
         })

@@ -416,3 +416,107 @@ fn a_surface_read_in_the_wrong_unit_is_warned_naming_the_key() {
     let o = plateshell(&["check", "m.toml"], tmp.path());
     assert!(!stderr(&o).contains("implausible-size"), "{}", stderr(&o));
 }
+
+/// Ctrl-C during a long nest: the search stops, the best layout so far is written and marked
+/// interrupted.
+#[test]
+fn ctrl_c_during_nesting_writes_the_best_layout_so_far() {
+    let tmp = tempfile::tempdir().unwrap();
+    let job = fs::read_to_string(repo().join("samples/saddle-roof.toml"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            if l.starts_with("max_iterations") {
+                "max_iterations = 100000\ntime_limit_s = 600".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    fs::write(tmp.path().join("job.toml"), job).unwrap();
+    let o = interrupted_after_3_s(&["run", "job.toml", "-o", "out"], tmp.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning nest-interrupted"),
+        "{}",
+        stderr(&o)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("out/report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["nesting"]["interrupted"], true);
+    assert!(tmp.path().join("out/cut/sheet-001.dxf").exists());
+}
+
+/// Runs plateshell with `args` in `cwd`, sends it SIGINT (Ctrl-C) after 3 s and waits for it.
+fn interrupted_after_3_s(args: &[&str], cwd: &Path) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_plateshell"))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    // Bounded: the search stops after its current iteration.
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        assert!(start.elapsed().as_secs() < 300, "the run did not stop");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// `plateshell nest` on an instance whose search runs for minutes: Ctrl-C stops it with the
+/// best solution so far and a warning.
+#[test]
+fn ctrl_c_during_an_instance_nest_writes_the_best_solution_so_far() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Irregular quadrilaterals whose area bound the search does not reach.
+    let mut state = 7u64;
+    let mut unit = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let items: Vec<serde_json::Value> = (0..60)
+        .map(|id| {
+            let (w, h) = (100.0 + 300.0 * unit(), 100.0 + 300.0 * unit());
+            let skew = 80.0 * unit();
+            serde_json::json!({
+                "id": id,
+                "demand": 2,
+                "orientation": { "rotation": { "mode": "stepped", "step": 90 }, "reflection_axes": [] },
+                "shape": { "type": "simple_polygon",
+                           "data": [[0.0, 0.0], [w, 0.0], [w + skew, h], [skew * 0.3, h * 0.8]] }
+            })
+        })
+        .collect();
+    let instance = serde_json::json!({
+        "name": "quads",
+        "min_item_separation": 2.0,
+        "items": items,
+        "bins": [{ "id": 0, "cost": 1, "stock": 100,
+                   "shape": { "type": "rectangle",
+                              "data": { "x_min": 0.0, "y_min": 0.0, "width": 1000.0, "height": 1000.0 } } }]
+    });
+    fs::write(tmp.path().join("inst.json"), instance.to_string()).unwrap();
+    let o = interrupted_after_3_s(
+        &["nest", "inst.json", "-o", "out", "--time-limit", "600"],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("warning nest-interrupted"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(tmp.path().join("out/solution.json").exists());
+}

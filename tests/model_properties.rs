@@ -31,6 +31,7 @@ fn check_job(job: &str, nurbs: Option<&str>) -> Result<(), TestCaseError> {
         stop: Stop::AfterPlates,
         neighbours: None,
         timings: false,
+        interrupt: None,
     };
     let outcome = match pipeline::run(&job, &options, &|_| {}) {
         Ok(o) => o,

@@ -3,7 +3,7 @@
 //! counts as collision. Run with `--ignored --nocapture` for the 10- and 20-square figures.
 
 use glam::DVec2;
-use plateshell::nest::nest_instance_within;
+use plateshell::nest::{nest_instance_within, Budget};
 use std::time::Instant;
 
 struct Lcg(u64);
@@ -103,7 +103,13 @@ fn run(squares: usize, iterations: usize, limit: f64) -> (usize, f64, f32) {
     let t = Instant::now();
     // When the best solution reached its final sheet count (seconds, iteration).
     let reached = std::cell::RefCell::new((usize::MAX, 0.0, 0));
-    let res = nest_instance_within(&json, iterations, limit, 1, &|p| {
+    let budget = Budget {
+        max_iterations: iterations,
+        time_limit_s: limit,
+        seed: 1,
+        interrupt: None,
+    };
+    let res = nest_instance_within(&json, budget, &|p| {
         let mut r = reached.borrow_mut();
         if p.sheets < r.0 {
             *r = (p.sheets, p.elapsed_s, p.iteration);

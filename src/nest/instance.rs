@@ -9,6 +9,7 @@ use crate::gate::outline_defect;
 use glam::DVec2;
 use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
 use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};
+use std::sync::atomic::AtomicBool;
 
 /// Why an instance cannot be nested.
 #[derive(Debug, thiserror::Error)]
@@ -43,6 +44,8 @@ pub struct InstanceResult {
     /// The time limit stopped the search before its iteration budget, so the solution
     /// depends on the machine's speed.
     pub time_limit_reached: bool,
+    /// An interruption (Ctrl-C) stopped the search: the solution is the best found so far.
+    pub interrupted: bool,
 }
 
 /// Iterations of the improvement phase for `plateshell nest` (the time limit caps it).
@@ -218,18 +221,23 @@ pub fn nest_instance(
     json: &str,
     time_limit_s: f64,
     seed: u64,
+    interrupt: Option<&AtomicBool>,
     progress: &dyn Fn(Progress),
 ) -> Result<InstanceResult, NestError> {
-    nest_instance_within(json, INSTANCE_MAX_ITERATIONS, time_limit_s, seed, progress)
+    let budget = Budget {
+        max_iterations: INSTANCE_MAX_ITERATIONS,
+        time_limit_s,
+        seed,
+        interrupt,
+    };
+    nest_instance_within(json, budget, progress)
 }
 
-/// [`nest_instance`] with at most `max_iterations` improvement rounds: with a time limit
-/// that is never reached, the result is the same on every machine.
+/// [`nest_instance`] within `budget`: with a time limit that is never reached and no
+/// interruption, the result is the same on every machine.
 pub fn nest_instance_within(
     json: &str,
-    max_iterations: usize,
-    time_limit_s: f64,
-    seed: u64,
+    budget: Budget,
     progress: &dyn Fn(Progress),
 ) -> Result<InstanceResult, NestError> {
     let instance = parse_instance(json)?;
@@ -307,15 +315,7 @@ pub fn nest_instance_within(
         clearance,
         min_bins: 0,
     };
-    let solved = search::solve(
-        &problem,
-        Budget {
-            max_iterations,
-            time_limit_s,
-            seed,
-        },
-        progress,
-    )?;
+    let solved = search::solve(&problem, budget, progress)?;
     let mut layouts = Vec::new();
     let mut sheets = Vec::new();
     let mut cost = 0;
@@ -383,5 +383,6 @@ pub fn nest_instance_within(
         unplaced,
         iterations: solved.iterations,
         time_limit_reached: solved.time_capped,
+        interrupted: solved.interrupted,
     })
 }

@@ -27,7 +27,7 @@ pub use instance::{
     nest_instance, nest_instance_within, parse_instance, InstanceResult, NestError,
     INSTANCE_MAX_ITERATIONS,
 };
-pub use search::Progress;
+pub use search::{Budget, Progress};
 
 use crate::diagnostics::{Diagnostic, Level};
 use crate::export::labels::panel_label;
@@ -36,8 +36,9 @@ use crate::gate::Gate;
 use crate::job::{Nesting, Rotation};
 use glam::DVec2;
 use jagua_rs::io::ext_repr::ExtShape;
-use search::{BinType, Budget, Orientation, PartType, Problem};
+use search::{BinType, Orientation, PartType, Problem};
 use serde::Serialize;
+use std::sync::atomic::AtomicBool;
 
 /// Angles per turn sampled for `rotation = "free"` (and jagua-rs `continuous` rotation), besides
 /// each part's minimum-area-rectangle alignments: every 15°.
@@ -120,6 +121,9 @@ pub struct NestSummary {
     /// The time limit stopped the search before its budget: the layout depends on the
     /// machine's speed (a `nest-time-limit` warning says so).
     pub time_limit_reached: bool,
+    /// Ctrl-C stopped the search: the layout is the best found so far, not the job's
+    /// reproducible result (a `nest-interrupted` warning says so).
+    pub interrupted: bool,
     /// Search seed.
     pub random_seed: u64,
     /// Seconds spent (not part of the reproducible output).
@@ -226,17 +230,18 @@ pub fn nest_plates(
     gate: &Gate,
     spec: &Nesting,
     progress: &dyn Fn(Progress),
+    interrupt: Option<&AtomicBool>,
 ) -> Layout {
     let parts = footprints(plates);
     let buildable: Vec<usize> = (0..parts.len()).filter(|&p| gate.is_buildable(p)).collect();
-    nest_selected(&parts, &buildable, spec, progress)
+    nest_selected(&parts, &buildable, spec, progress, interrupt)
 }
 
 /// [`nest_plates`] for plain footprints (panel id = index), counter-clockwise, mm: every part
 /// is nested.
 pub fn nest_parts(parts: &[Vec<DVec2>], spec: &Nesting, progress: &dyn Fn(Progress)) -> Layout {
     let all: Vec<usize> = (0..parts.len()).collect();
-    nest_selected(parts, &all, spec, progress)
+    nest_selected(parts, &all, spec, progress, None)
 }
 
 /// Nests the parts whose ids (indices into `parts`, ascending) are `selected`; the layout has
@@ -246,6 +251,7 @@ fn nest_selected(
     selected: &[usize],
     spec: &Nesting,
     progress: &dyn Fn(Progress),
+    interrupt: Option<&AtomicBool>,
 ) -> Layout {
     let s = spec.spacing_mm;
     let m = spec.edge_margin_mm;
@@ -333,6 +339,7 @@ fn nest_selected(
         max_iterations,
         time_limit_s: spec.time_limit_s,
         seed: spec.random_seed,
+        interrupt,
     };
     let mut diagnostics = Vec::new();
     let solved = match search::solve(&problem, budget, progress) {
@@ -386,6 +393,7 @@ fn nest_selected(
                 fits_nowhere: Vec::new(),
                 iterations: 0,
                 time_capped: false,
+                interrupted: false,
                 time_s: 0.0,
             }
         }
@@ -450,6 +458,17 @@ fn nest_selected(
             );
         }
     }
+    if solved.interrupted {
+        diagnostics.push(Diagnostic::new(
+            Level::Warning,
+            "nest-interrupted",
+            format!(
+                "interrupted after {} of {max_iterations} iterations: the layout is the best \
+                 found so far, not the job's reproducible result",
+                solved.iterations
+            ),
+        ));
+    }
     if solved.time_capped {
         diagnostics.push(time_limit_warning(
             solved.iterations,
@@ -481,6 +500,7 @@ fn nest_selected(
             iterations: solved.iterations,
             max_iterations,
             time_limit_reached: solved.time_capped,
+            interrupted: solved.interrupted,
             random_seed: spec.random_seed,
             time_s: solved.time_s,
         },

@@ -34,6 +34,7 @@ use jagua_rs::io::import::Importer;
 use rayon::prelude::*;
 use std::collections::{BinaryHeap, VecDeque};
 use std::ops::RangeInclusive;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -223,13 +224,15 @@ pub struct Problem {
 
 /// The search budget.
 #[derive(Debug, Clone, Copy)]
-pub struct Budget {
+pub struct Budget<'a> {
     /// Improvement iterations.
     pub max_iterations: usize,
     /// Wall-clock cap, s.
     pub time_limit_s: f64,
     /// Seed.
     pub seed: u64,
+    /// Set from outside (Ctrl-C) to stop the improvement and keep the best layout so far.
+    pub interrupt: Option<&'a AtomicBool>,
 }
 
 /// One placed copy.
@@ -285,6 +288,8 @@ pub struct Solved {
     /// The time limit stopped the search before its iteration budget: the layout then
     /// depends on the machine's speed.
     pub time_capped: bool,
+    /// An interrupt stopped the search: the layout is the best found so far.
+    pub interrupted: bool,
     /// Seconds spent.
     pub time_s: f64,
 }
@@ -2852,7 +2857,7 @@ fn better(a: (usize, u64, usize, f64, f64), b: (usize, u64, usize, f64, f64)) ->
 /// Solves `problem` (pure apart from the clock for the time cap).
 pub fn solve(
     problem: &Problem,
-    budget: Budget,
+    budget: Budget<'_>,
     progress: &dyn Fn(Progress),
 ) -> Result<Solved, SetupError> {
     let start = Instant::now();
@@ -2914,10 +2919,15 @@ pub fn solve(
     };
     let mut iterations = 0;
     let mut time_capped = false;
+    let mut interrupted = false;
     while iterations < budget.max_iterations
         && sheets.len() > 1
         && !(best.1.is_empty() && best.0.len() <= lower_bound)
     {
+        if budget.interrupt.is_some_and(|i| i.load(Ordering::Relaxed)) {
+            interrupted = true;
+            break;
+        }
         if start.elapsed().as_secs_f64() > budget.time_limit_s {
             time_capped = true;
             break;
@@ -2994,6 +3004,7 @@ pub fn solve(
         fits_nowhere,
         iterations,
         time_capped,
+        interrupted,
         time_s: start.elapsed().as_secs_f64(),
     })
 }

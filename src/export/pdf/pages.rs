@@ -164,9 +164,13 @@ fn cover(input: &AssemblyInput, frame: &Frame) -> PageDraft {
         Align::Left,
         false,
     );
-    let sheets = input
-        .layout
-        .map_or("-".to_string(), |l| l.summary.sheets_used.to_string());
+    let sheets = input.layout.map_or("-".to_string(), |l| {
+        let mut text = l.summary.sheets_used.to_string();
+        if l.summary.interrupted {
+            text.push_str(" (nesting interrupted: the best layout so far)");
+        }
+        text
+    });
     let utilization = input.layout.map_or("-".to_string(), |l| {
         format!("{:.1} %", 100.0 * l.summary.utilization)
     });
