@@ -7,7 +7,9 @@
 use crate::diagnostics::{has_errors, Diagnostic, Level};
 use crate::export::folder::{OutputError, OutputFolder};
 use crate::export::labels::panel_label;
-use crate::export::{bom, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report};
+use crate::export::{
+    bom, bom_xlsx, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report,
+};
 use crate::fabricate::{self, Plates};
 use crate::gate::Gate;
 use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec};
@@ -433,7 +435,7 @@ pub fn write_outputs(
 /// Writes one or more output files.
 type FileWriter<'a> = Box<dyn FnOnce() -> Result<(), OutputError> + Send + 'a>;
 
-/// The bill of materials, `bom/*.csv`.
+/// The bill of materials, `bom/*.csv` and `bom/bom.xlsx`.
 fn write_bom(
     folder: &OutputFolder,
     job: &Job,
@@ -448,7 +450,10 @@ fn write_bom(
     panels?;
     edges?;
     folder.write("bom/sheets.csv", |w| bom::write_sheets_csv(w, &bom))?;
-    folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))
+    folder.write("bom/summary.csv", |w| bom::write_summary_csv(w, &bom))?;
+    folder.write("bom/bom.xlsx", |w| {
+        bom_xlsx::write_bom_xlsx(w, &bom, &job.meta.name)
+    })
 }
 
 /// nest.json and the cut files: per used sheet `cut/sheet-001.dxf` and `cut/sheet-001.svg` …,

@@ -59,7 +59,23 @@ impl<const D: usize> Fixed<D> {
 
 impl<const D: usize> Serialize for Fixed<D> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&self.text())
+        s.serialize_newtype_struct(DECIMAL, &self.text())
+    }
+}
+
+/// The newtype name under which decimal cells ([`Fixed`], [`Decimal`]) serialize their text:
+/// CSV writes the text, and the spreadsheet writer (`bom_xlsx`) knows the cell is a number
+/// with as many decimals as the text has.
+pub const DECIMAL: &str = "plateshell::Decimal";
+
+/// A number already written with its decimals (summary.csv's `value`: the decimals depend on
+/// the unit); an empty text when undefined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decimal(pub String);
+
+impl Serialize for Decimal {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_newtype_struct(DECIMAL, &self.0)
     }
 }
 
@@ -169,7 +185,7 @@ pub struct SummaryRow {
     /// Sub-class: the stock name for `sheets`, the bevel class for `cut_length`; else empty.
     pub class: String,
     /// The figure, with the decimals of its unit (counts 0, m 4, m² 6, m³ 9, kg 3, % 2).
-    pub value: String,
+    pub value: Decimal,
     /// `count`, `m`, `m2`, `m3`, `kg` or `pct`.
     pub unit: &'static str,
 }
@@ -482,7 +498,7 @@ fn summary_rows(
     let row = |figure, class: &str, value: String, unit| SummaryRow {
         figure,
         class: class.to_string(),
-        value,
+        value: Decimal(value),
         unit,
     };
     let count = |n: usize| n.to_string();
@@ -659,7 +675,7 @@ mod tests {
         let summary = SummaryRow {
             figure: "",
             class: String::new(),
-            value: String::new(),
+            value: Decimal(String::new()),
             unit: "",
         };
         assert_eq!(derived_header(&summary), SUMMARY_COLUMNS.join(","));

@@ -2,6 +2,7 @@
 //! decides paths; writers never touch the file system.
 
 pub mod bom;
+pub mod bom_xlsx;
 pub mod dxf;
 pub mod folder;
 pub mod labels;
