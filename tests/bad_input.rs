@@ -320,6 +320,22 @@ fn cases() -> Vec<Case> {
             &["surface.expr", "ln(x)"],
         ),
         job(
+            "height field of 20,000 terms",
+            format!(
+                "[surface]\ntype = \"height_field\"\nexpr = \"{}\"\n",
+                vec!["x"; 20_000].join("+")
+            ),
+            &["surface.expr", "\"x+x+x", "at most 10000"],
+        ),
+        job(
+            "height field with 50 unclosed sin(",
+            format!(
+                "[surface]\ntype = \"height_field\"\nexpr = \"{}x\"\n",
+                "sin(".repeat(50)
+            ),
+            &["surface.expr", "missing ')'"],
+        ),
+        job(
             "empty height field",
             "[surface]\ntype = \"height_field\"\nexpr = \"\"\n",
             &["surface.expr"],

@@ -520,3 +520,28 @@ fn ctrl_c_during_an_instance_nest_writes_the_best_solution_so_far() {
     );
     assert!(tmp.path().join("out/solution.json").exists());
 }
+
+/// Height fields of any depth and length load at once: a 100-term sum, a product of 60
+/// factors and `sin` nested 50 deep (each once overflowed the stack or took seconds and GB).
+#[test]
+fn height_fields_of_any_depth_load_and_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sum = format!("({})/100", vec!["x"; 100].join("+"));
+    let product = format!("0.5*{}", vec!["x"; 60].join("*"));
+    let nested = format!("0.3*{}x{}", "sin(".repeat(50), ")".repeat(50));
+    for expr in [sum, product, nested] {
+        let job = format!(
+            "[surface]\ntype = \"height_field\"\nexpr = \"{expr}\"\n\
+             [surface.domain]\nu = [-1.0, 1.0]\nv = [-1.0, 1.0]\n\
+             [ornament]\nlattice = \"hex\"\ncells = [4, 4]\n"
+        );
+        fs::write(tmp.path().join("job.toml"), job).unwrap();
+        let o = plateshell(&["check", "job.toml"], tmp.path());
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{expr}: {:?} {}",
+            o.status,
+            stderr(&o)
+        );
+    }
+}

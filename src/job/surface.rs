@@ -335,7 +335,7 @@ impl SurfaceSpec {
             SurfaceType::HeightField => {
                 let text = self.expr.as_deref().unwrap_or_default();
                 let h = HeightField::new(text, len, center)
-                    .map_err(|e| Invalid::new(key("expr"), format!("{text:?}"), e.to_string()))?;
+                    .map_err(|e| Invalid::new(key("expr"), quoted_excerpt(text), e.to_string()))?;
                 SurfaceKind::HeightField(h)
             }
             SurfaceType::Nurbs => return Err(Invalid::new(
@@ -452,6 +452,18 @@ fn check_finite(h: &HeightField, d: &UvDomain) -> Result<(), Invalid> {
         }
     }
     Ok(())
+}
+
+/// Characters of an expression an error line quotes: enough to recognise it.
+const QUOTED_EXPR_CHARS: usize = 60;
+
+/// `text` quoted, its first [`QUOTED_EXPR_CHARS`] characters and `…` when longer.
+fn quoted_excerpt(text: &str) -> String {
+    if text.chars().count() <= QUOTED_EXPR_CHARS {
+        return format!("{text:?}");
+    }
+    let head: String = text.chars().take(QUOTED_EXPR_CHARS).collect();
+    format!("{head:?}…")
 }
 
 #[cfg(test)]

@@ -1,39 +1,20 @@
-//! Height field z = f(x, y) from an expression, with symbolic derivatives (exmex).
+//! Height field z = f(x, y) from an expression ([`expr`](super::expr)), with exact derivatives.
 //!
 //! The expression is written in job units: with `unit_mm` mm per unit, the surface in mm is
 //! z(X, Y) = unit·f(X/unit, Y/unit), so z_X = f_x, z_XX = f_xx / unit, and so on.
 
 use super::analytic::graph;
+use super::expr::{Expr, ParseError};
 use super::{Derivatives, Surface, UvDomain};
-use exmex::prelude::*;
 use glam::DVec3;
 
-/// Why an expression cannot be a height field.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExprError {
-    /// The text does not parse (or cannot be differentiated).
-    #[error("does not parse as an expression in x and y: {0}")]
-    Parse(String),
-    /// A variable other than x and y.
-    #[error("uses the variable `{0}`; only x and y are allowed")]
-    UnknownVariable(String),
-}
-
-/// z = f(x, y) with f, its first and its second partial derivatives parsed once.
+/// z = f(x, y), parsed once; f and its derivatives come from one jet evaluation.
 #[derive(Debug, Clone)]
 pub struct HeightField {
     expr: String,
     unit_mm: f64,
     center: DVec3,
-    /// f, f_x, f_y, f_xx, f_xy, f_yy.
-    terms: [Term; 6],
-}
-
-/// One derivative of f: an expression, or the constant 0 where f does not depend on a variable.
-#[derive(Debug, Clone)]
-enum Term {
-    Zero,
-    Expr(Box<FlatEx<f64>>),
+    f: Expr,
 }
 
 impl PartialEq for HeightField {
@@ -43,22 +24,13 @@ impl PartialEq for HeightField {
 }
 
 impl HeightField {
-    /// Parses `expr` (variables x and y, in job units of `unit_mm` mm) and differentiates it.
-    pub fn new(expr: &str, unit_mm: f64, center: DVec3) -> Result<Self, ExprError> {
-        let f = FlatEx::<f64>::parse(expr).map_err(|e| ExprError::Parse(one_line(&e)))?;
-        if let Some(bad) = f.var_names().iter().find(|n| *n != "x" && *n != "y") {
-            return Err(ExprError::UnknownVariable(bad.clone()));
-        }
-        let fx = partial(&Term::Expr(Box::new(f.clone())), "x")?;
-        let fy = partial(&Term::Expr(Box::new(f.clone())), "y")?;
-        let fxx = partial(&fx, "x")?;
-        let fxy = partial(&fx, "y")?;
-        let fyy = partial(&fy, "y")?;
+    /// Parses `expr` (variables x and y, in job units of `unit_mm` mm).
+    pub fn new(expr: &str, unit_mm: f64, center: DVec3) -> Result<Self, ParseError> {
         Ok(HeightField {
             expr: expr.to_string(),
             unit_mm,
             center,
-            terms: [Term::Expr(Box::new(f)), fx, fy, fxx, fxy, fyy],
+            f: Expr::parse(expr)?,
         })
     }
 
@@ -71,29 +43,19 @@ impl HeightField {
     pub fn expr(&self) -> &str {
         &self.expr
     }
-
-    /// f, f_x, …, f_yy at (x, y) in job units; a term whose evaluation fails is NaN, which the
-    /// differential geometry reports as a degenerate point.
-    fn eval_terms(&self, x: f64, y: f64) -> [f64; 6] {
-        let mut out = [0.0; 6];
-        for (o, t) in out.iter_mut().zip(&self.terms) {
-            if let Term::Expr(e) = t {
-                *o = eval_xy(e, x, y);
-            }
-        }
-        out
-    }
 }
 
 impl Surface for HeightField {
     fn eval(&self, u: f64, v: f64) -> Derivatives {
         let s = self.unit_mm;
-        let t = self.eval_terms(u / s, v / s);
+        // A value the expression cannot take there (a pole, a root of a negative) is NaN,
+        // which the differential geometry reports as a degenerate point.
+        let j = self.f.eval(u / s, v / s);
         graph(
             self.center,
             u,
             v,
-            [s * t[0], t[1], t[2], t[3] / s, t[4] / s, t[5] / s],
+            [s * j.v, j.dx, j.dy, j.dxx / s, j.dxy / s, j.dyy / s],
         )
     }
 
@@ -103,38 +65,6 @@ impl Surface for HeightField {
             v: [f64::NEG_INFINITY, f64::INFINITY],
         }
     }
-}
-
-/// ∂term/∂var; zero when the term does not use the variable.
-fn partial(term: &Term, var: &str) -> Result<Term, ExprError> {
-    let Term::Expr(e) = term else {
-        return Ok(Term::Zero);
-    };
-    let Some(i) = e.var_names().iter().position(|n| n == var) else {
-        return Ok(Term::Zero);
-    };
-    (**e)
-        .clone()
-        .partial(i)
-        .map(|d| Term::Expr(Box::new(d)))
-        .map_err(|err| ExprError::Parse(one_line(&err)))
-}
-
-/// Evaluates `e` with its variables (x and/or y, in its own order) bound.
-fn eval_xy(e: &FlatEx<f64>, x: f64, y: f64) -> f64 {
-    let args: Vec<f64> = e
-        .var_names()
-        .iter()
-        .map(|n| if n == "x" { x } else { y })
-        .collect();
-    e.eval(&args).unwrap_or(f64::NAN)
-}
-
-fn one_line(e: &impl std::fmt::Display) -> String {
-    e.to_string()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 #[cfg(test)]
@@ -192,11 +122,11 @@ mod tests {
     #[test]
     fn rejects_bad_expressions() {
         assert!(
-            matches!(HeightField::new("x*t", 1.0, DVec3::ZERO), Err(ExprError::UnknownVariable(v)) if v == "t")
+            matches!(HeightField::new("x*t", 1.0, DVec3::ZERO), Err(ParseError::UnknownVariable(v)) if v == "t")
         );
         assert!(matches!(
             HeightField::new("x*(y", 1.0, DVec3::ZERO),
-            Err(ExprError::Parse(_))
+            Err(ParseError::Syntax { .. })
         ));
     }
 }

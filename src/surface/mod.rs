@@ -14,13 +14,15 @@
 
 pub mod analytic;
 pub mod diffgeo;
+pub mod expr;
 pub mod height_field;
 pub mod nurbs;
 mod summary;
 
 pub use analytic::{Ellipsoid, Hypar, MonkeySaddle, Paraboloid, Sphere, Torus};
 pub use diffgeo::{local_geometry, CurvatureClass, DegenerateNormal, LocalGeometry};
-pub use height_field::{ExprError, HeightField};
+pub use expr::ParseError as ExprError;
+pub use height_field::HeightField;
 pub use nurbs::{Nurbs, NurbsError};
 pub use summary::{summary, Range, SurfaceSummary};
 
