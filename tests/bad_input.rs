@@ -718,6 +718,21 @@ fn cases() -> Vec<Case> {
             good_instance(|v| v["items"][0]["shape"]["type"] = "circle".into()),
             &["inst.json", "circle"],
         ),
+        // A refusal after the output folder was started leaves no folder it created.
+        Case {
+            name: "refused run into new nested folders",
+            files: vec![("job.toml", format!("{SPHERE}[ornament]\nspacing = 800\n"))],
+            args: args(&["run", "job.toml", "-o", "new/deeper/out"]),
+            expect: Expect::Refused,
+            needles: vec!["ornament.spacing = 800"],
+        },
+        Case {
+            name: "missing instance into new nested folders",
+            files: vec![],
+            args: args(&["nest", "inst.json", "-o", "new/deeper/out"]),
+            expect: Expect::Refused,
+            needles: vec!["inst.json", "cannot read"],
+        },
         Case {
             name: "instance file missing",
             files: vec![],

@@ -8,6 +8,12 @@
 //! else — the job file, a surface file, the user's notes, a file added after the last run — is
 //! refused before any work. `force` replaces such a folder anyway, but never one that holds a
 //! job's own input files or the current folder.
+//!
+//! Durability: every file and folder is flushed to disk (fsync) before the rename, and the
+//! parent after it, so "wrote DIR" survives a power cut; a write error that only the flush
+//! reveals fails the run. A lock file beside the target (`.NAME.lock`, holding the process
+//! id) keeps two runs from writing one folder at once: the second is refused with one line.
+//! A refused or failed run leaves nothing behind, not even the parent folders it created.
 
 use std::collections::BTreeSet;
 use std::fs;
@@ -68,6 +74,17 @@ pub enum OutputError {
         /// The input file.
         input: PathBuf,
     },
+    /// Another live run is writing the same output folder.
+    #[error(
+        "{path}: another plateshell run (process {pid}) is writing this folder; wait for it to \
+         finish or choose another -o"
+    )]
+    Busy {
+        /// The output folder.
+        path: PathBuf,
+        /// The other run's process id.
+        pid: u32,
+    },
     /// The output folder is the current folder or one of its parents.
     #[error(
         "{path}: is the current folder or holds it, which a run cannot replace; choose a new \
@@ -91,6 +108,11 @@ fn io_at(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
 pub struct OutputFolder {
     target: PathBuf,
     staging: PathBuf,
+    /// `.NAME.lock` beside the target, ours until drop.
+    lock: PathBuf,
+    /// Folders this run created on the way to the target, deepest last: removed again when
+    /// the run does not commit.
+    created: Vec<PathBuf>,
     written: Mutex<BTreeSet<String>>,
     committed: bool,
 }
@@ -116,22 +138,72 @@ impl OutputFolder {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        fs::create_dir_all(&parent).map_err(io_at(&parent))?;
+        let created = create_parents(&parent)?;
         let name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "out".to_string());
+        // From here on the folder (and its parents) are cleaned up by drop.
+        let mut folder = OutputFolder {
+            target: target.to_path_buf(),
+            // Set once created: drop removes only what this run made.
+            staging: PathBuf::new(),
+            lock: parent.join(format!(".{name}.lock")),
+            created,
+            written: Mutex::new(BTreeSet::new()),
+            committed: false,
+        };
+        folder.take_lock()?;
         remove_dead_staging(&parent, &name);
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if staging.exists() {
             fs::remove_dir_all(&staging).map_err(io_at(&staging))?;
         }
         fs::create_dir(&staging).map_err(io_at(&staging))?;
-        Ok(OutputFolder {
-            target: target.to_path_buf(),
-            staging,
-            written: Mutex::new(BTreeSet::new()),
-            committed: false,
+        folder.staging = staging;
+        Ok(folder)
+    }
+
+    /// Creates the lock file, or takes over one whose process no longer runs; refused while
+    /// a live run holds it. The lock is `self.lock` only once this returns `Ok`.
+    fn take_lock(&mut self) -> Result<(), OutputError> {
+        let lock = std::mem::take(&mut self.lock);
+        for _ in 0..2 {
+            match fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&lock)
+            {
+                Ok(mut file) => {
+                    let pid = std::process::id().to_string();
+                    file.write_all(pid.as_bytes()).map_err(io_at(&lock))?;
+                    self.lock = lock;
+                    return Ok(());
+                }
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
+                    let holder = fs::read_to_string(&lock)
+                        .ok()
+                        .and_then(|t| t.trim().parse::<u32>().ok());
+                    match holder {
+                        Some(pid) if process_runs(pid) => {
+                            return Err(OutputError::Busy {
+                                path: self.target.clone(),
+                                pid,
+                            })
+                        }
+                        // A killed run's lock (or one being written this instant: the retry
+                        // then meets it as live or finds it gone).
+                        _ => {
+                            let _ = fs::remove_file(&lock);
+                        }
+                    }
+                }
+                Err(e) => return Err(io_at(&lock)(e)),
+            }
+        }
+        Err(OutputError::Busy {
+            path: self.target.clone(),
+            pid: 0,
         })
     }
 
@@ -147,7 +219,10 @@ impl OutputFolder {
         let file = fs::File::create(&path).map_err(io_at(&path))?;
         let mut w = BufWriter::new(file);
         write(&mut w).map_err(io_at(&path))?;
-        w.flush().map_err(io_at(&path))?;
+        let file = w.into_inner().map_err(|e| io_at(&path)(e.into_error()))?;
+        // On disk before the folder is renamed into place; an error the kernel only reports
+        // now (a full disk, EIO) fails the run instead of leaving an empty file.
+        file.sync_all().map_err(io_at(&path))?;
         self.written
             .lock()
             .unwrap_or_else(|e| e.into_inner())
@@ -164,25 +239,79 @@ impl OutputFolder {
             .chain(written.iter().map(String::as_str))
             .map(|line| format!("{line}\n"))
             .collect();
-        fs::write(&manifest, text).map_err(io_at(&manifest))?;
+        fs::File::create(&manifest)
+            .and_then(|mut f| {
+                f.write_all(text.as_bytes())?;
+                f.sync_all()
+            })
+            .map_err(io_at(&manifest))?;
+        sync_folders(&self.staging, &written)?;
         let target = self.target.clone();
-        if target.exists() {
-            let old = self.staging.with_extension("old");
-            // A run killed between its two renames left the output before the target in
-            // `.old`; the target is complete again, so that copy is stale (and would make the
-            // rename below fail on a non-empty folder).
-            if old.exists() {
-                fs::remove_dir_all(&old).map_err(io_at(&old))?;
-            }
-            fs::rename(&target, &old).map_err(io_at(&target))?;
-            fs::rename(&self.staging, &target).map_err(io_at(&target))?;
+        // `.NAME.old`: the previous output while the new one moves in. A run killed between
+        // the two renames leaves it (and no target); it is stale once a target is in place.
+        let old = self.staging.with_extension("old");
+        if old.exists() {
             fs::remove_dir_all(&old).map_err(io_at(&old))?;
-        } else {
-            fs::rename(&self.staging, &target).map_err(io_at(&target))?;
         }
+        if target.exists() {
+            fs::rename(&target, &old).map_err(io_at(&target))?;
+        }
+        fs::rename(&self.staging, &target).map_err(io_at(&target))?;
         self.committed = true;
+        if let Some(parent) = target.parent() {
+            sync_folder(if parent.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                parent
+            })?;
+        }
+        if old.exists() {
+            fs::remove_dir_all(&old).map_err(io_at(&old))?;
+        }
         Ok(target)
     }
+}
+
+/// Creates `dir` and its missing ancestors; returns those it created, outermost first.
+fn create_parents(dir: &Path) -> Result<Vec<PathBuf>, OutputError> {
+    let missing: Vec<PathBuf> = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    fs::create_dir_all(dir).map_err(io_at(dir))?;
+    Ok(missing.into_iter().rev().collect())
+}
+
+/// Flushes `dir`'s entries (its files' names) to disk.
+fn sync_folder(dir: &Path) -> Result<(), OutputError> {
+    fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .map_err(io_at(dir))
+}
+
+/// Flushes the staging folder and every subfolder the written files are in.
+fn sync_folders(staging: &Path, written: &BTreeSet<String>) -> Result<(), OutputError> {
+    let mut folders: BTreeSet<PathBuf> = BTreeSet::new();
+    for file in written {
+        let mut dir = Path::new(file).parent();
+        while let Some(d) = dir.filter(|d| !d.as_os_str().is_empty()) {
+            folders.insert(staging.join(d));
+            dir = d.parent();
+        }
+    }
+    // Deepest first, then the staging folder itself.
+    for dir in folders.iter().rev() {
+        sync_folder(dir)?;
+    }
+    sync_folder(staging)
+}
+
+/// Whether process `pid` runs; `true` where that cannot be checked (no `/proc`), so a lock
+/// is never taken from a run that may be alive.
+fn process_runs(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.join("self").is_dir() || proc.join(pid.to_string()).exists()
 }
 
 /// Whether the existing folder `target` may be replaced under `replace`.
@@ -285,8 +414,17 @@ fn remove_dead_staging(parent: &Path, name: &str) {
 
 impl Drop for OutputFolder {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.committed && !self.staging.as_os_str().is_empty() {
             let _ = fs::remove_dir_all(&self.staging);
+        }
+        if !self.lock.as_os_str().is_empty() {
+            let _ = fs::remove_file(&self.lock);
+        }
+        if !self.committed {
+            // Only while empty: another process may have put something there since.
+            for dir in self.created.iter().rev() {
+                let _ = fs::remove_dir(dir);
+            }
         }
     }
 }
@@ -392,6 +530,52 @@ mod tests {
             OutputFolder::create(&theirs),
             Err(OutputError::NotOurs { .. })
         ));
+    }
+
+    #[test]
+    fn a_run_that_does_not_commit_removes_the_folders_it_created() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("new/deeper/out");
+        let f = OutputFolder::create(&target).unwrap();
+        f.write("a.txt", |w| w.write_all(b"one")).unwrap();
+        drop(f);
+        assert_eq!(fs::read_dir(tmp.path()).unwrap().count(), 0);
+        // Committed, they stay.
+        let f = OutputFolder::create(&target).unwrap();
+        f.commit().unwrap();
+        assert!(target.join(MANIFEST).is_file());
+    }
+
+    #[test]
+    fn a_second_run_into_a_folder_being_written_is_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("out");
+        let first = OutputFolder::create(&target).unwrap();
+        match OutputFolder::create(&target) {
+            Err(OutputError::Busy { pid, .. }) => assert_eq!(pid, std::process::id()),
+            other => panic!("{other:?}"),
+        }
+        first.commit().unwrap();
+        // The lock went with the first run; a killed run's lock is taken over.
+        OutputFolder::create(&target).unwrap().commit().unwrap();
+        fs::write(tmp.path().join(".out.lock"), "4000000000").unwrap();
+        OutputFolder::create(&target).unwrap().commit().unwrap();
+        assert!(!tmp.path().join(".out.lock").exists());
+    }
+
+    #[test]
+    fn a_run_killed_between_its_renames_leaves_no_old_copy_after_the_next() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("out");
+        // The killed run had moved the previous output to `.out.old` and no target is left.
+        let old = tmp.path().join(".out.old");
+        fs::create_dir(&old).unwrap();
+        fs::write(old.join("a.txt"), b"previous").unwrap();
+        let f = OutputFolder::create(&target).unwrap();
+        f.write("a.txt", |w| w.write_all(b"new")).unwrap();
+        f.commit().unwrap();
+        assert_eq!(fs::read(target.join("a.txt")).unwrap(), b"new");
+        assert!(!old.exists());
     }
 
     #[test]
