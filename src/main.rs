@@ -311,8 +311,15 @@ fn nest(a: NestArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
         })?;
     bar.finish();
     pipeline::write_instance_outputs(folder, &result)?;
+    // Results on stdout; warnings and errors on stderr, the errors even with --quiet.
+    let (notes, results): (Vec<String>, Vec<String>) = pipeline::instance_lines(&result)
+        .into_iter()
+        .partition(|l| l.starts_with("warning ") || l.starts_with("error "));
+    for line in notes.iter().filter(|l| !quiet || l.starts_with("error ")) {
+        eprintln!("{line}");
+    }
     if !quiet {
-        print_lines(&pipeline::instance_lines(&result));
+        print_lines(&results);
         print_lines(&[format!("wrote {}", dir.display())]);
     }
     Ok(if result.unplaced.is_empty() {

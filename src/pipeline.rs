@@ -551,9 +551,17 @@ pub fn instance_lines(result: &nest::InstanceResult) -> Vec<String> {
                 .to_string(),
         );
     }
-    lines.extend(result.unplaced.iter().map(|(id, copies)| {
-        format!("error unplaced: item {id}: {copies} copies fit no bin or found no stock left")
-    }));
+    let why = if result.construction_cut {
+        "were not placed before the time limit ran out (--time-limit)"
+    } else {
+        "fit no bin or found no stock left"
+    };
+    lines.extend(
+        result
+            .unplaced
+            .iter()
+            .map(|(id, copies)| format!("error unplaced: item {id}: {copies} copies {why}")),
+    );
     lines
 }
 

@@ -733,6 +733,37 @@ fn cases() -> Vec<Case> {
             expect: Expect::Refused,
             needles: vec!["inst.json", "cannot read"],
         },
+        instance(
+            "instance separation wider than every bin",
+            good_instance(|v| v["min_item_separation"] = 1e15.into()),
+            &["inst.json", "min_item_separation", "largest bin"],
+        ),
+        instance(
+            "instance coordinates of 1e30",
+            good_instance(|v| {
+                v["items"][0]["shape"]["data"] = serde_json::json!([[0, 0], [1e30, 0], [1e30, 1e30]])
+            }),
+            &["inst.json", "items[0]", "1e30", "within ±1e7"],
+        ),
+        instance(
+            "instance bin of 1e18",
+            good_instance(|v| v["bins"][0]["shape"]["data"]["width"] = 1e18.into()),
+            &["inst.json", "bins[0]", "within ±1e7"],
+        ),
+        instance(
+            "instance circle of 100,000 points",
+            good_instance(|v| {
+                let n = 100_000;
+                let pts: Vec<[f64; 2]> = (0..n)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / n as f64;
+                        [100.0 * a.cos(), 100.0 * a.sin()]
+                    })
+                    .collect();
+                v["items"][0]["shape"]["data"] = serde_json::json!(pts);
+            }),
+            &["inst.json", "items[0]", "100000 points", "limit of 5000"],
+        ),
         Case {
             name: "instance file missing",
             files: vec![],

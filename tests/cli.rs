@@ -514,9 +514,9 @@ fn ctrl_c_during_an_instance_nest_writes_the_best_solution_so_far() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
-        stdout(&o).contains("warning nest-interrupted"),
+        stderr(&o).contains("warning nest-interrupted"),
         "{}",
-        stdout(&o)
+        stderr(&o)
     );
     assert!(tmp.path().join("out/solution.json").exists());
 }
@@ -544,4 +544,67 @@ fn height_fields_of_any_depth_load_and_run() {
             stderr(&o)
         );
     }
+}
+
+/// The time limit bounds the whole nest, the first layout's construction included: a million
+/// copies with `--time-limit 2` stop, write what was placed and name the rest (exit 1).
+#[test]
+fn the_time_limit_bounds_the_construction_of_a_million_copies() {
+    let tmp = tempfile::tempdir().unwrap();
+    let instance = serde_json::json!({
+        "name": "million",
+        "min_item_separation": 0.0,
+        "items": [{ "id": 0, "demand": 1_000_000,
+                    "orientation": { "rotation": { "mode": "stepped", "step": 90 }, "reflection_axes": [] },
+                    "shape": { "type": "simple_polygon", "data": [[0, 0], [10, 0], [10, 10], [0, 10]] } }],
+        "bins": [{ "id": 0, "cost": 1, "stock": 100_000,
+                   "shape": { "type": "rectangle",
+                              "data": { "x_min": 0, "y_min": 0, "width": 1000, "height": 1000 } } }]
+    });
+    fs::write(tmp.path().join("inst.json"), instance.to_string()).unwrap();
+    let o = plateshell(
+        &["nest", "inst.json", "-o", "out", "--time-limit", "2", "-q"],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("were not placed before the time limit ran out"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(tmp.path().join("out/solution.json").exists());
+}
+
+/// A run whose time limit runs out while the first layout is built writes what it placed and
+/// names every panel it did not place in an error (exit 1).
+#[test]
+fn a_run_out_of_time_names_the_panels_it_did_not_place() {
+    let tmp = tempfile::tempdir().unwrap();
+    let job = fs::read_to_string(repo().join("samples/saddle-roof.toml"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            if l.starts_with("max_iterations") {
+                format!("{l}\ntime_limit_s = 0.000001")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(job.contains("time_limit_s = 0.000001"));
+    fs::write(tmp.path().join("job.toml"), job).unwrap();
+    let o = plateshell(&["run", "job.toml", "-o", "out", "-q"], tmp.path());
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let report: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("out/report.json")).unwrap())
+            .unwrap();
+    let named = report["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["code"] == "panel-not-nested")
+        .expect("a panel-not-nested error");
+    assert_eq!(named["level"], "error");
+    assert!(named["message"].as_str().unwrap().contains("P-0001"));
 }

@@ -46,6 +46,9 @@ pub struct InstanceResult {
     pub time_limit_reached: bool,
     /// An interruption (Ctrl-C) stopped the search: the solution is the best found so far.
     pub interrupted: bool,
+    /// The time limit ran out while the first solution was built: `unplaced` are the copies
+    /// it had not reached.
+    pub construction_cut: bool,
 }
 
 /// Iterations of the improvement phase for `plateshell nest` (the time limit caps it).
@@ -105,6 +108,20 @@ pub(super) fn shape_holes(shape: &ExtShape) -> Vec<Vec<DVec2>> {
     }
 }
 
+/// A coordinate as written in an error: plain while small, else in exponent notation.
+fn coordinate(x: f64) -> String {
+    if x.abs() < MAX_COORDINATE {
+        x.to_string()
+    } else {
+        format!("{:e}", x as f32)
+    }
+}
+
+/// The points of a shape's outline and holes.
+fn shape_points(shape: &ExtShape) -> usize {
+    shape_outline(shape).len() + shape_holes(shape).iter().map(Vec::len).sum::<usize>()
+}
+
 fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
     let bad = |why: &str| NestError::Invalid {
         what: what.to_string(),
@@ -137,6 +154,17 @@ fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
     Ok(a)
 }
 
+/// The largest |coordinate| of an instance: jagua-rs computes in f32, which still resolves
+/// a unit (1 mm where the instance is in mm: a 10 km bin) at this magnitude.
+pub const MAX_COORDINATE: f64 = 1e7;
+
+/// The most points one item or bin shape may have: its setup grows with the square of its
+/// points (2,000 take 0.4 s), and a cut part's outline rarely needs more than a few hundred.
+pub const MAX_SHAPE_POINTS: usize = 5_000;
+
+/// The most points all item shapes may have together (each type counted once).
+pub const MAX_ITEM_POINTS: usize = 100_000;
+
 /// Parses and checks an `ExtBPInstance`: a finite separation ≥ 0, finite coordinates, every
 /// item and bin shape a simple outline of at least three points enclosing an area (no
 /// crossing sides, no corner on a side it does not bound: the cut-file gate's test), usable
@@ -157,14 +185,25 @@ pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
     let check_shape = |what: String, shape: &ExtShape| -> Result<(), NestError> {
         let outline = shape_outline(shape);
         let holes = shape_holes(shape);
-        if outline
+        let points = shape_points(shape);
+        if points > MAX_SHAPE_POINTS {
+            return Err(bad(
+                what,
+                &format!("has {points} points, more than the limit of {MAX_SHAPE_POINTS}"),
+            ));
+        }
+        if let Some(p) = outline
             .iter()
             .chain(holes.iter().flatten())
-            .any(|p| !p.is_finite())
+            .find(|p| !(p.is_finite() && p.abs().max_element() <= MAX_COORDINATE))
         {
             return Err(bad(
                 what,
-                "coordinates must be finite numbers (within ±3.4e38)",
+                &format!(
+                    "the point ({}, {}) is not a finite number within ±{MAX_COORDINATE:e}",
+                    coordinate(p.x),
+                    coordinate(p.y)
+                ),
             ));
         }
         if outline.len() < 3 {
@@ -207,11 +246,34 @@ pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
             &format!("{copies} copies in all, more than the limit of {MAX_COPIES}"),
         ));
     }
+    let mut largest_bin: f64 = 0.0;
     for (i, bin) in instance.bins.iter().enumerate() {
         check_shape(
             format!("bins[{i}] (id {}).shape", bin.base.id),
             &bin.base.shape,
         )?;
+        let (lo, hi) = super::geometry::bbox(&shape_outline(&bin.base.shape));
+        largest_bin = largest_bin.max((hi - lo).max_element());
+    }
+    let points: usize = instance
+        .items
+        .iter()
+        .map(|i| shape_points(&i.base.shape))
+        .sum();
+    if points > MAX_ITEM_POINTS {
+        return Err(bad(
+            "items[].shape".into(),
+            &format!("{points} points in all, more than the limit of {MAX_ITEM_POINTS}"),
+        ));
+    }
+    if f64::from(sep) > largest_bin {
+        return Err(bad(
+            "min_item_separation".into(),
+            &format!(
+                "{sep} is more than the largest bin is wide ({largest_bin}): no two items could \
+                 share a bin"
+            ),
+        ));
     }
     Ok(instance)
 }
@@ -318,11 +380,12 @@ pub fn nest_instance_within(
     let solved = search::solve(&problem, budget, progress)?;
     let mut layouts = Vec::new();
     let mut sheets = Vec::new();
-    let mut cost = 0;
+    let mut cost: u64 = 0;
     let (mut placed_area, mut bin_area) = (0.0, 0.0);
     for b in &solved.bins {
         let ext_bin = &instance.bins[order[b.bin]];
-        cost += ext_bin.cost;
+        // Saturating: costs near u64::MAX must not wrap to a small total.
+        cost = cost.saturating_add(ext_bin.cost);
         bin_area += problem.bins[b.bin].area;
         let mut placed_items = Vec::new();
         let mut drawn = Vec::new();
@@ -384,5 +447,6 @@ pub fn nest_instance_within(
         iterations: solved.iterations,
         time_limit_reached: solved.time_capped,
         interrupted: solved.interrupted,
+        construction_cut: solved.construction_cut,
     })
 }

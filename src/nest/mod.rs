@@ -393,6 +393,7 @@ fn nest_selected(
                 fits_nowhere: Vec::new(),
                 iterations: 0,
                 time_capped: false,
+                construction_cut: false,
                 interrupted: false,
                 time_s: 0.0,
             }
@@ -442,21 +443,33 @@ fn nest_selected(
         .map(|&(t, c)| groups[t].members[c].panel)
         .collect();
     no_stock.sort_unstable();
-    if !no_stock.is_empty() {
-        {
-            diagnostics.push(
-                Diagnostic::new(
-                    Level::Error,
-                    "sheet-stock-exhausted",
-                    format!(
-                        "panels {} fit a sheet but no stock is left: raise a sheet's count or \
-                         add a size",
-                        labels(&no_stock)
-                    ),
-                )
-                .with_panels(no_stock),
-            );
-        }
+    if !no_stock.is_empty() && solved.construction_cut {
+        diagnostics.push(
+            Diagnostic::new(
+                Level::Error,
+                "panel-not-nested",
+                format!(
+                    "panels {} were not placed: the time limit (time_limit_s = {}) ran out \
+                     while the first layout was built; raise time_limit_s",
+                    labels(&no_stock),
+                    spec.time_limit_s
+                ),
+            )
+            .with_panels(no_stock),
+        );
+    } else if !no_stock.is_empty() {
+        diagnostics.push(
+            Diagnostic::new(
+                Level::Error,
+                "sheet-stock-exhausted",
+                format!(
+                    "panels {} fit a sheet but no stock is left: raise a sheet's count or add \
+                     a size",
+                    labels(&no_stock)
+                ),
+            )
+            .with_panels(no_stock),
+        );
     }
     if solved.interrupted {
         diagnostics.push(Diagnostic::new(

@@ -36,7 +36,7 @@ use std::collections::{BinaryHeap, VecDeque};
 use std::ops::RangeInclusive;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Clearance per unit of spacing: jagua-rs's buffer, which shrinks the bins and grows a part
 /// whose own growth fails (see `geometry::inflated`), approximates rounded corners by chords
@@ -290,6 +290,9 @@ pub struct Solved {
     pub time_capped: bool,
     /// An interrupt stopped the search: the layout is the best found so far.
     pub interrupted: bool,
+    /// The time limit ran out while the first layout was built: `unplaced` are the copies it
+    /// had not reached (not copies without stock).
+    pub construction_cut: bool,
     /// Seconds spent.
     pub time_s: f64,
 }
@@ -1174,6 +1177,8 @@ struct Solver<'a> {
     /// of candidates, and growing fresh buffers for each sheet took 13 % of the 280-panel
     /// roof's samples (page zeroing and copies as they grew); 8 % with them kept.
     pool: Pool,
+    /// When the time limit runs out: a fill stops placing then, leaving the rest unplaced.
+    deadline: Option<Instant>,
 }
 
 fn ext_shape_of(poly: &[DVec2]) -> ExtShape {
@@ -1283,6 +1288,7 @@ impl<'a> Solver<'a> {
             edge_cell: EDGE_CELL_PER_PART * median,
             rng: Rng(seed),
             pool: Pool::default(),
+            deadline: None,
             slots_scanned: SLOTS_SCANNED,
         };
         // The jiggle of `settle` moves a part by up to its band; the clearance covers the
@@ -2212,6 +2218,9 @@ impl<'a> Solver<'a> {
             valued_with: 0,
         };
         loop {
+            if self.deadline.is_some_and(|d| Instant::now() >= d) {
+                return;
+            }
             // Admit the next types into the window.
             let mut admitted = Vec::new();
             while in_window < GREEDY_WINDOW && next < order.len() {
@@ -2861,6 +2870,10 @@ pub fn solve(
     progress: &dyn Fn(Progress),
 ) -> Result<Solved, SetupError> {
     let start = Instant::now();
+    // The time limit bounds the whole search, the first layout's construction included.
+    let deadline = Duration::try_from_secs_f64(budget.time_limit_s)
+        .ok()
+        .and_then(|d| start.checked_add(d));
     let (mut solver, fits_nowhere) = in_pool(|| {
         let mut solver = Solver::new(problem, budget.seed)?;
         // Which part types fit an empty bin at all.
@@ -2876,6 +2889,7 @@ pub fn solve(
         }
         Ok::<_, SetupError>((solver, fits_nowhere))
     })?;
+    solver.deadline = deadline;
     let mut copies: Vec<(usize, usize)> = problem
         .parts
         .iter()
@@ -2888,6 +2902,7 @@ pub fn solve(
     let mut sheets = Vec::new();
     let unit_bias = vec![1.0; problem.parts.len()];
     let mut unplaced = in_pool(|| solver.insert(&mut sheets, &mut used, &copies, &unit_bias));
+    let construction_cut = deadline.is_some_and(|d| Instant::now() >= d) && !unplaced.is_empty();
     let mut best = (sheets.clone(), unplaced.clone());
     let mut best_obj = solver.objective(&sheets, unplaced.len());
     let report = |it: usize, sheets: &[SheetState]| {
@@ -2918,9 +2933,10 @@ pub fn solve(
         area_bound
     };
     let mut iterations = 0;
-    let mut time_capped = false;
+    let mut time_capped = construction_cut;
     let mut interrupted = false;
-    while iterations < budget.max_iterations
+    while !construction_cut
+        && iterations < budget.max_iterations
         && sheets.len() > 1
         && !(best.1.is_empty() && best.0.len() <= lower_bound)
     {
@@ -3005,6 +3021,7 @@ pub fn solve(
         iterations,
         time_capped,
         interrupted,
+        construction_cut,
         time_s: start.elapsed().as_secs_f64(),
     })
 }
