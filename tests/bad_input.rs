@@ -298,6 +298,37 @@ fn cases() -> Vec<Case> {
             "[surface]\ntype = \"ellipsoid\"\nradii = [6.0, 0.0, 4.0]\n",
             &["surface.radii", "0"],
         ),
+        // --- sizes beyond the limits (docs/reliability.md) ---
+        job(
+            "sphere of 1e10 mm",
+            format!("[job]\nunits = \"mm\"\n[surface]\ntype = \"sphere\"\nradius = 1e10\n{FABRICATE}[nest]\n{SHEETS}"),
+            &["surface.radius", "1e10 mm", "±1e7 mm"],
+        ),
+        job(
+            "centre of 1e308",
+            "[surface]\ntype = \"sphere\"\nradius = 5.0\ncenter = [1e308, 0, 0]\n",
+            &["surface.center[0]", "1e308"],
+        ),
+        job(
+            "xy domain of 1e300",
+            "[surface]\ntype = \"paraboloid\"\nkx = 0.1\nky = 0.1\n[surface.domain]\nu = [-1e300, 1e300]\n",
+            &["surface.domain.u", "-1e300"],
+        ),
+        job(
+            "plates of 1e308 mm",
+            format!("{SPHERE}[fabricate]\nthickness_mm = 1e308\n"),
+            &["fabricate.thickness_mm", "1e308", "±2000 mm"],
+        ),
+        job(
+            "a subnormal scale",
+            format!("{SPHERE}[fabricate]\nmaterial = \"birch-ply-3\"\nscale = 1e-310\n"),
+            &["fabricate.scale", "1e-310", "0.0001"],
+        ),
+        job(
+            "sheets of 1e18 mm",
+            format!("{SPHERE}{FABRICATE}[nest]\nsheets = [{{ name = \"A\", width_mm = 1e18, length_mm = 16000 }}]\n"),
+            &["nest.sheets[0].width_mm", "1e18"],
+        ),
         // --- height fields ---
         job(
             "height field with an unknown variable",
@@ -347,6 +378,25 @@ fn cases() -> Vec<Case> {
             "s.json",
             "{\"degree_u\": 3,\n \"degree_v\": 3,\n \"knots_u\": [0, 0,, 1]\n}",
             &["s.json:3", "column"],
+        ),
+        with_file(
+            "NURBS knots of 1e308",
+            NURBS_JOB,
+            "s.json",
+            nurbs(|v| {
+                let n = v["knots_u"].as_array().unwrap().len();
+                for i in n - 4..n {
+                    v["knots_u"][i] = serde_json::json!(1e308);
+                }
+            }),
+            &["s.json", "knots_u[", "1e9"],
+        ),
+        with_file(
+            "NURBS control point of 1e308",
+            NURBS_JOB,
+            "s.json",
+            nurbs(|v| v["control_points"][0][0][0] = serde_json::json!(1e308)),
+            &["s.json", "control_points[0][0]", "1e7 mm"],
         ),
         with_file(
             "NURBS knots decrease",

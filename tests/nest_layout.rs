@@ -389,14 +389,22 @@ fn a_degenerate_footprint_is_named_with_its_copies() {
         .all(|d| d.code != "sheet-stock-exhausted"));
 }
 
-/// A search the time limit stops short says so; one that runs its budget does not.
+/// A search the time limit stops short says so (and names what it did not place); one that
+/// runs its budget does not.
 #[test]
 fn a_search_stopped_by_the_clock_is_flagged_and_warned() {
     let ps = parts(60, 110.0, 5);
     let mut capped = spec(Rotation::Free, false);
     capped.time_limit_s = 1e-9;
     let layout = nest_parts(&ps, &capped, &|_| {});
-    assert!(layout.summary.sheets_used > layout.summary.lower_bound);
+    // The limit bounds the construction too: what it did not reach is named as not nested.
+    let not_nested = layout
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "panel-not-nested")
+        .expect("the panels the construction did not reach are named");
+    let placed: usize = layout.sheets.iter().map(|s| s.panels.len()).sum();
+    assert_eq!(placed + not_nested.panels.len(), ps.len());
     assert!(layout.summary.time_limit_reached);
     assert_eq!(layout.summary.iterations, 0);
     let warning = layout

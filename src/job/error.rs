@@ -21,9 +21,15 @@ impl Invalid {
         value: impl std::fmt::Display,
         why: impl Into<String>,
     ) -> Self {
+        let value = value.to_string();
+        // A number with hundreds of digits (1e308 written out) is shown in exponent notation.
+        let value = match value.parse::<f64>() {
+            Ok(x) if value.len() > 12 => super::limits::readable(x),
+            _ => value,
+        };
         Invalid {
             key: key.into(),
-            value: value.to_string(),
+            value,
             why: why.into(),
         }
     }

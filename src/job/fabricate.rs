@@ -2,7 +2,7 @@
 //! machine limits the plates are checked against. Material presets come from
 //! `templates/materials.toml` (embedded) plus the job's own `[fabricate.materials.<name>]`.
 
-use super::Invalid;
+use super::{limits, Invalid};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -232,16 +232,24 @@ fn within(key: &str, x: f64, lo: f64, hi: f64) -> Result<f64, Invalid> {
     }
 }
 
+/// A positive thickness, at most [`limits::MAX_THICKNESS_MM`].
+fn thickness(key: &str, x: f64) -> Result<f64, Invalid> {
+    positive(key, x, "must be a positive thickness")?;
+    limits::at_most(&format!("fabricate.{key}"), x, x, limits::MAX_THICKNESS_MM)
+}
+
 fn check_material(key: &str, m: &Material) -> Result<(), Invalid> {
-    positive(
-        &format!("{key}.thickness_mm"),
-        m.thickness_mm,
-        "must be a positive thickness",
-    )?;
+    thickness(&format!("{key}.thickness_mm"), m.thickness_mm)?;
     positive(
         &format!("{key}.density_kg_m3"),
         m.density_kg_m3,
         "must be a positive density",
+    )?;
+    within(
+        &format!("{key}.density_kg_m3"),
+        m.density_kg_m3,
+        0.0,
+        limits::MAX_DENSITY_KG_M3,
     )?;
     if !m.layers_mm.is_empty() {
         for (i, &l) in m.layers_mm.iter().enumerate() {
@@ -275,11 +283,8 @@ impl FabricateSpec {
         }
         let (material_name, material) = self.material()?;
         let grain_direction = self.grain_direction()?;
-        let scale = positive(
-            "scale",
-            self.scale.unwrap_or(1.0),
-            "must be a positive factor",
-        )?;
+        let [lo, hi] = limits::SCALE_RANGE;
+        let scale = within("scale", self.scale.unwrap_or(1.0), lo, hi)?;
         let max_bevel_deg = within(
             "max_bevel_deg",
             self.max_bevel_deg.unwrap_or(DEFAULT_MAX_BEVEL_DEG),
@@ -323,7 +328,7 @@ impl FabricateSpec {
             })?;
             let m = Material {
                 description: format!("board, {t} mm"),
-                thickness_mm: positive("thickness_mm", t, "must be a positive thickness")?,
+                thickness_mm: thickness("thickness_mm", t)?,
                 layers_mm: Vec::new(),
                 density_kg_m3: positive(
                     "density_kg_m3",

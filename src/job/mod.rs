@@ -7,6 +7,7 @@
 
 mod error;
 mod fabricate;
+pub mod limits;
 mod nest;
 pub mod nurbs_file;
 mod ornament;

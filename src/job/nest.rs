@@ -2,7 +2,7 @@
 //! the nesting stage. All lengths are mm. [`NestSpec::resolve`] validates and returns a
 //! [`Nesting`], the plain data [`crate::nest::nest_plates`] consumes.
 
-use super::{Fabrication, Invalid};
+use super::{limits, Fabrication, Invalid};
 use serde::{Deserialize, Serialize};
 
 /// Default `spacing_mm`: an 8 mm CNC router bit plus 2 mm margin between parts.
@@ -218,8 +218,13 @@ impl NestSpec {
                     "another sheet has this name; names must be unique",
                 ));
             }
-            let width_mm = length(&format!("{key}.width_mm"), s.width_mm, true)?;
-            let length_mm = length(&format!("{key}.length_mm"), s.length_mm, true)?;
+            let side = |name: &str, x: f64| {
+                let k = format!("{key}.{name}");
+                length(&k, x, true)?;
+                limits::at_most(&format!("nest.{k}"), x, x, limits::MAX_SHEET_MM)
+            };
+            let width_mm = side("width_mm", s.width_mm)?;
+            let length_mm = side("length_mm", s.length_mm)?;
             if 2.0 * edge_margin_mm >= width_mm.min(length_mm) {
                 return Err(Invalid::new(
                     "nest.edge_margin_mm",

@@ -7,7 +7,7 @@
 //! `control_points[i][j]` has i along u; knot vectors are full (count + degree + 1 values);
 //! `weights` is optional (all 1). Coordinates are in job units.
 
-use super::JobError;
+use super::{limits, JobError};
 use crate::surface::Nurbs;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -59,6 +59,30 @@ impl NurbsFile {
                 });
             }
         }
+        for (i, row) in self.control_points.iter().enumerate() {
+            for (j, p) in row.iter().enumerate() {
+                for x in p {
+                    limits::at_most("", *x, x * len_mm, limits::MAX_EXTENT_MM).map_err(|e| {
+                        JobError::SideFile {
+                            path: path.to_path_buf(),
+                            line: None,
+                            detail: format!("control_points[{i}][{j}] = {x}: {}", e.why),
+                        }
+                    })?;
+                }
+            }
+        }
+        for (axis, knots) in [("u", &self.knots_u), ("v", &self.knots_v)] {
+            if let Some((i, k)) = knots.iter().enumerate().find(|(_, k)| k.abs() > MAX_KNOT) {
+                return Err(JobError::SideFile {
+                    path: path.to_path_buf(),
+                    line: None,
+                    detail: format!(
+                        "knots_{axis}[{i}] = {k}: knot values must lie within ±{MAX_KNOT:e}"
+                    ),
+                });
+            }
+        }
         let control = self
             .control_points
             .iter()
@@ -79,6 +103,10 @@ impl NurbsFile {
         })
     }
 }
+
+/// The largest |knot value|: knot differences and products of the basis recursion stay far
+/// from overflow, and no modeller writes knots beyond a few thousand.
+pub const MAX_KNOT: f64 = 1e9;
 
 /// Reads, parses and validates the NURBS file at `path`.
 pub fn read(path: &Path, len_mm: f64) -> Result<Nurbs, JobError> {

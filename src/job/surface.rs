@@ -2,7 +2,7 @@
 //! (DESIGN §9). Resolving converts job units to mm and internal uv, builds the surface and
 //! checks every value, so [`crate::surface::build`] cannot fail.
 
-use super::{nurbs_file, Invalid, JobError};
+use super::{limits, nurbs_file, Invalid, JobError};
 use crate::surface::{
     Ellipsoid, HeightField, Hypar, MonkeySaddle, Paraboloid, Sphere, Surface, SurfaceKind, Torus,
     UvDomain,
@@ -188,7 +188,18 @@ impl SurfaceSpec {
                     "must be finite",
                 )))
             }
-            Some(c) => DVec3::from_array(c) * len_mm,
+            Some(c) => {
+                for (i, x) in c.iter().enumerate() {
+                    limits::at_most(
+                        &key(&format!("center[{i}]")),
+                        *x,
+                        x * len_mm,
+                        limits::MAX_EXTENT_MM,
+                    )
+                    .map_err(invalid)?;
+                }
+                DVec3::from_array(c) * len_mm
+            }
             None => DVec3::ZERO,
         };
         let kind = match self.kind {
@@ -270,7 +281,7 @@ impl SurfaceSpec {
         let length = |k: &str, v: Option<f64>| -> Result<f64, Invalid> {
             let x = num(k, v)?;
             if x > 0.0 {
-                Ok(x * len)
+                limits::at_most(&key(k), x, x * len, limits::MAX_EXTENT_MM)
             } else {
                 Err(Invalid::new(key(k), x, "must be a positive length"))
             }
@@ -299,6 +310,9 @@ impl SurfaceSpec {
                         format!("{r:?}"),
                         "every radius must be a positive, finite length",
                     ));
+                }
+                for x in r {
+                    limits::at_most(&key("radii"), x, x * len, limits::MAX_EXTENT_MM)?;
                 }
                 SurfaceKind::Ellipsoid(Ellipsoid::new(r.map(|x| x * len), center))
             }
@@ -379,6 +393,19 @@ impl SurfaceSpec {
                 }
             }
         };
+        if self.kind.is_xy() {
+            for (axis, side, written) in [("u", u, given.u), ("v", v, given.v)] {
+                for (i, x) in side.iter().enumerate() {
+                    let shown = written.map_or(*x / uv_scale, |w| w[i]);
+                    limits::at_most(
+                        &key(&format!("domain.{axis}")),
+                        shown,
+                        *x,
+                        limits::MAX_EXTENT_MM,
+                    )?;
+                }
+            }
+        }
         Ok(UvDomain { u, v })
     }
 
