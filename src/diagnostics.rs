@@ -78,3 +78,28 @@ impl Diagnostic {
 pub fn has_errors(diagnostics: &[Diagnostic]) -> bool {
     diagnostics.iter().any(|d| d.level == Level::Error)
 }
+/// `text` on one line: line breaks and other control characters written as escapes (`\n`,
+/// `\u{7}`), so an error quoting a user's key or path never spans two lines.
+pub fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push(' '),
+            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_line_escapes_line_breaks_and_control_characters() {
+        assert_eq!(one_line("a\nb\r\tc\u{7}é"), "a\\nb\\r c\\u{7}é");
+    }
+}

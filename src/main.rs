@@ -150,7 +150,11 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("plateshell: {e}");
+            // One line, whatever a path or key in it holds.
+            eprintln!(
+                "plateshell: {}",
+                plateshell::diagnostics::one_line(&e.to_string())
+            );
             ExitCode::from(2)
         }
     }

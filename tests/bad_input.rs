@@ -814,6 +814,21 @@ fn cases() -> Vec<Case> {
             }),
             &["inst.json", "items[0]", "100000 points", "limit of 5000"],
         ),
+        instance(
+            "instance key with a line break",
+            good_instance(|v| v["items"][0]["shape"]["type"] = "circ\nle".into()),
+            &["inst.json", "circ\\nle"],
+        ),
+        Case {
+            name: "job path with a line break",
+            files: vec![(
+                "bad\nname.toml",
+                "[surface]\ntype = \"sphere\"\nradius = 0.0\n".into(),
+            )],
+            args: args(&["run", "bad\nname.toml", "-o", "out"]),
+            expect: Expect::Refused,
+            needles: vec!["bad\\nname.toml", "surface.radius"],
+        },
         Case {
             name: "instance file missing",
             files: vec![],

@@ -15,7 +15,13 @@ fuzz_target!(|data: &[u8]| {
                 .iter()
                 .fold(0u64, |a, i| a.saturating_add(i.demand));
             if instance.items.len() <= 4 && demand <= 8 && instance.bins.len() <= 3 {
-                let _ = plateshell::nest::nest_instance(text, 0.0, 1, &|_| {});
+                let budget = plateshell::nest::Budget {
+                    max_iterations: 0,
+                    time_limit_s: 10.0,
+                    seed: 1,
+                    interrupt: None,
+                };
+                let _ = plateshell::nest::nest_instance_within(text, budget, &|_| {});
             }
         }
         Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),

@@ -15,7 +15,7 @@ use std::sync::atomic::AtomicBool;
 #[derive(Debug, thiserror::Error)]
 pub enum NestError {
     /// The JSON is not an `ExtBPInstance`.
-    #[error("not a jagua-rs ExtBPInstance: {0}")]
+    #[error("not a jagua-rs ExtBPInstance: {}", crate::diagnostics::one_line(&.0.to_string()))]
     Json(#[from] serde_json::Error),
     /// A value that parses but cannot be used.
     #[error("{what}: {why}")]
