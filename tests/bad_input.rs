@@ -380,6 +380,20 @@ fn cases() -> Vec<Case> {
             &["s.json:3", "column"],
         ),
         with_file(
+            "NURBS net on one line",
+            NURBS_JOB,
+            "s.json",
+            nurbs(|v| {
+                for (i, row) in v["control_points"].as_array_mut().unwrap().iter_mut().enumerate() {
+                    for (j, p) in row.as_array_mut().unwrap().iter_mut().enumerate() {
+                        let t = (i * 10 + j) as f64;
+                        *p = serde_json::json!([t, 2.0 * t, -t]);
+                    }
+                }
+            }),
+            &["s.json", "control_points", "one line", "no normal"],
+        ),
+        with_file(
             "NURBS knots of 1e308",
             NURBS_JOB,
             "s.json",

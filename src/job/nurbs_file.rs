@@ -72,6 +72,16 @@ impl NurbsFile {
                 }
             }
         }
+        if let Some(line) = collinear(self.control_points.iter().flatten()) {
+            return Err(JobError::SideFile {
+                path: path.to_path_buf(),
+                line: None,
+                detail: format!(
+                    "control_points: every point lies on one line, through {line}: the surface \
+                     is a curve and has no normal anywhere"
+                ),
+            });
+        }
         for (axis, knots) in [("u", &self.knots_u), ("v", &self.knots_v)] {
             if let Some((i, k)) = knots.iter().enumerate().find(|(_, k)| k.abs() > MAX_KNOT) {
                 return Err(JobError::SideFile {
@@ -102,6 +112,28 @@ impl NurbsFile {
             detail: e.to_string(),
         })
     }
+}
+
+/// Relative to the net's extent, how far a control point may lie off one line and the net
+/// still count as a curve: rounding of points written on a line, far below any real bulge.
+const COLLINEAR_REL_TOL: f64 = 1e-12;
+
+/// When every point lies on one line (and not all in one point), the line's two points
+/// farthest apart as text.
+fn collinear<'a>(points: impl Iterator<Item = &'a [f64; 3]> + Clone) -> Option<String> {
+    let mut all = points.map(|p| DVec3::from_array(*p));
+    let a = all.next()?;
+    let b = all
+        .clone()
+        .max_by(|p, q| (*p - a).length().total_cmp(&(*q - a).length()))?;
+    let extent = (b - a).length();
+    if !(extent > 0.0 && extent.is_finite()) {
+        return None;
+    }
+    let dir = (b - a) / extent;
+    let off = |p: DVec3| (p - a).cross(dir).length();
+    all.all(|p| off(p) <= COLLINEAR_REL_TOL * extent)
+        .then(|| format!("{:?} and {:?}", a.to_array(), b.to_array()))
 }
 
 /// The largest |knot value|: knot differences and products of the basis recursion stay far

@@ -103,10 +103,26 @@ pub enum PlanarizeError {
     NoPanels,
 }
 
+/// Seed ids an error lists before it summarises the rest.
+const LISTED_SEEDS: usize = 8;
+
 fn dropped_note(dropped: &[usize]) -> String {
     if dropped.is_empty() {
-        String::new()
-    } else {
-        format!("; seeds {dropped:?} were dropped because the surface normal vanishes there")
+        return String::new();
     }
+    let listed: Vec<String> = dropped
+        .iter()
+        .take(LISTED_SEEDS)
+        .map(usize::to_string)
+        .collect();
+    let more = match dropped.len().saturating_sub(LISTED_SEEDS) {
+        0 => String::new(),
+        n => format!(" … and {n} more"),
+    };
+    format!(
+        "; the surface normal vanishes at {} seeds ({}{more}), which were dropped: check \
+         [surface] for a point, a pole or a net on one line",
+        dropped.len(),
+        listed.join(", ")
+    )
 }
