@@ -294,7 +294,7 @@ pub fn run(
         planarize::planarize(surface.as_ref(), &input, &spec).map_err(|source| {
             PipelineError::Planarize {
                 path: job.path.clone(),
-                source,
+                source: source.in_job_uv(job.surface.uv_scale),
             }
         })?;
     clock.lap("planarize");

@@ -103,6 +103,45 @@ pub enum PlanarizeError {
     NoPanels,
 }
 
+impl PlanarizeError {
+    /// The error with its uv values in job units: internal uv divided by `uv_scale` (the
+    /// length factor of the (x, y) surfaces; 1 for the others).
+    pub fn in_job_uv(self, uv_scale: f64) -> PlanarizeError {
+        let k = 1.0 / uv_scale;
+        match self {
+            PlanarizeError::SeedOutsideDomain {
+                id,
+                u,
+                v,
+                u0,
+                u1,
+                v0,
+                v1,
+            } => PlanarizeError::SeedOutsideDomain {
+                id,
+                u: u * k,
+                v: v * k,
+                u0: u0 * k,
+                u1: u1 * k,
+                v0: v0 * k,
+                v1: v1 * k,
+            },
+            PlanarizeError::DuplicateSeedUv { a, b, u, v } => PlanarizeError::DuplicateSeedUv {
+                a,
+                b,
+                u: u * k,
+                v: v * k,
+            },
+            PlanarizeError::UnclosedPanel { seed, u, v } => PlanarizeError::UnclosedPanel {
+                seed,
+                u: u * k,
+                v: v * k,
+            },
+            other => other,
+        }
+    }
+}
+
 /// Seed ids an error lists before it summarises the rest.
 const LISTED_SEEDS: usize = 8;
 
@@ -125,4 +164,26 @@ fn dropped_note(dropped: &[usize]) -> String {
         dropped.len(),
         listed.join(", ")
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uv_in_errors_is_given_in_job_units() {
+        let e = PlanarizeError::UnclosedPanel {
+            seed: 7,
+            u: 1500.0,
+            v: -500.0,
+        };
+        assert!(e.in_job_uv(1000.0).to_string().contains("uv (1.5, -0.5)"));
+        let many: Vec<usize> = (0..20).collect();
+        let e = PlanarizeError::TooFewSeeds {
+            kept: 0,
+            dropped: many,
+        };
+        let text = e.to_string();
+        assert!(text.contains("at 20 seeds (0, 1, 2, 3, 4, 5, 6, 7 … and 12 more)"), "{text}");
+    }
 }
