@@ -315,6 +315,17 @@ fn cases() -> Vec<Case> {
             &["surface.domain.u", "-1e300"],
         ),
         job(
+            "a cut 1e9 m away",
+            format!("{SPHERE}[[planarize.cut]]\nside = \"v0\"\nkind = \"ground\"\nz = 1e9\n"),
+            &["planarize.cut[0].z = 1000000000", "1e12 mm", "±1e7 mm"],
+        ),
+        job(
+            "a region of 1e12",
+            "[surface]\ntype = \"paraboloid\"\nkx = 0.1\nky = 0.1\n[ornament]\n\
+             region = { polygon = [[-1e12, -1e12], [1e12, -1e12], [0.0, 1e12]] }\n",
+            &["ornament.region.polygon[0]", "±1e7 mm"],
+        ),
+        job(
             "plates of 1e308 mm",
             format!("{SPHERE}[fabricate]\nthickness_mm = 1e308\n"),
             &["fabricate.thickness_mm", "1e308", "±2000 mm"],

@@ -2,7 +2,7 @@
 //! file and local adjustments. Validation that needs no seeds happens here (every bad value
 //! names its key); conversion to internal uv uses `surface.uv_scale`.
 
-use super::{seeds_file, Invalid, JobError, ResolvedSurface};
+use super::{limits, seeds_file, Invalid, JobError, ResolvedSurface};
 use crate::ornament::{
     Adjust, CellSize, Lattice, Pattern, Region, SeedSource, WallpaperGroup, MAX_JITTER, MAX_SEEDS,
 };
@@ -393,6 +393,15 @@ fn resolve_region(r: &RegionSpec, scale: f64) -> Result<Region, Invalid> {
                     "both semi-axes must be positive",
                 ));
             }
+            for (k, x) in [
+                ("center", c.x),
+                ("center", c.y),
+                ("radii", rr.x),
+                ("radii", rr.y),
+            ] {
+                let key = format!("ornament.region.ellipse.{k}");
+                limits::at_most(&key, x, x * scale, limits::MAX_EXTENT_MM)?;
+            }
             Ok(Region::Ellipse {
                 center: c * scale,
                 radii: rr * scale,
@@ -409,7 +418,12 @@ fn resolve_region(r: &RegionSpec, scale: f64) -> Result<Region, Invalid> {
             }
             let mut poly = Vec::with_capacity(pts.len());
             for (i, &p) in pts.iter().enumerate() {
-                poly.push(finite_pair(&format!("{key}[{i}]"), p)? * scale);
+                let k = format!("{key}[{i}]");
+                let q = finite_pair(&k, p)?;
+                for x in [q.x, q.y] {
+                    limits::at_most(&k, x, x * scale, limits::MAX_EXTENT_MM)?;
+                }
+                poly.push(q * scale);
             }
             let area = crate::geom::signed_area(&poly);
             if area == 0.0 || !crate::geom::is_simple(&poly) {

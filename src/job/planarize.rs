@@ -1,6 +1,6 @@
 //! `[planarize]`: the neighbour strategy, its parameters and the boundary cut planes.
 
-use super::Invalid;
+use super::{limits, Invalid};
 use serde::{Deserialize, Serialize};
 
 /// Which tangent planes are intersected (DESIGN §4 "Neighbours").
@@ -223,7 +223,12 @@ impl CutSpec {
                     if !z.is_finite() {
                         return Err(Invalid::new(key("z"), z, "must be finite"));
                     }
-                    self.z = Some(z * len_mm);
+                    self.z = Some(limits::at_most(
+                        &key("z"),
+                        z,
+                        z * len_mm,
+                        limits::MAX_EXTENT_MM,
+                    )?);
                 }
             }
             CutKind::Plane => {
@@ -254,6 +259,9 @@ impl CutSpec {
                         format!("{normal:?}"),
                         "must be a finite, non-zero vector",
                     ));
+                }
+                for x in point {
+                    limits::at_most(&key("point"), x, x * len_mm, limits::MAX_EXTENT_MM)?;
                 }
                 self.point = Some(point.map(|x| x * len_mm));
                 self.normal = Some(normal.map(|x| x / len));

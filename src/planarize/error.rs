@@ -81,7 +81,7 @@ pub enum PlanarizeError {
     },
     /// The panel of this seed is open after all cuts: no cut plane closes its outer rays.
     /// Add a `[[planarize.cut]]` for the side the seed is near, or move the seed inwards.
-    #[error("panel of seed {seed} is not closed by any cut plane (its outer rays run to infinity); add a cut for the side near uv ({u}, {v})")]
+    #[error("panel of seed {seed} at uv ({u}, {v}) is not closed by any cut plane (its outer rays run to infinity): near a domain side without a cut, add a [[planarize.cut]] for it; near one with a cut, the cut misses the panel (check its height or plane); inside the domain, the surface is degenerate there (a pole or a cusp): move the seed or shrink the domain")]
     UnclosedPanel {
         /// Seed id.
         seed: usize,
@@ -184,6 +184,9 @@ mod tests {
             dropped: many,
         };
         let text = e.to_string();
-        assert!(text.contains("at 20 seeds (0, 1, 2, 3, 4, 5, 6, 7 … and 12 more)"), "{text}");
+        assert!(
+            text.contains("at 20 seeds (0, 1, 2, 3, 4, 5, 6, 7 … and 12 more)"),
+            "{text}"
+        );
     }
 }
