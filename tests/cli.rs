@@ -42,7 +42,7 @@ fn samples() -> Vec<String> {
     names
 }
 
-/// report.json accounts for every seed and every panel (README: Conservation).
+/// report.json accounts for every seed and every panel (docs/outputs.md: Conservation).
 fn assert_conservation(name: &str, report: &serde_json::Value) {
     let c = &report["counts"];
     let n = |k: &str| {

@@ -8,7 +8,7 @@
 //! type of each field, [`Fixed<D>`], says how many) and the unit in each column name. A cell is
 //! empty where there is nothing to say (no nesting, a boundary edge) or the figure is undefined
 //! (a degenerate panel's non-finite value). Column order is the field order of the row structs
-//! and is part of the contract (README "Bill of materials").
+//! and is part of the contract (docs/outputs.md, "Bill of materials").
 
 use crate::export::labels::{edge_label, panel_label, sheet_label};
 use crate::export::num;

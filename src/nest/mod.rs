@@ -95,7 +95,7 @@ pub struct NestSummary {
     /// Sheets used.
     pub sheets_used: usize,
     /// The best proven lower bound on the sheets: the larger of [`Self::area_lower_bound`]
-    /// and the bound from the parts' chords across the sheet (README, "Lower bounds").
+    /// and the bound from the parts' chords across the sheet (docs/nesting.md, "Lower bounds").
     pub lower_bound: usize,
     /// ⌈Σ footprint area grown by half the spacing ÷ the largest usable sheet area grown
     /// likewise⌉.

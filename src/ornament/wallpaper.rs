@@ -290,7 +290,7 @@ impl WallpaperGroup {
         Some(v)
     }
 
-    /// What the group does, in one picture-free sentence (for the README and `--help`).
+    /// What the group does, in one picture-free sentence (for the docs and `--help`).
     pub fn describe(self) -> &'static str {
         use WallpaperGroup::*;
         match self {
