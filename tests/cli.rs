@@ -422,18 +422,7 @@ fn a_surface_read_in_the_wrong_unit_is_warned_naming_the_key() {
 #[test]
 fn ctrl_c_during_nesting_writes_the_best_layout_so_far() {
     let tmp = tempfile::tempdir().unwrap();
-    let job = fs::read_to_string(repo().join("samples/saddle-roof.toml"))
-        .unwrap()
-        .lines()
-        .map(|l| {
-            if l.starts_with("max_iterations") {
-                "max_iterations = 100000\ntime_limit_s = 600".to_string()
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    let job = saddle_roof_with("max_iterations = 100000\ntime_limit_s = 600");
     fs::write(tmp.path().join("job.toml"), job).unwrap();
     let o = interrupted_after_3_s(&["run", "job.toml", "-o", "out"], tmp.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -499,26 +488,12 @@ fn ctrl_c_during_an_instance_nest_writes_the_best_solution_so_far() {
             })
         })
         .collect();
-    let instance = serde_json::json!({
-        "name": "quads",
-        "min_item_separation": 2.0,
-        "items": items,
-        "bins": [{ "id": 0, "cost": 1, "stock": 100,
-                   "shape": { "type": "rectangle",
-                              "data": { "x_min": 0.0, "y_min": 0.0, "width": 1000.0, "height": 1000.0 } } }]
-    });
-    fs::write(tmp.path().join("inst.json"), instance.to_string()).unwrap();
+    write_instance(tmp.path(), 2.0, items, 100);
     let o = interrupted_after_3_s(
         &["nest", "inst.json", "-o", "out", "--time-limit", "600"],
         tmp.path(),
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("warning nest-interrupted"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(tmp.path().join("out/solution.json").exists());
+    assert_nest_wrote(&o, tmp.path(), 0, "warning nest-interrupted");
 }
 
 /// Height fields of any depth and length load at once: a 100-term sum, a product of 60
@@ -551,28 +526,20 @@ fn height_fields_of_any_depth_load_and_run() {
 #[test]
 fn the_time_limit_bounds_the_construction_of_a_million_copies() {
     let tmp = tempfile::tempdir().unwrap();
-    let instance = serde_json::json!({
-        "name": "million",
-        "min_item_separation": 0.0,
-        "items": [{ "id": 0, "demand": 1_000_000,
-                    "orientation": { "rotation": { "mode": "stepped", "step": 90 }, "reflection_axes": [] },
-                    "shape": { "type": "simple_polygon", "data": [[0, 0], [10, 0], [10, 10], [0, 10]] } }],
-        "bins": [{ "id": 0, "cost": 1, "stock": 100_000,
-                   "shape": { "type": "rectangle",
-                              "data": { "x_min": 0, "y_min": 0, "width": 1000, "height": 1000 } } }]
-    });
-    fs::write(tmp.path().join("inst.json"), instance.to_string()).unwrap();
+    let square = serde_json::json!({ "id": 0, "demand": 1_000_000,
+        "orientation": { "rotation": { "mode": "stepped", "step": 90 }, "reflection_axes": [] },
+        "shape": { "type": "simple_polygon", "data": [[0, 0], [10, 0], [10, 10], [0, 10]] } });
+    write_instance(tmp.path(), 0.0, vec![square], 100_000);
     let o = plateshell(
         &["nest", "inst.json", "-o", "out", "--time-limit", "2", "-q"],
         tmp.path(),
     );
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("were not placed before the time limit ran out"),
-        "{}",
-        stderr(&o)
+    assert_nest_wrote(
+        &o,
+        tmp.path(),
+        1,
+        "were not placed before the time limit ran out",
     );
-    assert!(tmp.path().join("out/solution.json").exists());
 }
 
 /// A run whose time limit runs out while the first layout is built writes what it placed and
@@ -580,18 +547,7 @@ fn the_time_limit_bounds_the_construction_of_a_million_copies() {
 #[test]
 fn a_run_out_of_time_names_the_panels_it_did_not_place() {
     let tmp = tempfile::tempdir().unwrap();
-    let job = fs::read_to_string(repo().join("samples/saddle-roof.toml"))
-        .unwrap()
-        .lines()
-        .map(|l| {
-            if l.starts_with("max_iterations") {
-                format!("{l}\ntime_limit_s = 0.000001")
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
+    let job = saddle_roof_with("max_iterations = 0\ntime_limit_s = 0.000001");
     assert!(job.contains("time_limit_s = 0.000001"));
     fs::write(tmp.path().join("job.toml"), job).unwrap();
     let o = plateshell(&["run", "job.toml", "-o", "out", "-q"], tmp.path());
@@ -607,4 +563,41 @@ fn a_run_out_of_time_names_the_panels_it_did_not_place() {
         .expect("a panel-not-nested error");
     assert_eq!(named["level"], "error");
     assert!(named["message"].as_str().unwrap().contains("P-0001"));
+}
+
+/// Writes `dir/inst.json`: `items` on 1000 × 1000 bins, `stock` of them, `separation` apart.
+fn write_instance(dir: &Path, separation: f64, items: Vec<serde_json::Value>, stock: u64) {
+    let instance = serde_json::json!({
+        "name": "test",
+        "min_item_separation": separation,
+        "items": items,
+        "bins": [{ "id": 0, "cost": 1, "stock": stock,
+                   "shape": { "type": "rectangle",
+                              "data": { "x_min": 0.0, "y_min": 0.0, "width": 1000.0, "height": 1000.0 } } }]
+    });
+    fs::write(dir.join("inst.json"), instance.to_string()).unwrap();
+}
+
+/// `plateshell nest` exited `code`, said `needle` on stderr and wrote its solution.
+fn assert_nest_wrote(o: &Output, dir: &Path, code: i32, needle: &str) {
+    assert_eq!(o.status.code(), Some(code), "{}", stderr(o));
+    assert!(stderr(o).contains(needle), "{}", stderr(o));
+    assert!(dir.join("out/solution.json").exists());
+}
+
+/// The saddle-roof sample with its `max_iterations` line replaced by `nest_lines`.
+fn saddle_roof_with(nest_lines: &str) -> String {
+    let job = fs::read_to_string(repo().join("samples/saddle-roof.toml")).unwrap();
+    let edited: Vec<&str> = job
+        .lines()
+        .map(|l| {
+            if l.starts_with("max_iterations") {
+                nest_lines
+            } else {
+                l
+            }
+        })
+        .collect();
+    assert_ne!(edited.join("\n"), job.trim_end(), "no max_iterations line");
+    edited.join("\n")
 }

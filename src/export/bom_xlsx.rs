@@ -190,6 +190,22 @@ macro_rules! refuse {
     };
 }
 
+/// The serializer methods of the narrower numbers: each widens its number and hands it to
+/// `serialize_i64`, `serialize_u64` or `serialize_f64`.
+macro_rules! widen_numbers {
+    ($ok:ty) => {
+        widen_numbers!($ok: serialize_i8(i8) => serialize_i64, serialize_i16(i16) => serialize_i64,
+            serialize_i32(i32) => serialize_i64, serialize_u8(u8) => serialize_u64,
+            serialize_u16(u16) => serialize_u64, serialize_u32(u32) => serialize_u64,
+            serialize_f32(f32) => serialize_f64);
+    };
+    ($ok:ty: $($method:ident($ty:ty) => $wide:ident),*) => {
+        $(fn $method(self, v: $ty) -> Result<$ok, CellError> {
+            self.$wide(v.into())
+        })*
+    };
+}
+
 impl ser::Serializer for CellSerializer {
     type Ok = Vec<Cell>;
     type Error = CellError;
@@ -205,17 +221,13 @@ impl ser::Serializer for CellSerializer {
         Ok(RowCells(Vec::with_capacity(len)))
     }
 
+    widen_numbers!(Vec<Cell>);
+
+    // A row is a struct: every other value at the top is refused.
     refuse! {
         serialize_bool(v: bool) -> Vec<Cell>, "a row";
-        serialize_i8(v: i8) -> Vec<Cell>, "a row";
-        serialize_i16(v: i16) -> Vec<Cell>, "a row";
-        serialize_i32(v: i32) -> Vec<Cell>, "a row";
         serialize_i64(v: i64) -> Vec<Cell>, "a row";
-        serialize_u8(v: u8) -> Vec<Cell>, "a row";
-        serialize_u16(v: u16) -> Vec<Cell>, "a row";
-        serialize_u32(v: u32) -> Vec<Cell>, "a row";
         serialize_u64(v: u64) -> Vec<Cell>, "a row";
-        serialize_f32(v: f32) -> Vec<Cell>, "a row";
         serialize_f64(v: f64) -> Vec<Cell>, "a row";
         serialize_char(v: char) -> Vec<Cell>, "a row";
         serialize_str(v: &str) -> Vec<Cell>, "a row";
@@ -269,32 +281,12 @@ impl ser::Serializer for FieldSerializer {
     fn serialize_bool(self, v: bool) -> Result<Cell, CellError> {
         Ok(Cell::Text(v.to_string()))
     }
-    fn serialize_i8(self, v: i8) -> Result<Cell, CellError> {
-        self.serialize_i64(v.into())
-    }
-    fn serialize_i16(self, v: i16) -> Result<Cell, CellError> {
-        self.serialize_i64(v.into())
-    }
-    fn serialize_i32(self, v: i32) -> Result<Cell, CellError> {
-        self.serialize_i64(v.into())
-    }
+    widen_numbers!(Cell);
     fn serialize_i64(self, v: i64) -> Result<Cell, CellError> {
         Cell::decimal(&v.to_string())
     }
-    fn serialize_u8(self, v: u8) -> Result<Cell, CellError> {
-        self.serialize_u64(v.into())
-    }
-    fn serialize_u16(self, v: u16) -> Result<Cell, CellError> {
-        self.serialize_u64(v.into())
-    }
-    fn serialize_u32(self, v: u32) -> Result<Cell, CellError> {
-        self.serialize_u64(v.into())
-    }
     fn serialize_u64(self, v: u64) -> Result<Cell, CellError> {
         Cell::decimal(&v.to_string())
-    }
-    fn serialize_f32(self, v: f32) -> Result<Cell, CellError> {
-        self.serialize_f64(v.into())
     }
     fn serialize_f64(self, v: f64) -> Result<Cell, CellError> {
         // A bare float has no decimals of its own: the shortest text that reads back.
@@ -423,16 +415,19 @@ mod tests {
         );
     }
 
-    #[test]
-    fn summary_values_keep_the_decimals_of_their_unit() {
-        let row = SummaryRow {
+    fn mass(value: &str) -> SummaryRow {
+        SummaryRow {
             figure: "mass",
             class: String::new(),
-            value: Decimal("54.263".into()),
+            value: Decimal(value.into()),
             unit: "kg",
-        };
+        }
+    }
+
+    #[test]
+    fn summary_values_keep_the_decimals_of_their_unit() {
         assert_eq!(
-            cells(&row),
+            cells(&mass("54.263")),
             vec![
                 Cell::Text("mass".into()),
                 Cell::Empty,
@@ -447,13 +442,7 @@ mod tests {
 
     #[test]
     fn a_decimal_that_is_no_number_is_refused() {
-        let row = SummaryRow {
-            figure: "mass",
-            class: String::new(),
-            value: Decimal("54,263".into()),
-            unit: "kg",
-        };
-        assert!(row.serialize(CellSerializer).is_err());
+        assert!(mass("54,263").serialize(CellSerializer).is_err());
     }
 
     #[test]
