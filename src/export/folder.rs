@@ -77,13 +77,16 @@ pub enum OutputError {
     /// Another live run is writing the same output folder.
     #[error(
         "{path}: another plateshell run (process {pid}) is writing this folder; wait for it to \
-         finish or choose another -o"
+         finish or choose another -o (if no run is, delete the lock file {})",
+        lock.display()
     )]
     Busy {
         /// The output folder.
         path: PathBuf,
         /// The other run's process id.
         pid: u32,
+        /// The lock file.
+        lock: PathBuf,
     },
     /// The output folder is the current folder or one of its parents.
     #[error(
@@ -189,6 +192,7 @@ impl OutputFolder {
                             return Err(OutputError::Busy {
                                 path: self.target.clone(),
                                 pid,
+                                lock,
                             })
                         }
                         // A killed run's lock (or one being written this instant: the retry
@@ -204,6 +208,7 @@ impl OutputFolder {
         Err(OutputError::Busy {
             path: self.target.clone(),
             pid: 0,
+            lock,
         })
     }
 
