@@ -274,8 +274,7 @@ const MODEL_BUFFER_BYTES: usize = 1 << 16;
 
 /// Pretty JSON (two-space indent, as `to_writer_pretty`) except that an array of scalars or of
 /// such arrays stays on one line: `"point": [1.5, 2.0, 3.25]`, `"outline": [[0.0, 1.0], …]`.
-/// One number per line made model.json 40 % larger (10k panels: 38.8 -> 27.4 MB); the values
-/// and their digits are the same.
+/// One number per line would make model.json much larger for the same values and digits.
 #[derive(Debug, Default)]
 struct LeafArrays {
     /// Object and block-array nesting depth.

@@ -159,7 +159,8 @@ fn angles(rotation: &ExtRotation, what: &str) -> Result<Vec<f64>, NestError> {
 pub const MAX_COORDINATE: f64 = 1e7;
 
 /// The most points one item or bin shape may have: its setup grows with the square of its
-/// points (2,000 take 0.4 s), and a cut part's outline rarely needs more than a few hundred.
+/// points, so this keeps it to seconds, and a cut part's outline rarely needs more than a few
+/// hundred.
 pub const MAX_SHAPE_POINTS: usize = 5_000;
 
 /// The most points all item shapes may have together (each type counted once).

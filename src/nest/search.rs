@@ -133,10 +133,10 @@ const COMPACT_MIN: usize = 4096;
 /// The fail-fast surrogate jagua-rs builds for each part: poles (inscribed circles, the largest
 /// first) until they cover half the part (the share tested before the polygon), or 4 once they
 /// cover a quarter, 8 at most.
-/// Most poses tested overlap a placed part deeply (99.5 % of the docks settled on the
-/// saddle-roof sample collide), and a pole shows it without the polygon being transformed and
-/// its edges tested. Each further pole is a search of its own, so none is made beyond what is
-/// tested (jagua-rs's example limits, up to 100 poles, took 5 s of CPU on the 960 dome panels).
+/// Most poses tested overlap a placed part deeply, and a pole shows it without the polygon
+/// being transformed and its edges tested. Each further pole is a search of its own, so the
+/// limits trade poles made (setup time, grows with the limit) against polygon tests saved;
+/// none is made beyond what is tested.
 const SURROGATE: SPSurrogateConfig = SPSurrogateConfig {
     n_pole_limits: [(8, 0.0), (4, 0.25), (1, 0.5)],
     ff_pole_area_ratio: 0.5,
@@ -149,9 +149,9 @@ const BLOCK: usize = 8;
 /// Bottom-left anchors checked per parallel task: a collision test takes about a microsecond.
 const ANCHOR_CHUNK: usize = 8;
 /// Candidates checked at once when the search pops one to check: it and those next in line,
-/// in parallel. Most popped candidates collide, so most checks made ahead are used (96 % on
-/// the 960 dome panels of the nest bench); fewer per batch and waking the other thread costs
-/// more than the checks save.
+/// in parallel. Most popped candidates collide, so most checks made ahead are used; fewer per
+/// batch and waking the other thread costs more than the checks save, more and the checks
+/// past the first free candidate are wasted.
 const LOOK_AHEAD: usize = 32;
 /// Random bias of the greedy values in the improvement phase: each part's value is scaled by a
 /// factor in [1 − BIAS, 1 + BIAS] drawn per iteration.
@@ -366,7 +366,7 @@ struct PartData {
     /// The touching band (see [`Solver::band`]), set with the solver's clearance.
     band: f64,
     /// Per orientation: [`Solver::touch_gaps`], set with the band (looked up for every value
-    /// and every candidate a new part may touch: 13 million times on the 280-panel roof).
+    /// and every candidate a new part may touch, so computed once here).
     touch_gaps: Vec<((f64, f64, f64), f64)>,
 }
 
@@ -544,10 +544,9 @@ struct SheetState {
     /// Those anchors stay where they are and only gain obstacles, so a later search tests only
     /// the fixed anchors of the boxes placed since. It tests no random anchors either: the
     /// room they might find was there for the random anchors of the search that failed, and
-    /// none of those drawn on such sheets was ever free where we counted (2.56 million in the
-    /// dome's 300 improvement steps; 112,800–285,290 in the jigsaw test's searches with seeds
-    /// 1, 3 and 6). They are still drawn, so that the stream of random numbers stays the same
-    /// and a layout changes only where one would have been.
+    /// none of those drawn on such sheets was ever found free where it was counted (see
+    /// benches/README.md). They are still drawn, so that the stream of random numbers stays
+    /// the same and a layout changes only where one would have been.
     anchors_tried: Vec<Option<usize>>,
 }
 
@@ -1174,8 +1173,8 @@ struct Solver<'a> {
     /// set it to compare the search with the scan.
     slots_scanned: usize,
     /// The candidates' buffers, kept from fill to fill: a fill of a large job makes millions
-    /// of candidates, and growing fresh buffers for each sheet took 13 % of the 280-panel
-    /// roof's samples (page zeroing and copies as they grew); 8 % with them kept.
+    /// of candidates, and fresh buffers per sheet would be zeroed and copied as they grow;
+    /// kept, they cost their peak size in memory for the solver's life.
     pool: Pool,
     /// When the time limit runs out: a fill stops placing then, leaving the rest unplaced.
     deadline: Option<Instant>,
@@ -1215,9 +1214,9 @@ impl<'a> Solver<'a> {
                 // Each part is grown by half the separation here, its corners by a few chords
                 // (see `geometry::inflated`), and given to jagua-rs as it is; only a part whose
                 // growth is not one polygon is left to jagua-rs's buffer, a chord every 0.1 rad.
-                // The collision tests' cost follows the parts' edge counts: a regular hexagon
-                // has 24 edges instead of 66, and the saddle-roof sample's run takes 30 % fewer
-                // instructions.
+                // The collision tests' cost follows the parts' edge counts, so a few chords
+                // per corner (a regular hexagon: 24 edges, against 66 from the buffer) keep
+                // them cheap at a slightly larger grown outline.
                 let grown = super::geometry::inflated(&p.shape, problem.separation / 2.0);
                 let ext = ExtItem {
                     id: i as u64,
@@ -1361,7 +1360,7 @@ impl<'a> Solver<'a> {
 
     /// [`Solver::is_free`] at the pose of `part` oriented `oi` at translation `t`, where a pole
     /// centre or a corner in a cell wholly inside a placed part proves the collision first
-    /// (two thirds of the collision tests on the 280-panel roof end there).
+    /// (most collision tests end there, before any edge is tested).
     fn is_free_at(&self, sheet: &SheetState, part: usize, oi: usize, t: DVec2) -> bool {
         if self.parts[part].probes[oi]
             .iter()
@@ -2016,8 +2015,8 @@ impl<'a> Solver<'a> {
     /// Whether dock `c` is worth keeping: one that does not slide and whose core lies in a
     /// placed part is hopeless, on its sheet from now on, and is dropped when made, before the
     /// docks are deduplicated and the rest of the deep test is asked. Most docks of a type
-    /// admitted to a crowded sheet lie on its parts: on the 1,000-panel saddle roof, 122 of the
-    /// 143 million made (81 of the 90 million locked ones).
+    /// admitted to a crowded sheet lie on its parts, so this cheap test spares most of them
+    /// the deduplication and the deep test.
     fn worth_keeping(&self, sheet: &SheetState, c: &Cand) -> bool {
         !(self.stays_put(c) && self.covers_core(sheet, c.part, c.orient, c.translation))
     }
@@ -2143,8 +2142,7 @@ impl<'a> Solver<'a> {
         // most of those docks collide: an unchanged sheet an improvement step offers the
         // removed parts is mostly full, and a type that enters the window late in a fill
         // finds its sheet crowded. They are checked as they are made and only the free ones
-        // valued (see `valued_docks`): on the dome's 960 panels that takes the construction
-        // from 8.6 s to 5.0 s, with the same layout.
+        // valued (see `valued_docks`): the same layout, without valuing docks that collide.
         self.fill_checking(sheet, left, bias, true);
     }
 
@@ -2546,8 +2544,7 @@ impl<'a> Solver<'a> {
 
     /// Moves the copies on the last sheet onto a sheet of the smallest stock size with less area
     /// that takes them all, if there is one in stock. The sizes are opened in order, the largest
-    /// first, so the last sheet holds only what the others left: on the 280-panel saddle roof,
-    /// 12 panels on a 16 m master panel, 9 % of it.
+    /// first, so the last sheet holds only what the others left, often a small part of it.
     fn shrink_last(&mut self, sheets: &mut [SheetState], used: &mut [usize], bias: &[f64]) {
         let Some(last) = sheets.last_mut() else {
             return;
@@ -2704,8 +2701,8 @@ impl<'m> Slots<'m> {
     /// slots meet it (copied into `found`). The caller tests each with [`meets`], as it does
     /// the few. The boxes of one run of calls after [`Slots::restart`] come in order of their
     /// low x: each level's `cursors` entry then only moves forward (by a galloping search),
-    /// where two binary searches over the whole level per box were more than half of the
-    /// locked docks' pair search on the 1,000-panel roof.
+    /// where two binary searches over the whole level per box would dominate the locked
+    /// docks' pair search on large jobs.
     fn around<'s>(
         &'s self,
         b: (DVec2, DVec2),

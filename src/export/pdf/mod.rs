@@ -327,9 +327,9 @@ fn form_dict(form: &Form) -> String {
     )
 }
 
-/// Flate level for the content streams. Measured on the 100k-panel document (254 MB of
-/// streams, one thread): level 3 gives 64.6 MB in 2.6–3.0 s, level 6 60.6 MB in 4.2–4.4 s,
-/// level 2 70 MB in 2.4 s and level 1 101 MB in 1.3 s.
+/// Flate level for the content streams: 3 keeps the file within a few per cent of level 6's
+/// size at well under its time; lower levels are faster but grow the file markedly (figures
+/// in benches/README.md).
 const FLATE_LEVEL: u32 = 3;
 
 /// `content` deflated at [`FLATE_LEVEL`], when that makes it smaller.

@@ -42,10 +42,9 @@ const MIN_AREA_REL: f64 = 1e-9;
 pub type VertexFn<'a> = dyn Fn(usize, usize, usize) -> Option<DVec3> + Sync + 'a;
 
 /// Longest move sequence searched from one bad panel. One move repairs most interior panels;
-/// two and three repair those whose neighbour would break in turn (on the jittered saddle
-/// z = ½(x² − 0.2y²) they take the self-intersecting panels from 2.6 % to 1.4 % with flips
-/// alone, to 0.16 % with peels). The search grows about 24-fold per extra move, and runs only
-/// where the shorter ones found nothing.
+/// two and three repair those whose neighbour would break in turn. The search grows about
+/// 24-fold per extra move, so a fourth would cost far more than the few panels it could still
+/// repair; longer searches run only where the shorter ones found nothing.
 const MAX_MOVES: usize = 3;
 
 /// A fan's initial capacity: a seed has six neighbours on average, rarely more than eight.
