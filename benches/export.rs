@@ -3,9 +3,9 @@
 //! ellipsoid-cap sample. Each writes into memory, so only the formatting is measured.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use plateshell::export::labels::panel_label;
 use plateshell::export::{bom, dxf, model, pdf};
 use plateshell::job::{self, Job};
+use plateshell::labels::panel_label;
 use plateshell::ornament::flat_ornament;
 use plateshell::pipeline::{self, Options, Outcome};
 use std::path::Path;

@@ -5,8 +5,12 @@
 //!
 //! ```text
 //! Job (TOML) ─► Surface ─► Seeds ─► Triangulation ─► PanelMesh ─► Plates ─► Gate ─► Layout ─► outputs
-//!   job/        surface/   ornament/   planarize/      planarize/   fabricate/  gate    nest/    export/
+//!   job/        surface/   ornament/   planarize/      planarize/   fabricate/ fabricate/ nest/ export/
 //! ```
+//!
+//! Each stage owns its option types (`surface::options`, …, `export::options`); [`job`] parses
+//! the TOML into them and checks them. A module uses only its own layer and lower ones
+//! (`docs/architecture.md`; `tests/architecture.rs` keeps it so).
 //!
 //! Every stage is a pure function from one plain, serde-serializable data type to the next; I/O
 //! lives only in [`job`] (reading) and [`export`] (writing). [`pipeline`] runs the stages.
@@ -19,9 +23,9 @@
 pub mod diagnostics;
 pub mod export;
 pub mod fabricate;
-pub mod gate;
 pub mod geom;
 pub mod job;
+pub mod labels;
 pub mod nest;
 pub mod ornament;
 pub mod pipeline;

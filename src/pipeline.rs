@@ -4,20 +4,21 @@
 //! function of the previous stage's data; this module is the only place that strings them
 //! together, and (through [`crate::export::folder`]) the only place that decides file names.
 
-use crate::diagnostics::{has_errors, Diagnostic, Level};
+use crate::diagnostics::{Diagnostic, Level};
 use crate::export::folder::{OutputError, OutputFolder};
-use crate::export::labels::panel_label;
+pub use crate::export::Outcome;
 use crate::export::{
     bom, bom_xlsx, dxf, model, nest_json, nest_svg, obj, ornament_svg, pdf, report,
 };
+use crate::fabricate::gate::Gate;
 use crate::fabricate::{self, Plates};
-use crate::gate::Gate;
 use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec};
+use crate::labels::{panel_label, sheet_file_stem};
 use crate::nest::{self, Layout, Progress};
-use crate::ornament::{self, OrnamentError, SeedSet};
+use crate::ornament::{self, OrnamentError};
 use crate::planarize::PanelMesh;
-use crate::planarize::{self, error::PlanarizeError, PlanarizeInput, Planarized};
-use crate::surface::{self, SurfaceSummary};
+use crate::planarize::{self, error::PlanarizeError, PlanarizeInput};
+use crate::surface;
 use glam::DVec3;
 use rayon::prelude::*;
 use serde_json::Value;
@@ -108,53 +109,6 @@ pub enum PipelineError {
         /// The path given.
         path: PathBuf,
     },
-}
-
-/// Everything the stages produced.
-#[derive(Debug)]
-pub struct Outcome {
-    /// The job's name.
-    pub name: String,
-    /// What the job itself deserves a word on (texts the PDF cannot show, implausible sizes).
-    pub job_diagnostics: Vec<Diagnostic>,
-    /// The neighbour strategy used.
-    pub strategy: NeighbourStrategy,
-    /// Bounding box and curvature figures of the surface over its domain.
-    pub surface: SurfaceSummary,
-    /// The seeds.
-    pub seeds: SeedSet,
-    /// The panels and their quality.
-    pub planarized: Planarized,
-    /// The plates, when the job has `[fabricate]`.
-    pub plates: Option<Plates>,
-    /// Which panels can be built (both faces of the plates, or the panels without them).
-    pub gate: Gate,
-    /// The nesting, when the job has `[fabricate]` and `[nest]` and the run goes that far.
-    pub layout: Option<Layout>,
-    /// Wall time per stage, ms.
-    pub timings: Vec<(&'static str, f64)>,
-}
-
-impl Outcome {
-    /// Every diagnostic of every stage, in stage order.
-    pub fn diagnostics(&self) -> Vec<Diagnostic> {
-        let mut all = self.job_diagnostics.clone();
-        all.extend(self.seeds.diagnostics.iter().cloned());
-        all.extend(self.planarized.mesh.diagnostics.iter().cloned());
-        if let Some(p) = &self.plates {
-            all.extend(p.diagnostics.iter().cloned());
-        }
-        all.extend(self.gate.diagnostic());
-        if let Some(l) = &self.layout {
-            all.extend(l.diagnostics.iter().cloned());
-        }
-        all
-    }
-
-    /// Whether any stage reported an error-level diagnostic.
-    pub fn has_errors(&self) -> bool {
-        has_errors(&self.diagnostics())
-    }
 }
 
 /// The job's own warnings: title-block texts with a character the PDF's Helvetica cannot show
@@ -487,11 +441,6 @@ fn write_layout(
         }
     }
     Ok(())
-}
-
-/// The file stem of the `i`-th used sheet's cut files: `sheet-001` for 0.
-pub fn sheet_file_stem(i: usize) -> String {
-    format!("sheet-{:03}", i + 1)
 }
 
 /// Reads and nests a jagua-rs `ExtBPInstance` file (`plateshell nest`).

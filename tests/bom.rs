@@ -272,7 +272,7 @@ fn the_pavilion_bom_agrees_with_the_model_and_the_layout() {
         .map(|r| panels.cell(r, "label"))
         .collect();
     let want: Vec<String> = (0..plates.plates.len())
-        .map(plateshell::export::labels::panel_label)
+        .map(plateshell::labels::panel_label)
         .collect();
     assert_eq!(labels, want);
     // Area sums: each cell is rounded to 1 mm² (0.5e-6 m²).
@@ -318,7 +318,7 @@ fn the_pavilion_bom_agrees_with_the_model_and_the_layout() {
     }
     for (r, s) in layout.sheets.iter().enumerate() {
         let label = sheets.cell(r, "sheet");
-        assert_eq!(label, plateshell::export::labels::sheet_label(s.id));
+        assert_eq!(label, plateshell::labels::sheet_label(s.id));
         assert_eq!(sheets.number(r, "parts") as usize, s.panels.len());
         assert_eq!(parts_per_sheet.get(label).copied(), Some(s.panels.len()));
         let pct = sheets.number(r, "utilization_pct");

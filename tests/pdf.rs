@@ -54,7 +54,7 @@ fn assembly_pdf_pages_labels_and_determinism() {
         .extract_text(&doc.get_pages().keys().copied().collect::<Vec<_>>())
         .expect("text extracts");
     for p in 0..panels {
-        let label = plateshell::export::labels::panel_label(p);
+        let label = plateshell::labels::panel_label(p);
         assert!(text.contains(&label), "{label} missing from the PDF text");
     }
     // The first panel page sets a font a few times per cell (title, edge labels, the data

@@ -10,12 +10,12 @@
 //! (a degenerate panel's non-finite value). Column order is the field order of the row structs
 //! and is part of the contract (docs/outputs.md, "Bill of materials").
 
-use crate::export::labels::{edge_label, panel_label, sheet_label};
 use crate::export::num;
+use crate::fabricate::gate::{Face, Reason};
+use crate::fabricate::Joint;
 use crate::fabricate::Plates;
-use crate::gate::{Face, Reason};
 use crate::geom::{min_area_rect, REL_LENGTH_TOL};
-use crate::job::Joint;
+use crate::labels::{edge_label, panel_label, sheet_label};
 use crate::nest::{footprints, Layout};
 use glam::DVec2;
 use rayon::prelude::*;
@@ -423,8 +423,8 @@ fn layup(layers_mm: &[f64]) -> String {
         .join("-")
 }
 
-fn grain_name(grain: crate::job::Grain) -> &'static str {
-    use crate::job::Grain;
+fn grain_name(grain: crate::fabricate::Grain) -> &'static str {
+    use crate::fabricate::Grain;
     match grain {
         Grain::LongestEdge => "longest-edge",
         Grain::T1 => "t1",

@@ -1,12 +1,12 @@
 //! `model.json`: the full geometric model, the contract of DESIGN §7 (format
 //! `plateshell-model`, version 1; lengths mm, angles degrees, floats at full f64 precision).
 
-use super::labels::{edge_label, panel_label, sheet_label};
 use crate::diagnostics::Diagnostic;
+use crate::fabricate::gate::Gate;
 use crate::fabricate::{Frame, Plates};
-use crate::gate::Gate;
+use crate::labels::sheet_file_stem;
+use crate::labels::{edge_label, panel_label, sheet_label};
 use crate::nest::Layout;
-use crate::pipeline::sheet_file_stem;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
 use crate::surface::CurvatureClass;
 use serde::Serialize;

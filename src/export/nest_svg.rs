@@ -5,8 +5,8 @@
 //! matching viewBox, so 1 user unit = 1 mm; every path is closed. Sheet y points up, as in the
 //! model; the SVG is flipped so it reads the same. `plateshell nest` draws its bins the same way.
 
+use super::SvgFace;
 use crate::export::dxf::{edge_placements, label_placement, CutSheet, TextPlacement};
-use crate::job::SvgFace;
 use crate::nest::{footprint, SheetDrawing};
 use glam::DVec2;
 use std::io::Write;

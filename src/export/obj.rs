@@ -1,10 +1,10 @@
 //! Wavefront OBJ: `shell.obj` (outer faces, one group per panel label). Opens in Rhino, Blender
 //! and MeshLab; coordinates in mm, full f64 precision (shortest round-trip form).
 
-use super::labels::panel_label;
 use super::num;
+use crate::fabricate::Joint;
 use crate::fabricate::{solid_faces, Plates};
-use crate::job::Joint;
+use crate::labels::panel_label;
 use crate::planarize::PanelMesh;
 use glam::DVec3;
 use rayon::prelude::*;

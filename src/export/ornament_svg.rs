@@ -157,3 +157,74 @@ pub fn write_ornament_svg(
     writeln!(w, "</g>")?;
     writeln!(w, "</svg>")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ornament::{
+        flat_ornament, generate, Adjust, CellSize, Lattice, Pattern, Region, ResolvedOrnament,
+        SeedSource, WallpaperGroup,
+    };
+    use crate::surface::{Paraboloid, UvDomain};
+    use glam::DVec3;
+
+    #[test]
+    fn same_job_gives_the_same_svg_bytes() {
+        let cells = [7, 5];
+        let dom = UvDomain {
+            u: [-3.0, 4.0],
+            v: [1.0, 6.0],
+        };
+        let mut o = ResolvedOrnament {
+            source: SeedSource::Lattice(Pattern {
+                lattice: Lattice::Hex,
+                size: CellSize::Cells(cells),
+                // A motif point on no mirror, glide or rotation centre.
+                motif: vec![DVec2::new(0.137, 0.291)],
+                symmetry: WallpaperGroup::P6,
+            }),
+            ..ResolvedOrnament::default()
+        };
+        o.jitter = 0.05;
+        o.region = Some(Region::Ellipse {
+            center: DVec2::new(0.5, 3.5),
+            radii: DVec2::new(3.0, 2.0),
+        });
+        o.adjust = vec![Adjust::Add {
+            uv: DVec2::new(0.5, 3.5),
+        }];
+        // z = 0: uv distances are surface distances.
+        let plane = Paraboloid {
+            kx: 0.0,
+            ky: 0.0,
+            center: DVec3::ZERO,
+        };
+        let svg = || {
+            let set = generate(&o, &plane, &dom).unwrap();
+            let mut out = Vec::new();
+            // The first seed became P-0001, rejected; the others no panel.
+            let mut panels = vec![None; set.seeds[0].id + 1];
+            panels[set.seeds[0].id] = Some(SeedPanel {
+                label: "P-0001".into(),
+                rejected: true,
+            });
+            write_ornament_svg(&mut out, &flat_ornament(&o, &set), &panels).unwrap();
+            let ids = (set.seeds[0].id, set.seeds[1].id);
+            (set.seeds.len(), ids, String::from_utf8(out).unwrap())
+        };
+        let (n, (first, second), a) = svg();
+        let (_, _, b) = svg();
+        assert_eq!(a, b);
+        assert_eq!(a.matches("<polygon id=\"cell-").count(), n);
+        assert_eq!(a.matches("<circle").count(), n);
+        assert!(a.contains("id=\"region\"") && a.contains("#d9d9d9"));
+        // The first seed carries its panel's label, in red as the panel is rejected; the next its
+        // id alone.
+        assert!(
+            a.contains(&format!(" fill=\"#d62728\">{first} P-0001</text>")),
+            "{a}"
+        );
+        assert!(a.contains(&format!(">{second}</text>")));
+        assert!(!a.contains("NaN") && !a.contains("-0.000"));
+    }
+}

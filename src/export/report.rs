@@ -1,8 +1,8 @@
 //! `report.json`: counts, the surface summary, quality figures, diagnostics and (on request)
 //! timings. Deterministic unless timings are asked for.
 
+use super::Outcome;
 use crate::diagnostics::Diagnostic;
-use crate::pipeline::Outcome;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{self, Write};

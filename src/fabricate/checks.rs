@@ -2,12 +2,12 @@
 //! wide a gap, edges too short to cut or match, corners too sharp. Every finding names its
 //! panels and values; all of them are listed, not just the first.
 
+use super::gate::Gate;
+use super::gate::{length_tolerance, without_short_sides};
 use super::{EdgeCut, Plate, PlateSummary};
+use super::{Fabrication, Joint};
 use crate::diagnostics::{Diagnostic, Level};
-use crate::export::labels::{edge_label, panel_label};
-use crate::gate::Gate;
-use crate::gate::{length_tolerance, without_short_sides};
-use crate::job::{Fabrication, Joint};
+use crate::labels::{edge_label, panel_label};
 use crate::planarize::{Edge, PanelMesh};
 use glam::DVec2;
 
@@ -16,7 +16,7 @@ const MAX_QUOTED: usize = 8;
 
 /// Checks the plates the gate lets through against the job's limits; returns the summary (its
 /// totals over those plates) and the diagnostics. A face that cannot be cut at all is the
-/// gate's business ([`crate::gate`]), not a limit's, and a rejected plate is not held to the
+/// gate's business ([`crate::fabricate::gate`]), not a limit's, and a rejected plate is not held to the
 /// limits: it is never cut.
 pub fn check(
     mesh: &PanelMesh,

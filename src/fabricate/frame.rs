@@ -1,6 +1,6 @@
 //! Unrolled panel frames: origin, x along the grain, y = n × x; outlines are coordinates in it.
 
-use crate::job::{Fabrication, Grain};
+use super::{Fabrication, Grain};
 use crate::planarize::{Panel, PanelMesh};
 use crate::surface::Surface;
 use glam::{DVec2, DVec3};

@@ -9,17 +9,19 @@
 
 mod checks;
 mod frame;
+pub mod gate;
+mod options;
 mod solid;
 
 pub use frame::Frame;
+pub use options::{Fabrication, Grain, Joint, Material, Reference};
 pub use solid::{polygon_area, solid_faces, solid_volume};
 
 use crate::diagnostics::Diagnostic;
-use crate::gate::Gate;
 use crate::geom::{intersect_three_planes, Plane};
-use crate::job::{Fabrication, Joint};
 use crate::planarize::{PanelMesh, PlaneRef, VertexFlag};
 use crate::surface::Surface;
+use gate::Gate;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use serde::Serialize;

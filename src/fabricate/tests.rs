@@ -2,7 +2,6 @@
 //! the exact inner cube, 45° mitres and frustum volumes.
 
 use super::*;
-use crate::job::{FabricateSpec, Reference};
 use crate::planarize::{Edge, Panel, SeedPoint, Vertex, VertexKind};
 use crate::surface::{CurvatureClass, Derivatives, LocalGeometry, UvDomain};
 
@@ -158,11 +157,28 @@ fn cube(r: f64) -> PanelMesh {
     closed_mesh(seeds, points, faces)
 }
 
-fn spec(text: &str) -> Fabrication {
-    toml::from_str::<FabricateSpec>(text)
-        .unwrap()
-        .resolve()
-        .unwrap()
+/// A plain board of thickness `t` mm with the job's default limits (45° bevel, 10 mm edge, 15°
+/// corner, 1 mm gap), mitred, tangent planes on the outer face, at full scale.
+fn board(t: f64) -> Fabrication {
+    Fabrication {
+        material_name: "custom".to_string(),
+        material: Material {
+            description: format!("board, {t} mm"),
+            thickness_mm: t,
+            layers_mm: Vec::new(),
+            density_kg_m3: 470.0,
+            symmetric: true,
+        },
+        reference: Reference::default(),
+        joint: Joint::default(),
+        grain: Grain::default(),
+        grain_direction: None,
+        max_bevel_deg: 45.0,
+        min_edge_mm: 10.0,
+        min_angle_deg: 15.0,
+        max_gap_mm: 1.0,
+        scale: 1.0,
+    }
 }
 
 const R: f64 = 1000.0;
@@ -171,7 +187,7 @@ const TOL: f64 = 1e-9 * R;
 
 #[test]
 fn cube_plates_have_the_exact_inner_cube_and_45_degree_mitres() {
-    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &board(T));
     for (v, inner) in plates.mesh.vertices.iter().zip(&plates.inner) {
         let want = v.point * ((R - T) / R);
         assert!((*inner - want).length() < TOL, "{inner} vs {want}");
@@ -194,7 +210,7 @@ fn cube_plates_have_the_exact_inner_cube_and_45_degree_mitres() {
 
 #[test]
 fn side_quads_are_planar_in_the_bisector_plane_and_shared() {
-    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &board(T));
     let m = &plates.mesh;
     for e in &m.edges {
         let [a, b] = e.vertices;
@@ -217,7 +233,7 @@ fn side_quads_are_planar_in_the_bisector_plane_and_shared() {
 
 #[test]
 fn plate_volumes_sum_to_the_hollow_cube() {
-    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &board(T));
     let frustum = T / 3.0 * (4.0 * R * R + 4.0 * (R - T) * (R - T) + 4.0 * R * (R - T));
     for p in &plates.plates {
         assert!(
@@ -236,7 +252,7 @@ fn plate_volumes_sum_to_the_hollow_cube() {
 
 #[test]
 fn outlines_are_congruent_with_the_faces_and_counter_clockwise() {
-    let plates = make_plates(cube(R).into(), &Unused, &spec("thickness_mm = 100.0"));
+    let plates = make_plates(cube(R).into(), &Unused, &board(T));
     let m = &plates.mesh;
     for (p, plate) in m.panels.iter().zip(&plates.plates) {
         assert!(crate::geom::signed_area(&plate.outline) > 0.0);
@@ -270,8 +286,11 @@ fn outlines_are_congruent_with_the_faces_and_counter_clockwise() {
 #[test]
 fn mid_and_inner_references_keep_the_tangent_planes_inside_the_plate() {
     for (reference, depth) in [(Reference::Mid, 0.5), (Reference::Inner, 1.0)] {
-        let text = format!("thickness_mm = 100.0\nreference = \"{}\"", reference.name());
-        let plates = make_plates(cube(R).into(), &Unused, &spec(&text));
+        let fab = Fabrication {
+            reference,
+            ..board(T)
+        };
+        let plates = make_plates(cube(R).into(), &Unused, &fab);
         for (p, s) in plates.mesh.panels.iter().zip(&plates.mesh.seeds) {
             // The seed lies on the reference face, depth·t below the outer face.
             let d = p.plane.signed_distance(s.geo.point) + depth * T;
@@ -292,7 +311,10 @@ fn square_joints_make_prisms_and_report_the_inner_overlap() {
     let plates = make_plates(
         cube(R).into(),
         &Unused,
-        &spec("thickness_mm = 100.0\njoint = \"square\""),
+        &Fabrication {
+            joint: Joint::Square,
+            ..board(T)
+        },
     );
     for p in &plates.plates {
         assert_eq!(p.outline, p.inner_outline);
@@ -311,7 +333,10 @@ fn scale_multiplies_the_geometry_but_not_the_thickness() {
     let plates = make_plates(
         cube(R).into(),
         &Unused,
-        &spec("thickness_mm = 3.0\nscale = 0.05"),
+        &Fabrication {
+            scale: 0.05,
+            ..board(3.0)
+        },
     );
     let r = R * 0.05;
     for (v, inner) in plates.mesh.vertices.iter().zip(&plates.inner) {
@@ -325,7 +350,10 @@ fn bevels_over_the_limit_are_errors_naming_the_panels() {
     let plates = make_plates(
         cube(R).into(),
         &Unused,
-        &spec("thickness_mm = 100.0\nmax_bevel_deg = 30.0"),
+        &Fabrication {
+            max_bevel_deg: 30.0,
+            ..board(T)
+        },
     );
     let d = plates
         .diagnostics

@@ -6,12 +6,10 @@ use super::{limits, seeds_file, Invalid, JobError, ResolvedSurface};
 use crate::ornament::{
     Adjust, CellSize, Lattice, Pattern, Region, SeedSource, WallpaperGroup, MAX_JITTER, MAX_SEEDS,
 };
+pub use crate::ornament::{ResolvedOrnament, DEFAULT_CELLS};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-
-/// Cells along u and v when neither `cells` nor `spacing` is given.
-pub const DEFAULT_CELLS: [usize; 2] = [10, 10];
 
 /// `region` as written (job uv units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,57 +87,6 @@ pub struct OrnamentSpec {
     /// before any seed is made.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_seeds: Option<i64>,
-}
-
-/// `[ornament]` in internal uv, with the seeds file (if any) read.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ResolvedOrnament {
-    /// Lattice pattern or points file.
-    pub source: SeedSource,
-    /// Jitter, fraction of the cell (0 for a points file).
-    pub jitter: f64,
-    /// Seed of the jitter's generator.
-    pub random_seed: u64,
-    /// The region, internal uv.
-    pub region: Option<Region>,
-    /// Adjust entries in list order, internal uv.
-    pub adjust: Vec<Adjust>,
-    /// Internal uv per job uv unit (to write uv values back in job units in messages).
-    pub uv_scale: f64,
-    /// The most seeds the ornament may make (`[ornament] max_seeds`).
-    pub max_seeds: usize,
-}
-
-impl Default for ResolvedOrnament {
-    fn default() -> Self {
-        ResolvedOrnament {
-            source: SeedSource::Lattice(Pattern {
-                lattice: Lattice::Hex,
-                size: CellSize::Cells(DEFAULT_CELLS),
-                motif: Lattice::Hex.default_motif(),
-                symmetry: WallpaperGroup::P1,
-            }),
-            jitter: 0.0,
-            random_seed: 1,
-            region: None,
-            adjust: Vec::new(),
-            uv_scale: 1.0,
-            max_seeds: MAX_SEEDS,
-        }
-    }
-}
-
-impl ResolvedOrnament {
-    /// The region's border as a closed uv polyline (internal uv, counter-clockwise, first point
-    /// not repeated; an ellipse sampled at `samples` points), or `None` without a region.
-    pub fn region_border(&self, samples: usize) -> Option<Vec<DVec2>> {
-        self.region.as_ref().map(|r| r.border(samples))
-    }
-
-    /// Whether `uv` (internal) is inside the region; `true` when there is none.
-    pub fn region_contains(&self, uv: DVec2) -> bool {
-        self.region.as_ref().is_none_or(|r| r.contains(uv))
-    }
 }
 
 fn fmt_pair(p: [f64; 2]) -> String {
@@ -503,5 +450,149 @@ fn resolve_adjust(
             id,
             "nothing to do: add du/dv to move the seed or remove = true",
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ornament::{CellSize, Lattice, SeedSource, WallpaperGroup};
+    use std::path::Path;
+
+    fn job(ornament: &str) -> Result<super::super::Job, super::super::JobError> {
+        let text = format!(
+            "[job]\nunits = \"mm\"\n[surface]\ntype = \"paraboloid\"\nkx = 0.001\nky = 0.001\n\
+             [surface.domain]\nu = [0.0, 10.0]\nv = [0.0, 10.0]\n[ornament]\n{ornament}\n"
+        );
+        super::super::parse(&text, Path::new("job.toml"))
+    }
+
+    fn err(ornament: &str) -> String {
+        let e = job(ornament).expect_err(ornament).to_string();
+        assert!(!e.contains('\n'), "one line: {e}");
+        e
+    }
+
+    #[test]
+    fn good_job_resolves_every_key() {
+        let j = job(
+            "lattice = \"rhombic\"\ncells = [4, 3]\nmotif = [[0.2, 0.3]]\nsymmetry = \"cmm\"\n\
+             jitter = 0.1\nrandom_seed = 7\nregion = { polygon = [[1, 1], [1, 9], [9, 9], [9, 1]] }\n\
+             [[ornament.adjust]]\nid = 3\ndu = 0.1\n[[ornament.adjust]]\nid = 4\nremove = true\n\
+             [[ornament.adjust]]\nadd = [5.0, 5.0]\n",
+        )
+        .unwrap();
+        let o = &j.ornament;
+        assert_eq!(o.jitter, 0.1);
+        assert_eq!(o.random_seed, 7);
+        assert_eq!(o.adjust.len(), 3);
+        // The clockwise polygon was turned counter-clockwise.
+        let b = o.region_border(0).unwrap();
+        assert!(crate::geom::signed_area(&b) > 0.0);
+        match &o.source {
+            SeedSource::Lattice(p) => {
+                assert_eq!(
+                    (p.lattice, p.symmetry, p.size),
+                    (
+                        Lattice::Rhombic,
+                        WallpaperGroup::Cmm,
+                        CellSize::Cells([4, 3])
+                    )
+                );
+            }
+            SeedSource::Points { .. } => panic!("lattice expected"),
+        }
+        let _ = OrnamentSpec::default();
+    }
+
+    #[test]
+    fn bad_ornament_input_is_one_clear_line() {
+        let e = err("motif = [[0.5, 1.2]]");
+        assert!(
+            e.contains("ornament.motif[0] = [0.5, 1.2]: lies outside the unit cell"),
+            "{e}"
+        );
+        let e = err("symmetry = \"p5\"");
+        assert!(
+            e.contains("ornament.symmetry = \"p5\": unknown wallpaper group"),
+            "{e}"
+        );
+        let e = err("lattice = \"hex\"\nsymmetry = \"p4\"");
+        assert!(
+            e.contains("p4 needs a square lattice, not lattice = \"hex\""),
+            "{e}"
+        );
+        let e = err("lattice = \"square\"\nsymmetry = \"p6\"");
+        assert!(e.contains("p6 needs a hexagonal lattice"), "{e}");
+        let e = err("cells = [0, 4]");
+        assert!(
+            e.contains("ornament.cells = [0, 4]: needs at least one cell"),
+            "{e}"
+        );
+        let e = err("jitter = 0.5");
+        assert!(e.contains("ornament.jitter = 0.5"), "{e}");
+        let e = err("lattice = \"pentagon\"");
+        assert!(
+            e.contains("ornament.lattice = \"pentagon\": unknown lattice"),
+            "{e}"
+        );
+        let e = err("cells = [3, 3]\nspacing = 1.0");
+        assert!(e.contains("not both"), "{e}");
+        let e = err("[[ornament.adjust]]\nid = 2");
+        assert!(
+            e.contains("ornament.adjust[0].id = 2: nothing to do"),
+            "{e}"
+        );
+        let e = err("[[ornament.adjust]]\nadd = [50.0, 1.0]");
+        assert!(
+            e.contains("ornament.adjust[0].add = [50, 1]: lies outside"),
+            "{e}"
+        );
+        let e = err("region = { polygon = [[0, 0], [1, 1], [1, 0], [0, 1]] }");
+        assert!(e.contains("ornament.region.polygon"), "{e}");
+    }
+
+    #[test]
+    fn points_file_seeds_and_its_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("seeds.csv");
+        std::fs::write(&csv, "u,v\n1,1\n2,2\n# note\n3,1\n").unwrap();
+        let text = |o: &str| {
+            format!(
+                "[job]\nunits = \"mm\"\n[surface]\ntype = \"paraboloid\"\nkx = 0.001\nky = 0.001\n\
+                 [surface.domain]\nu = [0.0, 10.0]\nv = [0.0, 10.0]\n[ornament]\n{o}\n"
+            )
+        };
+        let jp = dir.path().join("job.toml");
+        let j = super::super::parse(&text("points = \"seeds.csv\""), &jp).unwrap();
+        let set = crate::ornament::generate(
+            &j.ornament,
+            &*crate::surface::build(&j.surface),
+            &j.surface.domain,
+        )
+        .unwrap();
+        assert_eq!(
+            set.seeds.iter().map(|s| s.id).collect::<Vec<_>>(),
+            vec![0, 1, 2]
+        );
+        assert_eq!(set.seeds[2].uv, DVec2::new(3.0, 1.0));
+
+        std::fs::write(&csv, "1,1\n2;2\n").unwrap();
+        let e = super::super::parse(&text("points = \"seeds.csv\""), &jp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.ends_with("seeds.csv:2: expected two numbers \"u,v\", found 1 fields in \"2;2\""),
+            "{e}"
+        );
+        std::fs::write(&csv, "1,1\n20,2\n").unwrap();
+        let e = super::super::parse(&text("points = \"seeds.csv\""), &jp)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("seeds.csv:2: seed (20, 2) lies outside"), "{e}");
+        let e = super::super::parse(&text("points = \"seeds.csv\"\nlattice = \"hex\""), &jp)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("remove ornament.lattice"), "{e}");
     }
 }

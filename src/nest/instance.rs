@@ -5,7 +5,7 @@
 use super::geometry::{ccw, signed_area};
 use super::search::{self, BinType, Budget, Orientation, PartType, Problem, Progress};
 use super::{DrawnPart, SheetDrawing, FREE_ROTATION_STEPS};
-use crate::gate::outline_defect;
+use crate::fabricate::gate::outline_defect;
 use glam::DVec2;
 use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
 use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};

@@ -20,6 +20,7 @@ mod bound;
 mod congruent;
 mod geometry;
 mod instance;
+mod options;
 pub mod search;
 
 pub use geometry::{footprint, Pose};
@@ -27,13 +28,16 @@ pub use instance::{
     nest_instance, nest_instance_within, parse_instance, InstanceResult, NestError,
     INSTANCE_MAX_ITERATIONS,
 };
+pub use options::{
+    Nesting, Rotation, Sheet, DEFAULT_ITERATION_PARTS, DEFAULT_MAX_ITERATIONS,
+    DEFAULT_MIN_ITERATIONS,
+};
 pub use search::{Budget, Progress};
 
 use crate::diagnostics::{Diagnostic, Level};
-use crate::export::labels::panel_label;
+use crate::fabricate::gate::Gate;
 use crate::fabricate::Plates;
-use crate::gate::Gate;
-use crate::job::{Nesting, Rotation};
+use crate::labels::panel_label;
 use glam::DVec2;
 use jagua_rs::io::ext_repr::ExtShape;
 use search::{BinType, Orientation, PartType, Problem};

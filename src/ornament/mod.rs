@@ -1,7 +1,7 @@
 //! Ornament → seeds (DESIGN §3): lattices, the 17 wallpaper groups, jitter, the uv region, a
 //! seeds file as an alternative source, local adjustments by id, and the flat Voronoi ornament.
 //!
-//! This module owns the pure stage [`generate`]: a [`crate::job::ResolvedOrnament`] (internal
+//! This module owns the pure stage [`generate`]: a [`ResolvedOrnament`] (internal
 //! uv, validated) and the surface in, a [`SeedSet`] out. Reading the job and the seeds CSV lives
 //! in `job`; writing `ornament.svg` in `export::ornament_svg`.
 //!
@@ -18,18 +18,19 @@
 
 mod error;
 mod lattice;
+mod options;
 mod region;
 mod voronoi;
 mod wallpaper;
 
 pub use error::OrnamentError;
 pub use lattice::{Lattice, RHOMBIC_ANGLE_DEG};
+pub use options::{ResolvedOrnament, DEFAULT_CELLS};
 pub use region::Region;
 pub use voronoi::{flat_ornament, voronoi_cells, FlatCell, FlatOrnament, VORONOI_CORNER_TOL};
 pub use wallpaper::{reduce_into_cell, CellOp, WallpaperGroup};
 
 use crate::diagnostics::{Diagnostic, Level};
-use crate::job::ResolvedOrnament;
 use crate::surface::{Surface, UvDomain};
 use foldhash::fast::FixedState;
 use glam::DVec2;

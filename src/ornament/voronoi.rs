@@ -2,8 +2,8 @@
 //! (the paper's Fig. 10, left). Neighbours come from spade's Delaunay triangulation; each cell
 //! is the domain rectangle clipped by the bisector half-plane of every Delaunay neighbour.
 
+use super::ResolvedOrnament;
 use super::{Seed, SeedSet};
-use crate::job::ResolvedOrnament;
 use crate::surface::UvDomain;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};

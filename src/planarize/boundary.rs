@@ -6,9 +6,9 @@
 
 use super::error::PlanarizeError;
 use super::mesh::CutPlane;
+use super::{CutKind, CutSpec, Side};
 use crate::diagnostics::{Diagnostic, Level};
 use crate::geom::Plane;
-use crate::job::{CutKind, CutSpec, Side};
 use crate::surface::{Surface, UvDomain};
 use glam::{DMat3, DVec2, DVec3};
 

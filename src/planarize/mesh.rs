@@ -47,7 +47,7 @@ pub enum VertexFlag {
     /// Placed by the least-squares fallback, not an exact intersection.
     LeastSquares,
     /// A panel's face touches itself here: the corner lies on a side of the face it does not
-    /// bound (set by the buildability gate, [`crate::gate`]).
+    /// bound (set by the buildability gate of the fabricate stage).
     Touching,
 }
 

@@ -19,6 +19,7 @@ pub mod boundary;
 pub mod error;
 pub mod mesh;
 pub mod neighbours;
+mod options;
 mod peel;
 pub mod quality;
 pub mod tpi;
@@ -28,10 +29,13 @@ pub use mesh::{
     CutPlane, Edge, Panel, PanelMesh, PlaneRef, SeedPoint, Vertex, VertexFlag, VertexKind,
 };
 pub use neighbours::{Neighbourhood, SeedFan, Triangulation};
+pub use options::{
+    CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
+    DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS,
+};
 pub use quality::Quality;
 
 use crate::diagnostics::{Diagnostic, Level};
-use crate::job::{NeighbourStrategy, PlanarizeSpec};
 use crate::surface::{Surface, UvDomain};
 use glam::{DVec2, DVec3};
 
@@ -616,4 +620,4 @@ fn spacing(seeds: &[SeedPoint], hood: &Neighbourhood) -> f64 {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -27,7 +27,7 @@ pub use adjacency::Adjacency;
 pub use halfedge::Twins;
 pub use untangle::{KnownFn, OpenPanelFn, PanelGeometry, VertexFn};
 
-use crate::job::NeighbourStrategy;
+use super::NeighbourStrategy;
 use crate::planarize::SeedPoint;
 use serde::{Deserialize, Serialize};
 

@@ -62,7 +62,7 @@ fn square(a: f64) -> UvDomain {
     }
 }
 
-fn spec(strategy: crate::job::NeighbourStrategy) -> PlanarizeSpec {
+fn spec(strategy: NeighbourStrategy) -> PlanarizeSpec {
     PlanarizeSpec {
         neighbours: strategy,
         ..PlanarizeSpec::default()
@@ -89,12 +89,7 @@ fn paraboloid_vertices_sit_over_circumcentres_half_r_squared_below() {
     let d = square(1000.0);
     let surf = Paraboloid::new(1.0 / 1000.0, 1.0 / 1000.0, DVec3::ZERO);
     let seeds = hex_seeds(&d, 100.0, 0.3, 7);
-    let r = planarize(
-        &surf,
-        &input(d, seeds),
-        &spec(crate::job::NeighbourStrategy::Uv),
-    )
-    .expect("planarize");
+    let r = planarize(&surf, &input(d, seeds), &spec(NeighbourStrategy::Uv)).expect("planarize");
     let m = &r.mesh;
     assert_sane(m);
     let k = 1.0 / 1000.0;
@@ -139,12 +134,7 @@ fn boundary_cuts_tile_the_uv_square() {
     let d = square(a);
     let surf = Paraboloid::new(1.0 / 1000.0, 0.15 / 1000.0, DVec3::ZERO);
     let seeds = hex_seeds(&d, 90.0, 0.25, 3);
-    let r = planarize(
-        &surf,
-        &input(d, seeds),
-        &spec(crate::job::NeighbourStrategy::Uv),
-    )
-    .expect("planarize");
+    let r = planarize(&surf, &input(d, seeds), &spec(NeighbourStrategy::Uv)).expect("planarize");
     let m = &r.mesh;
     assert_sane(m);
     let mut around = vec![0; m.vertices.len()];
@@ -193,7 +183,7 @@ fn flipped_normal_keeps_panels_counter_clockwise() {
     let surf = Paraboloid::new(1.0 / 1000.0, 0.5 / 1000.0, DVec3::ZERO);
     let mut inp = input(d, hex_seeds(&d, 150.0, 0.2, 5));
     inp.flip_normal = true;
-    let r = planarize(&surf, &inp, &spec(crate::job::NeighbourStrategy::Uv)).expect("planarize");
+    let r = planarize(&surf, &inp, &spec(NeighbourStrategy::Uv)).expect("planarize");
     assert_sane(&r.mesh);
     assert!(r.mesh.panels[0].plane.normal.z < 0.0);
 }
@@ -212,7 +202,7 @@ fn assert_inside_all_planes(m: &PanelMesh) -> usize {
     bad
 }
 
-fn sphere_like(strategy: crate::job::NeighbourStrategy, ellipsoid: bool) -> (usize, PanelMesh) {
+fn sphere_like(strategy: NeighbourStrategy, ellipsoid: bool) -> (usize, PanelMesh) {
     let d = UvDomain {
         u: [-60.0, 60.0],
         v: [-45.0, 50.0],
@@ -235,9 +225,9 @@ fn sphere_like(strategy: crate::job::NeighbourStrategy, ellipsoid: bool) -> (usi
 
 #[test]
 fn sphere_and_ellipsoid_exact_vertices_are_inside_every_tangent_plane() {
-    let (bad, _) = sphere_like(crate::job::NeighbourStrategy::Exact, false);
+    let (bad, _) = sphere_like(NeighbourStrategy::Exact, false);
     assert_eq!(bad, 0, "sphere");
-    let (bad, _) = sphere_like(crate::job::NeighbourStrategy::Exact, true);
+    let (bad, _) = sphere_like(NeighbourStrategy::Exact, true);
     assert_eq!(bad, 0, "ellipsoid");
 }
 
@@ -363,7 +353,7 @@ fn seeds_are_found_by_id_across_a_dropped_one() {
 
 /// Self-intersecting panels on z = ½(x² − 0.2y²) for a strategy.
 #[allow(clippy::print_stderr)]
-fn saddle_non_simple(strategy: crate::job::NeighbourStrategy) -> (usize, usize, Planarized) {
+pub(crate) fn saddle_non_simple(strategy: NeighbourStrategy) -> (usize, usize, Planarized) {
     let d = square(1000.0);
     let surf = Paraboloid::new(1.0 / 1000.0, -0.2 / 1000.0, DVec3::ZERO);
     let seeds = hex_seeds(&d, 60.0, 0.3, 21);
@@ -390,7 +380,7 @@ fn centre_non_simple(r: &Planarized) -> (usize, usize) {
 #[test]
 #[allow(clippy::print_stderr)]
 fn anisotropic_saddle_exact_panels_are_simple_where_uv_are_not() {
-    use crate::job::NeighbourStrategy as S;
+    use NeighbourStrategy as S;
     let (uv, n, ru) = saddle_non_simple(S::Uv);
     let (ex, n2, re) = saddle_non_simple(S::Exact);
     let (cu, n3, rc) = saddle_non_simple(S::Curvature);
@@ -429,12 +419,7 @@ fn paper_strategy_builds_without_crashing() {
     let d = square(1000.0);
     let surf = Paraboloid::new(1.0 / 1000.0, -0.2 / 1000.0, DVec3::ZERO);
     let seeds = hex_seeds(&d, 100.0, 0.3, 4);
-    let r = planarize(
-        &surf,
-        &input(d, seeds),
-        &spec(crate::job::NeighbourStrategy::Paper),
-    )
-    .expect("planarize");
+    let r = planarize(&surf, &input(d, seeds), &spec(NeighbourStrategy::Paper)).expect("planarize");
     for v in &r.mesh.vertices {
         assert!(v.point.is_finite());
     }
@@ -450,11 +435,11 @@ fn every_strategy_on_a_sphere_is_sane_and_deterministic() {
         v: [-30.0, 60.0],
     };
     let seeds = hex_seeds(&d, 9.0, 0.2, 2);
-    for st in crate::job::NeighbourStrategy::ALL {
+    for st in NeighbourStrategy::ALL {
         let a = planarize(&s, &input(d, seeds.clone()), &spec(st)).expect("planarize");
         let b = planarize(&s, &input(d, seeds.clone()), &spec(st)).expect("planarize");
         assert_eq!(a.mesh, b.mesh, "{st:?}");
-        if st != crate::job::NeighbourStrategy::Paper {
+        if st != NeighbourStrategy::Paper {
             assert_sane(&a.mesh);
         }
     }
@@ -480,7 +465,7 @@ fn timing() {
 }
 
 /// Signed areas (in the panel plane, seen from the normal) of the simple panels, by panel id.
-fn simple_areas(m: &PanelMesh) -> Vec<(usize, f64)> {
+pub(crate) fn simple_areas(m: &PanelMesh) -> Vec<(usize, f64)> {
     m.panels
         .iter()
         .filter_map(|p| {
@@ -521,21 +506,12 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
     let r = planarize(&surf, &input(d, seeds), &PlanarizeSpec::default()).expect("planarize");
     let m = &r.mesh;
     assert_sane(m);
-    // A 1 m cell's panel is about 1 m²; clipped boundary strips may reach along a side, but
+    // Bow-ties on the border are the gate's to reject; no simple panel is folded clockwise
+    // (area > 0). A 1 m cell's panel is about 1 m²; clipped boundary strips may reach along a side, but
     // nothing may cover the shell (96 m²).
     for (id, a) in simple_areas(m) {
         assert!(a > 0.0, "panel {id} area {a}");
         assert!(a < 20.0e6, "panel {id} area {a} mm²");
-    }
-    // Bow-ties on the border are the gate's to reject; none is folded clockwise.
-    let gate = crate::gate::Gate::of_panels(m);
-    for p in &m.panels {
-        let reason = gate.reason(p.id);
-        assert!(
-            !matches!(reason, Some(crate::gate::Reason::Clockwise(_))),
-            "panel {} {reason:?}",
-            p.id
-        );
     }
     // The low corners (u1, v0) and (u0, v1) are where the two rays used to cross.
     for corner in [DVec2::new(5750.0, -3500.0), DVec2::new(-5750.0, 3500.0)] {
@@ -553,26 +529,11 @@ fn hypar_on_rulings_keeps_its_corner_panels_counter_clockwise() {
     }
 }
 
-/// A folded panel is never silent: the gate rejects every clockwise panel, naming it.
-#[test]
-fn inverted_panels_are_rejected_by_the_gate() {
-    let (_, _, r) = saddle_non_simple(crate::job::NeighbourStrategy::Uv);
-    let gate = crate::gate::Gate::of_panels(&r.mesh);
-    for (id, a) in simple_areas(&r.mesh) {
-        if a <= 0.0 {
-            assert!(!gate.is_buildable(id), "panel {id} area {a}");
-        }
-    }
-}
-
 /// Hull slivers of the jittered border on a saddle put their TPI vertex across the domain;
 /// they are peeled, so no vertex is far and the border rows stay counter-clockwise.
 #[test]
 fn saddle_hull_slivers_are_peeled() {
-    for st in [
-        crate::job::NeighbourStrategy::Uv,
-        crate::job::NeighbourStrategy::Exact,
-    ] {
+    for st in [NeighbourStrategy::Uv, NeighbourStrategy::Exact] {
         let (_, _, r) = saddle_non_simple(st);
         assert!(r.tpi_stats.peeled > 10, "{st:?} {:?}", r.tpi_stats);
         assert_eq!(r.quality.far_vertices, 0, "{st:?}");

@@ -17,6 +17,7 @@ pub mod diffgeo;
 pub mod expr;
 pub mod height_field;
 pub mod nurbs;
+mod options;
 mod summary;
 
 pub use analytic::{Ellipsoid, Hypar, MonkeySaddle, Paraboloid, Sphere, Torus};
@@ -24,9 +25,8 @@ pub use diffgeo::{local_geometry, CurvatureClass, DegenerateNormal, LocalGeometr
 pub use expr::ParseError as ExprError;
 pub use height_field::HeightField;
 pub use nurbs::{Nurbs, NurbsError};
+pub use options::{ResolvedSurface, SurfaceType};
 pub use summary::{summary, Range, SurfaceSummary};
-
-use crate::job::ResolvedSurface;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -278,7 +278,7 @@ mod tests {
             },
             uv_scale: 1.0,
             flip_normal: false,
-            surface_type: crate::job::SurfaceType::Sphere,
+            surface_type: SurfaceType::Sphere,
             kind: SurfaceKind::Sphere(Sphere::new(2.0, DVec3::ZERO)),
         };
         let s = build(&r);

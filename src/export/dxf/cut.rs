@@ -2,8 +2,8 @@
 //! contours as placed, the panel label and one note per edge (bevel and neighbour). Also where
 //! the texts go, so the DXF and the laser SVG put them in the same places.
 
+use crate::fabricate::gate::{length_tolerance, without_short_sides};
 use crate::fabricate::Plates;
-use crate::gate::{length_tolerance, without_short_sides};
 use crate::geom::boundary_distance;
 use crate::nest::{Layout, Pose};
 use glam::DVec2;

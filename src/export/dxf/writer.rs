@@ -9,7 +9,7 @@
 //! are counted in drawing order, and there is no creation time and no GUID.
 
 use super::cut::{edge_placements, label_placement, CutPart, CutSheet, TextPlacement};
-use crate::job::{DxfVersion, OutputSpec};
+use crate::export::{DxfVersion, OutputSpec};
 use glam::DVec2;
 use std::io::{self, Write};
 

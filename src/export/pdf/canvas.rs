@@ -131,17 +131,17 @@ fn path(out: &mut Vec<u8>, points: &[DVec2]) {
     }
 }
 
-/// The byte of `c` in WinAnsiEncoding (the builtin fonts' encoding, [`crate::job::win_ansi`]);
+/// The byte of `c` in WinAnsiEncoding (the builtin fonts' encoding, [`super::win_ansi`]);
 /// a character Helvetica cannot show is `?`.
-fn win_ansi(c: char) -> u8 {
-    crate::job::win_ansi(c).unwrap_or(b'?')
+fn win_ansi_byte(c: char) -> u8 {
+    super::win_ansi(c).unwrap_or(b'?')
 }
 
 /// Appends `text` in WinAnsiEncoding as a literal PDF string: `(`, `)` and `\` escaped with a
 /// backslash, bytes outside printable ASCII as three-digit octal escapes (`°` is `\260`).
 fn string(out: &mut Vec<u8>, text: &str) {
     out.push(b'(');
-    for b in text.chars().map(win_ansi) {
+    for b in text.chars().map(win_ansi_byte) {
         match b {
             b'(' | b')' | b'\\' => out.extend_from_slice(&[b'\\', b]),
             32..=126 => out.push(b),

@@ -15,9 +15,12 @@
 mod canvas;
 mod pages;
 mod view;
+mod win_ansi;
 
+pub use win_ansi::{pdf_printable, win_ansi};
+
+use super::{PageSize, PdfSpec};
 use crate::fabricate::Plates;
-use crate::job::{PageSize, PdfSpec};
 use crate::nest::Layout;
 use crate::ornament::FlatOrnament;
 use canvas::{Align, Canvas, Form, Stroke, BLACK, FONT_BOLD, FONT_REGULAR};

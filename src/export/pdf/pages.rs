@@ -10,10 +10,10 @@ use super::canvas::{
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
 use super::{AssemblyInput, Frame, PageDraft};
 use crate::export::dxf::deepest_point;
-use crate::export::labels::{panel_label, sheet_label};
 use crate::export::num::fixed;
+use crate::fabricate::Joint;
 use crate::fabricate::{PlateSummary, Plates};
-use crate::job::Joint;
+use crate::labels::{panel_label, sheet_label};
 use crate::nest::{sheet_drawings, DrawnPart, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
 use glam::DVec2;
@@ -513,8 +513,8 @@ fn locator_room(cell: DVec2) -> Option<DVec2> {
 
 fn panel_grid(input: &AssemblyInput) -> [usize; 2] {
     let grids = match input.title.page {
-        crate::job::PageSize::A3 => PANEL_GRIDS_A3,
-        crate::job::PageSize::A4 => PANEL_GRIDS_A4,
+        crate::export::PageSize::A3 => PANEL_GRIDS_A3,
+        crate::export::PageSize::A4 => PANEL_GRIDS_A4,
     };
     let n = input.plates.plates.len();
     grids

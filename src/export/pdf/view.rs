@@ -4,8 +4,8 @@
 //! points towards the eye.
 
 use super::canvas::{bounds, Align, Canvas, Fit, Stroke, BACK_FILL, BLACK, FRONT_FILL, HIGHLIGHT};
-use crate::export::labels::panel_label;
-use crate::gate::Gate;
+use crate::fabricate::gate::Gate;
+use crate::labels::panel_label;
 use crate::planarize::PanelMesh;
 use glam::{DVec2, DVec3};
 

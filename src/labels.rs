@@ -15,6 +15,11 @@ pub fn sheet_label(index: usize) -> String {
     format!("S-{:03}", index + 1)
 }
 
+/// The file stem of the `i`-th used sheet's cut files: `sheet-001` for 0.
+pub fn sheet_file_stem(i: usize) -> String {
+    format!("sheet-{:03}", i + 1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,11 +11,10 @@
 //! of materials, marked rejected with their reason, but are never nested and never reach a cut
 //! file. All of them are named in one error-level diagnostic, `unbuildable-panel`.
 
+use super::{Joint, Plate};
 use crate::diagnostics::{Diagnostic, Level};
-use crate::export::labels::panel_label;
-use crate::fabricate::Plate;
 use crate::geom::{is_simple, signed_area, REL_LENGTH_TOL};
-use crate::job::Joint;
+use crate::labels::panel_label;
 use crate::planarize::mesh::frame;
 use crate::planarize::{PanelMesh, VertexFlag};
 use glam::{DVec2, DVec3};
@@ -371,6 +370,20 @@ fn kept_corners(ring: &[DVec2], tol: f64) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planarize::tests::{saddle_non_simple, simple_areas};
+    use crate::planarize::NeighbourStrategy;
+
+    /// A folded panel is never silent: the gate rejects every clockwise panel of a saddle.
+    #[test]
+    fn inverted_panels_are_rejected_by_the_gate() {
+        let (_, _, r) = saddle_non_simple(NeighbourStrategy::Uv);
+        let gate = Gate::of_panels(&r.mesh);
+        for (id, a) in simple_areas(&r.mesh) {
+            if a <= 0.0 {
+                assert!(!gate.is_buildable(id), "panel {id} area {a}");
+            }
+        }
+    }
 
     fn ring(pts: &[(f64, f64)]) -> Vec<DVec2> {
         pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect()

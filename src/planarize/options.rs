@@ -1,0 +1,161 @@
+//! What the planarize stage takes from the job: the neighbour strategy, its parameters and the
+//! boundary cut planes (the `[planarize]` schema itself: serde reads the job file straight into
+//! these types, and `job` validates and converts them to mm).
+
+use serde::{Deserialize, Serialize};
+
+/// Which tangent planes are intersected (DESIGN §4 "Neighbours").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NeighbourStrategy {
+    /// Delaunay of the uv parameters (the baseline the paper criticises).
+    Uv,
+    /// `uv`, then in-circle flips in each quad's tangent plane (isotropic, "spatial").
+    Tangent,
+    /// The paper's literal per-seed method: each seed triangulates its own scaled 2-ring.
+    Paper,
+    /// `uv`, then in-circle flips in the |II| metric averaged over each quad.
+    Curvature,
+    /// `curvature`, then flips of folded dual edges between elliptic seeds (default).
+    #[default]
+    Exact,
+}
+
+impl NeighbourStrategy {
+    /// All strategies, in the order `check --compare` prints them.
+    pub const ALL: [NeighbourStrategy; 5] = [
+        NeighbourStrategy::Uv,
+        NeighbourStrategy::Tangent,
+        NeighbourStrategy::Paper,
+        NeighbourStrategy::Curvature,
+        NeighbourStrategy::Exact,
+    ];
+
+    /// The job-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            NeighbourStrategy::Uv => "uv",
+            NeighbourStrategy::Tangent => "tangent",
+            NeighbourStrategy::Paper => "paper",
+            NeighbourStrategy::Curvature => "curvature",
+            NeighbourStrategy::Exact => "exact",
+        }
+    }
+}
+
+/// A side of the uv domain (or of the ornament region) that a cut plane closes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// u = u0.
+    U0,
+    /// u = u1.
+    U1,
+    /// v = v0.
+    V0,
+    /// v = v1.
+    V1,
+    /// The border of `[ornament] region`.
+    Region,
+}
+
+impl Side {
+    /// The job-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::U0 => "u0",
+            Side::U1 => "u1",
+            Side::V0 => "v0",
+            Side::V1 => "v1",
+            Side::Region => "region",
+        }
+    }
+}
+
+/// How a side's cut plane is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CutKind {
+    /// Least-squares plane of the side's boundary curve (the default).
+    #[default]
+    Fit,
+    /// Horizontal plane at `z`, or at the side's lowest point.
+    Ground,
+    /// The plane through `point` with `normal`.
+    Plane,
+}
+
+/// `[[planarize.cut]]`: overrides the cut plane of one side.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CutSpec {
+    /// The side.
+    pub side: Side,
+    /// How the plane is chosen.
+    #[serde(default)]
+    pub kind: CutKind,
+    /// `ground`: the height (job units; mm once resolved). Default: the side's lowest z.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<f64>,
+    /// `plane`: a point on it (job units; mm once resolved).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<[f64; 3]>,
+    /// `plane`: its normal (any length but zero; its sign does not matter, the inside is the
+    /// side holding the surface).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<[f64; 3]>,
+}
+
+/// Default `anisotropy_clamp`: the smaller |κ| is raised to at least 5 % of the larger, so the
+/// |II| metric never stretches a neighbourhood more than √20 ≈ 4.5 : 1 (a parabolic-cylinder
+/// region would otherwise pull neighbours from arbitrarily far along its rulings).
+pub const DEFAULT_ANISOTROPY_CLAMP: f64 = 0.05;
+/// Default `far_factor`: a TPI vertex farther than 4 seed spacings from its seeds is flagged;
+/// on a smooth surface vertices sit within about one spacing of their seeds.
+pub const DEFAULT_FAR_FACTOR: f64 = 4.0;
+/// Default cap on flip rounds; each round visits every edge once. Flip sequences on the
+/// samples settle in well under ten rounds.
+pub const DEFAULT_MAX_FLIP_ROUNDS: usize = 100;
+
+/// `[planarize]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanarizeSpec {
+    /// Neighbour strategy.
+    #[serde(default)]
+    pub neighbours: NeighbourStrategy,
+    /// Smaller |κ| clamped to at least this fraction of the larger, in (0, 1].
+    #[serde(default = "default_clamp")]
+    pub anisotropy_clamp: f64,
+    /// Flag vertices farther than this many seed spacings from their seeds (> 1).
+    #[serde(default = "default_far")]
+    pub far_factor: f64,
+    /// Cap on flip rounds (≥ 1).
+    #[serde(default = "default_rounds")]
+    pub max_flip_rounds: usize,
+    /// Cut plane overrides, at most one per side.
+    #[serde(default)]
+    pub cut: Vec<CutSpec>,
+}
+
+fn default_clamp() -> f64 {
+    DEFAULT_ANISOTROPY_CLAMP
+}
+fn default_far() -> f64 {
+    DEFAULT_FAR_FACTOR
+}
+fn default_rounds() -> usize {
+    DEFAULT_MAX_FLIP_ROUNDS
+}
+
+impl Default for PlanarizeSpec {
+    fn default() -> Self {
+        PlanarizeSpec {
+            neighbours: NeighbourStrategy::default(),
+            anisotropy_clamp: DEFAULT_ANISOTROPY_CLAMP,
+            far_factor: DEFAULT_FAR_FACTOR,
+            max_flip_rounds: DEFAULT_MAX_FLIP_ROUNDS,
+            cut: Vec::new(),
+        }
+    }
+}
