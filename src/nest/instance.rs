@@ -4,9 +4,9 @@
 
 use super::geometry::{ccw, signed_area};
 use super::search::{self, BinType, Budget, Orientation, PartType, Problem, Progress};
+use super::shape::{shape_holes, shape_outline};
 use super::{DrawnPart, SheetDrawing, FREE_ROTATION_STEPS};
 use crate::fabricate::gate::outline_defect;
-use glam::DVec2;
 use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
 use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};
 use std::sync::atomic::AtomicBool;
@@ -53,60 +53,6 @@ pub struct InstanceResult {
 
 /// Iterations of the improvement phase for `plateshell nest` (the time limit caps it).
 pub const INSTANCE_MAX_ITERATIONS: usize = 100_000;
-
-/// The outer ring of a shape (a rectangle's four corners), f64.
-pub fn shape_outline(shape: &ExtShape) -> Vec<DVec2> {
-    let ring = |p: &jagua_rs::io::ext_repr::ExtSPolygon| -> Vec<DVec2> {
-        let mut v: Vec<DVec2> =
-            p.0.iter()
-                .map(|&(x, y)| DVec2::new(f64::from(x), f64::from(y)))
-                .collect();
-        if v.len() > 1 && v.first() == v.last() {
-            v.pop();
-        }
-        v
-    };
-    match shape {
-        ExtShape::Rectangle {
-            x_min,
-            y_min,
-            width,
-            height,
-        } => {
-            let (x, y, w, h) = (
-                f64::from(*x_min),
-                f64::from(*y_min),
-                f64::from(*width),
-                f64::from(*height),
-            );
-            vec![
-                DVec2::new(x, y),
-                DVec2::new(x + w, y),
-                DVec2::new(x + w, y + h),
-                DVec2::new(x, y + h),
-            ]
-        }
-        ExtShape::SimplePolygon(p) => ring(p),
-        ExtShape::Polygon(p) => ring(&p.outer),
-        ExtShape::MultiPolygon(ps) => ps.first().map(|p| ring(&p.outer)).unwrap_or_default(),
-    }
-}
-
-/// The holes of a shape (only `polygon` has them), f64.
-pub(super) fn shape_holes(shape: &ExtShape) -> Vec<Vec<DVec2>> {
-    match shape {
-        ExtShape::Polygon(p) => p
-            .inner
-            .iter()
-            .map(|h| {
-                h.0.iter()
-                    .map(|&(x, y)| DVec2::new(f64::from(x), f64::from(y)))
-                    .collect()
-            })
-            .collect(),
-        _ => Vec::new(),
-    }
-}
 
 /// A coordinate as written in an error: plain while small, else in exponent notation.
 fn coordinate(x: f64) -> String {

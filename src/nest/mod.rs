@@ -22,6 +22,7 @@ mod geometry;
 mod instance;
 mod options;
 pub mod search;
+mod shape;
 
 pub use geometry::{footprint, Pose};
 pub use instance::{

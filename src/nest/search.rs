@@ -1253,13 +1253,13 @@ impl<'a> Solver<'a> {
                     bin: i,
                     why: format!("{e:#}"),
                 })?;
-            let outline = super::geometry::ccw(super::instance::shape_outline(&b.shape));
+            let outline = super::geometry::ccw(super::shape::shape_outline(&b.shape));
             let (lo, hi) = bbox(&outline);
             let sep = DVec2::splat(problem.separation);
             // The outer ring clockwise and the holes counter-clockwise: outward = into the bin.
             let mut rings = vec![outline.into_iter().rev().collect::<Vec<_>>()];
             rings.extend(
-                super::instance::shape_holes(&b.shape)
+                super::shape::shape_holes(&b.shape)
                     .into_iter()
                     .map(super::geometry::ccw),
             );
