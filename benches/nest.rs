@@ -20,6 +20,7 @@
 
 use criterion::{criterion_group, BenchmarkId, Criterion};
 use glam::DVec2;
+use plateshell::geom::convex_hull;
 use plateshell::job::{Nesting, Rotation, Sheet};
 use plateshell::nest::nest_parts;
 use plateshell::pipeline::{Options, Stop};
@@ -57,26 +58,6 @@ fn parts(n: usize) -> Vec<Vec<DVec2>> {
         .collect()
 }
 
-/// Convex hull, counter-clockwise (monotone chain).
-fn hull(mut p: Vec<DVec2>) -> Vec<DVec2> {
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    let mut h: Vec<DVec2> = Vec::new();
-    for pass in 0..2 {
-        let start = h.len();
-        for i in 0..p.len() {
-            let q = if pass == 0 { p[i] } else { p[p.len() - 1 - i] };
-            while h.len() >= start + 2
-                && (h[h.len() - 1] - h[h.len() - 2]).perp_dot(q - h[h.len() - 2]) <= 0.0
-            {
-                h.pop();
-            }
-            h.push(q);
-        }
-        h.pop();
-    }
-    h
-}
-
 /// CLT panels: hexagons of circumradius 0.5–1.5 m (1–3 m across), corners jittered by ±6° and
 /// up to 10 % inwards, each rotated a little off the grain, convex.
 fn clt_panels(n: usize) -> Vec<Vec<DVec2>> {
@@ -85,17 +66,16 @@ fn clt_panels(n: usize) -> Vec<Vec<DVec2>> {
         .map(|_| {
             let r = 500.0 + 1000.0 * unit();
             let turn = (unit() - 0.5) * 0.3;
-            hull(
-                (0..6)
-                    .map(|i| {
-                        let a = std::f64::consts::TAU * i as f64 / 6.0
-                            + turn
-                            + (unit() - 0.5) * 12f64.to_radians();
-                        let ri = r * (0.9 + 0.1 * unit());
-                        DVec2::new(ri * a.cos(), ri * a.sin())
-                    })
-                    .collect(),
-            )
+            let corners: Vec<DVec2> = (0..6)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / 6.0
+                        + turn
+                        + (unit() - 0.5) * 12f64.to_radians();
+                    let ri = r * (0.9 + 0.1 * unit());
+                    DVec2::new(ri * a.cos(), ri * a.sin())
+                })
+                .collect();
+            convex_hull(&corners)
         })
         .collect()
 }

@@ -5,6 +5,11 @@ pub fn panel_label(id: usize) -> String {
     format!("P-{:04}", id + 1)
 }
 
+/// `labels[id]`, or the bare id where `labels` has no entry for it.
+pub fn label_or_id(labels: &[String], id: usize) -> String {
+    labels.get(id).cloned().unwrap_or_else(|| format!("{id}"))
+}
+
 /// The label of the edge with id `id` (0-based): `E-0001` for id 0.
 pub fn edge_label(id: usize) -> String {
     format!("E-{:04}", id + 1)
@@ -30,5 +35,8 @@ mod tests {
         assert_eq!(panel_label(12344), "P-12345");
         assert_eq!(edge_label(9), "E-0010");
         assert_eq!(sheet_label(0), "S-001");
+        let labels = [panel_label(0)];
+        assert_eq!(label_or_id(&labels, 0), "P-0001");
+        assert_eq!(label_or_id(&labels, 7), "7");
     }
 }

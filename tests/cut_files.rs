@@ -8,6 +8,7 @@ use dxf::enums::{AcadVersion, Units};
 use dxf::Drawing;
 use glam::DVec2;
 use plateshell::export::folder::OutputFolder;
+use plateshell::geom::contains_even_odd;
 use plateshell::job::DxfVersion;
 use plateshell::pipeline::{self, Options, Outcome};
 use serde_json::Value;
@@ -50,17 +51,6 @@ fn points(v: &Value) -> Vec<DVec2> {
         .iter()
         .map(|p| DVec2::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
         .collect()
-}
-
-fn inside(poly: &[DVec2], p: DVec2) -> bool {
-    let mut c = false;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-            c = !c;
-        }
-    }
-    c
 }
 
 /// What one file holds: closed contours per layer and (layer, text, anchor) per TEXT.
@@ -144,7 +134,7 @@ fn check_sheets(dir: &Path, version: AcadVersion, bevelled: bool) -> usize {
             let labels: Vec<&String> = r
                 .texts
                 .iter()
-                .filter(|(layer, _, at)| layer == "LABEL" && inside(ring, *at))
+                .filter(|(layer, _, at)| layer == "LABEL" && contains_even_odd(ring, *at))
                 .map(|(_, text, _)| text)
                 .collect();
             assert_eq!(labels.len(), 1, "{}: labels {labels:?}", file.display());

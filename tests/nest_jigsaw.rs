@@ -3,6 +3,7 @@
 //! counts as collision. Run with `--ignored --nocapture` for the 10- and 20-square figures.
 
 use glam::DVec2;
+use plateshell::geom::signed_area;
 use plateshell::nest::{nest_instance_within, Budget};
 use std::time::Instant;
 
@@ -15,13 +16,6 @@ impl Lcg {
             .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
-}
-
-fn area(p: &[DVec2]) -> f64 {
-    (0..p.len())
-        .map(|i| p[i].perp_dot(p[(i + 1) % p.len()]))
-        .sum::<f64>()
-        / 2.0
 }
 
 /// Splits a convex polygon by the line through `o` along `d`.
@@ -55,7 +49,7 @@ fn jigsaw(n: usize, r: &mut Lcg) -> Vec<Vec<DVec2>> {
     ]];
     while pieces.len() < n {
         let i = (0..pieces.len())
-            .max_by(|&a, &b| area(&pieces[a]).total_cmp(&area(&pieces[b])))
+            .max_by(|&a, &b| signed_area(&pieces[a]).total_cmp(&signed_area(&pieces[b])))
             .unwrap();
         let p = pieces.swap_remove(i);
         let c = p.iter().copied().sum::<DVec2>() / p.len() as f64;

@@ -3,6 +3,7 @@
 //! placed exactly once or named in an error diagnostic, grain along the sheet's length.
 
 use glam::DVec2;
+use plateshell::geom::{contains_even_odd, point_segment_distance};
 use plateshell::job::{Nesting, Rotation, Sheet};
 use plateshell::nest::{nest_parts, Layout};
 
@@ -20,30 +21,14 @@ fn seg_dist(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
     if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
         return 0.0;
     }
-    let pt_seg = |p: DVec2, s: DVec2, t: DVec2| {
-        let e = t - s;
-        let u = ((p - s).dot(e) / e.length_squared()).clamp(0.0, 1.0);
-        p.distance(s + e * u)
-    };
-    pt_seg(a, c, d)
-        .min(pt_seg(b, c, d))
-        .min(pt_seg(c, a, b))
-        .min(pt_seg(d, a, b))
-}
-
-fn inside(p: DVec2, poly: &[DVec2]) -> bool {
-    let mut c = false;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-            c = !c;
-        }
-    }
-    c
+    point_segment_distance(a, c, d)
+        .min(point_segment_distance(b, c, d))
+        .min(point_segment_distance(c, a, b))
+        .min(point_segment_distance(d, a, b))
 }
 
 fn poly_dist(p: &[DVec2], q: &[DVec2]) -> f64 {
-    if inside(p[0], q) || inside(q[0], p) {
+    if contains_even_odd(q, p[0]) || contains_even_odd(p, q[0]) {
         return 0.0;
     }
     let mut d = f64::INFINITY;

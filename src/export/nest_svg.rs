@@ -7,7 +7,8 @@
 
 use super::SvgFace;
 use crate::export::dxf::{edge_placements, label_placement, CutSheet, TextPlacement};
-use crate::nest::{footprint, SheetDrawing};
+use crate::geom::{bounds, vertex_centroid};
+use crate::nest::{footprint, SheetDrawing, Stock};
 use glam::DVec2;
 use std::io::Write;
 
@@ -72,22 +73,19 @@ pub fn write_cut_svg(out: &mut dyn Write, sheet: &CutSheet, face: SvgFace) -> st
             SvgPart { cut, texts }
         })
         .collect();
-    let stock: Vec<Vec<DVec2>> = sheet.stock.iter().cloned().collect();
-    write_svg(out, &sheet.name, &stock, sheet.usable.as_deref(), &parts)
+    write_svg(out, &sheet.name, sheet.stock.as_ref(), &parts)
 }
 
 /// Writes one bin of `plateshell nest`: each part's polygon in red with its label in blue.
 pub fn write_sheet_svg(out: &mut dyn Write, sheet: &SheetDrawing) -> std::io::Result<()> {
-    let (lo, hi) = bounds(&sheet.outline);
+    let (lo, hi) = drawn_bounds(&sheet.stock.outline);
     let height = INSTANCE_LABEL_OF_DIAGONAL * (hi - lo).length();
     let parts: Vec<SvgPart> = sheet
         .parts
         .iter()
         .map(|p| {
-            let n = p.polygon.len().max(1) as f64;
-            let at = p.polygon.iter().copied().sum::<DVec2>() / n;
             let place = TextPlacement {
-                at,
+                at: vertex_centroid(&p.polygon),
                 height,
                 angle_deg: 0.0,
             };
@@ -97,35 +95,24 @@ pub fn write_sheet_svg(out: &mut dyn Write, sheet: &SheetDrawing) -> std::io::Re
             }
         })
         .collect();
-    let mut stock = vec![sheet.outline.clone()];
-    stock.extend(sheet.holes.iter().cloned());
-    write_svg(out, &sheet.name, &stock, sheet.usable.as_deref(), &parts)
+    write_svg(out, &sheet.name, Some(&sheet.stock), &parts)
 }
 
-fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
-    let (lo, hi) = points.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
-    if lo.x <= hi.x {
-        (lo, hi)
-    } else {
-        (DVec2::ZERO, DVec2::ONE)
-    }
+/// The bounds of what is drawn; the unit square when nothing is.
+fn drawn_bounds(points: &[DVec2]) -> (DVec2, DVec2) {
+    bounds(points.iter().copied()).unwrap_or((DVec2::ZERO, DVec2::ONE))
 }
 
-/// `stock[0]` is the outline, the rest are holes; the drawing spans the stock, or the parts when
-/// there is none.
+/// The drawing spans the stock, or the parts when there is none.
 fn write_svg(
     out: &mut dyn Write,
     name: &str,
-    stock: &[Vec<DVec2>],
-    usable: Option<&[DVec2]>,
+    stock: Option<&Stock>,
     parts: &[SvgPart],
 ) -> std::io::Result<()> {
-    let (lo, hi) = match stock.first() {
-        Some(outline) => bounds(outline),
-        None => bounds(
+    let (lo, hi) = match stock {
+        Some(stock) => drawn_bounds(&stock.outline),
+        None => drawn_bounds(
             &parts
                 .iter()
                 .flat_map(|p| p.cut.iter().copied())
@@ -144,16 +131,17 @@ fn write_svg(
         y = lo.y,
     )?;
     writeln!(out, "<title>{}</title>", escape(name))?;
-    if !stock.is_empty() || usable.is_some() {
+    if let Some(stock) = stock {
         writeln!(
             out,
             r#"<g id="stock" fill="none" stroke="{REFERENCE_COLOUR}" stroke-width="{HAIRLINE_MM}">"#
         )?;
-        if !stock.is_empty() {
-            let d: Vec<String> = stock.iter().map(|p| path(p, flip)).collect();
-            writeln!(out, r#"<path d="{}" fill-rule="evenodd"/>"#, d.join(" "))?;
-        }
-        if let Some(u) = usable {
+        let d: Vec<String> = std::iter::once(&stock.outline)
+            .chain(&stock.holes)
+            .map(|p| path(p, flip))
+            .collect();
+        writeln!(out, r#"<path d="{}" fill-rule="evenodd"/>"#, d.join(" "))?;
+        if let Some(u) = &stock.usable {
             writeln!(
                 out,
                 r#"<path d="{}" stroke-dasharray="5 5"/>"#,
@@ -210,22 +198,19 @@ mod tests {
         ]
     }
 
-    fn rect10x5() -> Vec<DVec2> {
-        vec![
-            DVec2::ZERO,
-            DVec2::new(10.0, 0.0),
-            DVec2::new(10.0, 5.0),
-            DVec2::new(0.0, 5.0),
-        ]
+    fn stock() -> Stock {
+        Stock {
+            outline: crate::geom::rectangle(DVec2::ZERO, DVec2::new(10.0, 5.0)),
+            holes: vec![],
+            usable: None,
+        }
     }
 
     #[test]
     fn bins_have_one_red_closed_path_per_part_and_a_grey_stock() {
         let sheet = SheetDrawing {
             name: "A & B".into(),
-            outline: rect10x5(),
-            holes: vec![],
-            usable: None,
+            stock: stock(),
             parts: ["P0", "P1"]
                 .iter()
                 .zip([1.0, 3.0])
@@ -263,8 +248,7 @@ mod tests {
         let bottom: Vec<DVec2> = top.iter().map(|&p| p + DVec2::new(0.5, 0.0)).collect();
         let sheet = CutSheet {
             name: "S".into(),
-            stock: Some(rect10x5()),
-            usable: None,
+            stock: Some(stock()),
             parts: vec![CutPart {
                 label: "P-0001".into(),
                 top: top.clone(),

@@ -7,6 +7,7 @@ use super::gate::{length_tolerance, without_short_sides};
 use super::{EdgeCut, Plate, PlateSummary};
 use super::{Fabrication, Joint};
 use crate::diagnostics::{Diagnostic, Level};
+use crate::geom::side_lengths;
 use crate::labels::{edge_label, panel_label};
 use crate::planarize::{Edge, PanelMesh};
 use glam::DVec2;
@@ -174,11 +175,6 @@ fn short_edges(mesh: &PanelMesh, plates: &[Plate], gate: &Gate, limit: f64, tol:
         }
     }
     found
-}
-
-fn side_lengths(ring: &[DVec2]) -> impl Iterator<Item = f64> + '_ {
-    let n = ring.len();
-    (0..n).map(move |i| (ring[(i + 1) % n] - ring[i]).length())
 }
 
 /// Interior angle at each corner of a counter-clockwise polygon, degrees (reflex > 180).

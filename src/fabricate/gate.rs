@@ -13,7 +13,7 @@
 
 use super::{Joint, Plate};
 use crate::diagnostics::{Diagnostic, Level};
-use crate::geom::{is_simple, signed_area, REL_LENGTH_TOL};
+use crate::geom::{bbox, ccw, is_simple, point_segment_distance, signed_area, REL_LENGTH_TOL};
 use crate::labels::panel_label;
 use crate::planarize::mesh::frame;
 use crate::planarize::{PanelMesh, VertexFlag};
@@ -303,20 +303,14 @@ fn face_defect(ring: &[DVec2], tol: f64) -> Option<Defect> {
 /// it cannot: its sides cross, it touches itself, or it encloses no area. Its length tolerance
 /// is [`REL_LENGTH_TOL`] of its own size, at least [`MIN_SIDE_MM`].
 pub fn outline_defect(ring: &[DVec2]) -> Option<String> {
-    let (lo, hi) = ring.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
+    let (lo, hi) = bbox(ring);
     let tol = (REL_LENGTH_TOL * (hi - lo).length()).max(MIN_SIDE_MM);
-    let mut ccw = ring.to_vec();
-    if signed_area(&ccw) < 0.0 {
-        ccw.reverse();
-    }
-    face_defect(&ccw, tol).map(|d| match d {
+    let ring = ccw(ring.to_vec());
+    face_defect(&ring, tol).map(|d| match d {
         Defect::SelfIntersecting => "is self-intersecting (two sides cross)".to_string(),
         Defect::Touching(i) => format!(
             "touches itself at ({}, {}): a corner on a side it does not bound",
-            ccw[i].x, ccw[i].y
+            ring[i].x, ring[i].y
         ),
         Defect::Clockwise | Defect::ZeroArea => {
             format!("encloses no area (less than {ZERO_AREA_MM2} square units)")
@@ -336,18 +330,6 @@ fn touching_corner(ring: &[DVec2], tol: f64) -> Option<usize> {
             .filter(|&j| j != i && (j + 1) % n != i)
             .any(|j| point_segment_distance(ring[i], ring[j], ring[(j + 1) % n]) <= tol)
     })
-}
-
-/// The distance from `p` to the segment `a`–`b`.
-fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + ab * t)
 }
 
 /// The ring without the points that lie within `tol` of the point before them (cyclically):

@@ -3,6 +3,7 @@
 //! calipers visit each hull edge once with three pointers (farthest forward, farthest across,
 //! farthest back) that only ever advance: O(n log n) for the hull, O(n) for the rectangle.
 
+use super::predicates::orient;
 use glam::DVec2;
 
 /// An enclosing rectangle: `length` along the unit `axis`, `width` across it (`length ≥ width`).
@@ -152,14 +153,6 @@ fn calipers(hull: &[DVec2]) -> MinRect {
             width: 0.0,
         },
         |(_, r)| r,
-    )
-}
-
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    robust::orient2d(
-        robust::Coord { x: a.x, y: a.y },
-        robust::Coord { x: b.x, y: b.y },
-        robust::Coord { x: c.x, y: c.y },
     )
 }
 

@@ -1,5 +1,7 @@
-//! Planar polygon measures: signed area (winding), simplicity and the distance to the sides.
+//! Planar polygon measures: signed area (winding), perimeter, bounds, simplicity, the
+//! distance to the sides and whether a point lies inside.
 
+use super::predicates::orient;
 use glam::DVec2;
 use std::borrow::Cow;
 
@@ -12,20 +14,98 @@ pub fn signed_area(pts: &[DVec2]) -> f64 {
         * 0.5
 }
 
+/// The polygon counter-clockwise: reversed if its signed area is negative.
+pub fn ccw(mut poly: Vec<DVec2>) -> Vec<DVec2> {
+    if signed_area(&poly) < 0.0 {
+        poly.reverse();
+    }
+    poly
+}
+
+/// The length of each side of a closed polygon, side i running from corner i to corner i + 1.
+pub fn side_lengths(ring: &[DVec2]) -> impl Iterator<Item = f64> + '_ {
+    let n = ring.len();
+    (0..n).map(move |i| (ring[(i + 1) % n] - ring[i]).length())
+}
+
+/// Perimeter of a closed polygon.
+pub fn perimeter(poly: &[DVec2]) -> f64 {
+    side_lengths(poly).sum()
+}
+
+/// Axis-aligned bounding box (min, max) of points; `None` when there are none.
+pub fn bounds(points: impl IntoIterator<Item = DVec2>) -> Option<(DVec2, DVec2)> {
+    points.into_iter().fold(None, |acc, p| match acc {
+        None => Some((p, p)),
+        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
+    })
+}
+
+/// Axis-aligned bounding box (min, max) of a polygon: [`bounds`], (+∞, −∞) when empty (a box
+/// that meets nothing).
+pub fn bbox(poly: &[DVec2]) -> (DVec2, DVec2) {
+    bounds(poly.iter().copied()).unwrap_or((DVec2::INFINITY, DVec2::NEG_INFINITY))
+}
+
+/// The axis-aligned rectangle from `lo` to `hi`, counter-clockwise from `lo`.
+pub fn rectangle(lo: DVec2, hi: DVec2) -> Vec<DVec2> {
+    vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]
+}
+
+/// The mean of the points (their vertex centroid); the origin when there are none.
+pub fn vertex_centroid(points: &[DVec2]) -> DVec2 {
+    points.iter().copied().sum::<DVec2>() / points.len().max(1) as f64
+}
+
+/// Distance from `p` to the segment `a`–`b` (to `a` when the segment has no length).
+pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let e = b - a;
+    let t = if e.length_squared() > 0.0 {
+        ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + e * t)
+}
+
 /// Distance from `p` to the nearest side of `poly`.
 pub fn boundary_distance(poly: &[DVec2], p: DVec2) -> f64 {
     (0..poly.len())
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            let e = b - a;
-            let t = if e.length_squared() > 0.0 {
-                ((p - a).dot(e) / e.length_squared()).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            p.distance(a + e * t)
-        })
+        .map(|i| point_segment_distance(p, poly[i], poly[(i + 1) % poly.len()]))
         .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether `p` lies inside `poly` by the even-odd rule (a point inside a self-overlapping
+/// loop twice is outside). Points on the boundary fall either way.
+pub fn contains_even_odd(poly: &[DVec2], p: DVec2) -> bool {
+    let mut inside = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+/// Whether `p` lies inside `poly` by its winding number (the non-zero rule: a point the
+/// polygon winds around at all is inside, which also suits self-intersecting polygons). Points
+/// on the boundary fall either way.
+pub fn contains_nonzero(poly: &[DVec2], p: DVec2) -> bool {
+    let n = poly.len();
+    let mut w = 0i32;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let side = (b - a).perp_dot(p - a);
+        if a.y <= p.y {
+            if b.y > p.y && side > 0.0 {
+                w += 1;
+            }
+        } else if b.y <= p.y && side < 0.0 {
+            w -= 1;
+        }
+    }
+    w != 0
 }
 
 /// Whether a closed polygon has no two non-adjacent sides that touch or cross, using robust
@@ -106,14 +186,6 @@ fn dedup_ring(pts: &[DVec2]) -> Cow<'_, [DVec2]> {
     Cow::Owned(out)
 }
 
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    robust::orient2d(
-        robust::Coord { x: a.x, y: a.y },
-        robust::Coord { x: b.x, y: b.y },
-        robust::Coord { x: c.x, y: c.y },
-    )
-}
-
 fn on_segment(a: DVec2, b: DVec2, p: DVec2) -> bool {
     p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
 }
@@ -147,6 +219,57 @@ mod tests {
         assert!(is_simple(&sq));
         let cw: Vec<_> = sq.iter().rev().copied().collect();
         assert_eq!(signed_area(&cw), -1.0);
+    }
+
+    #[test]
+    fn perimeter_bounds_and_orientation_of_a_rectangle() {
+        let r = rectangle(v(1.0, 2.0), v(4.0, 6.0));
+        assert_eq!(signed_area(&r), 12.0);
+        assert_eq!(perimeter(&r), 14.0);
+        assert_eq!(side_lengths(&r).collect::<Vec<_>>(), [3.0, 4.0, 3.0, 4.0]);
+        assert_eq!(bbox(&r), (v(1.0, 2.0), v(4.0, 6.0)));
+        assert_eq!(bounds([]), None);
+        let (lo, hi) = bbox(&[]);
+        assert!(lo.x > hi.x && lo.y > hi.y, "an empty box meets nothing");
+        assert_eq!(vertex_centroid(&r), v(2.5, 4.0));
+        assert_eq!(vertex_centroid(&[]), DVec2::ZERO);
+        let cw: Vec<DVec2> = r.iter().rev().copied().collect();
+        assert_eq!(ccw(cw), r);
+        assert_eq!(ccw(r.clone()), r);
+    }
+
+    #[test]
+    fn distances_to_a_segment_and_to_the_sides() {
+        assert_eq!(
+            point_segment_distance(v(0.5, 2.0), v(0.0, 0.0), v(1.0, 0.0)),
+            2.0
+        );
+        assert_eq!(
+            point_segment_distance(v(4.0, 4.0), v(0.0, 0.0), v(1.0, 0.0)),
+            5.0
+        );
+        assert_eq!(
+            point_segment_distance(v(3.0, 4.0), v(0.0, 0.0), v(0.0, 0.0)),
+            5.0
+        );
+        let sq = rectangle(v(0.0, 0.0), v(10.0, 10.0));
+        assert_eq!(boundary_distance(&sq, v(3.0, 5.0)), 3.0);
+        assert_eq!(boundary_distance(&sq, v(13.0, 14.0)), 5.0);
+    }
+
+    #[test]
+    fn the_two_fill_rules_differ_only_where_a_polygon_overlaps_itself() {
+        let sq = rectangle(v(0.0, 0.0), v(10.0, 10.0));
+        for rule in [contains_even_odd, contains_nonzero] {
+            assert!(rule(&sq, v(5.0, 5.0)));
+            assert!(!rule(&sq, v(15.0, 5.0)));
+            assert!(!rule(&sq, v(5.0, -1.0)));
+        }
+        // A square traced twice: wound around twice, so inside by the winding number, but
+        // crossed an even number of times.
+        let twice: Vec<DVec2> = sq.iter().chain(&sq).copied().collect();
+        assert!(contains_nonzero(&twice, v(5.0, 5.0)));
+        assert!(!contains_even_odd(&twice, v(5.0, 5.0)));
     }
 
     #[test]

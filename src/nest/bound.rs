@@ -29,7 +29,7 @@
 //! smaller and still valid: that covers rounding of a chord exactly at a step (two panels of
 //! exactly half the width).
 
-use super::geometry::{perimeter, signed_area};
+use crate::geom::{perimeter, signed_area};
 use glam::DVec2;
 use rayon::prelude::*;
 use std::f64::consts::PI;

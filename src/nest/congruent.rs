@@ -10,9 +10,9 @@
 //! orientation i with translation t is the other panel in its matching orientation j, with
 //! translation t − δ, where δ is how far that orientation's outline lies from the first one's.
 
-use super::geometry::{perimeter, signed_area};
 use super::search::Orientation;
 use super::Pose;
+use crate::geom::{perimeter, signed_area};
 use glam::DVec2;
 use std::collections::BTreeMap;
 
@@ -279,7 +279,7 @@ mod tests {
         ) {
             let bases: Vec<Vec<DVec2>> = shapes
                 .iter()
-                .map(|s| super::super::geometry::convex_hull(
+                .map(|s| crate::geom::convex_hull(
                     &s.iter().map(|&(x, y)| DVec2::new(x, y)).collect::<Vec<_>>()))
                 .filter(|h| h.len() >= 3 && signed_area(h) > 1e3)
                 .collect();

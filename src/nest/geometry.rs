@@ -1,30 +1,14 @@
-//! f64 polygon helpers of the nester: footprints (union of the two faces), placements as
-//! transforms, bounding boxes, and the angles that align a part with the sheet's axes.
+//! The nester's own geometry: footprints (union of the two faces), their growth by half the
+//! separation, placements as transforms, and the angles that align a part with the sheet's
+//! axes. Polygon measures, hulls and rectangles come from [`crate::geom`].
 
+use crate::geom::{convex_hull, min_area_rect};
 use glam::DVec2;
 
-/// Signed area (counter-clockwise positive), mm².
-pub fn signed_area(poly: &[DVec2]) -> f64 {
-    let n = poly.len();
-    (0..n)
-        .map(|i| poly[i].perp_dot(poly[(i + 1) % n]))
-        .sum::<f64>()
-        / 2.0
-}
-
-/// Perimeter, mm.
-pub fn perimeter(poly: &[DVec2]) -> f64 {
-    let n = poly.len();
-    (0..n).map(|i| poly[i].distance(poly[(i + 1) % n])).sum()
-}
-
-/// The polygon counter-clockwise (reversed if it was clockwise).
-pub fn ccw(mut poly: Vec<DVec2>) -> Vec<DVec2> {
-    if signed_area(&poly) < 0.0 {
-        poly.reverse();
-    }
-    poly
-}
+// `search` names these as `super::geometry::…`.
+pub(crate) use crate::geom::{bbox, ccw, perimeter, signed_area};
+#[cfg(test)]
+pub(crate) use crate::geom::{boundary_distance, contains_nonzero as inside};
 
 /// The union of a plate's outer and inner faces: what must be cut from the blank. Falls back to
 /// the convex hull of both (a superset) if the boolean operation yields no single polygon.
@@ -157,36 +141,6 @@ fn exterior_of(polygon: &geo::Polygon) -> Vec<DVec2> {
     ring
 }
 
-/// Convex hull, counter-clockwise (Andrew's monotone chain).
-pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
-    let mut p = points.to_vec();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<DVec2> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for &q in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(q);
-        }
-        hull.pop();
-    }
-    hull
-}
-
 /// A rigid placement: mirror y → −y when `mirrored`, rotate by `rotation_deg` counter-clockwise
 /// about the origin, then translate by `translation` (DESIGN §7).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -225,63 +179,14 @@ impl Pose {
     }
 }
 
-/// Axis-aligned bounding box (min, max).
-pub fn bbox(poly: &[DVec2]) -> (DVec2, DVec2) {
-    poly.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    )
-}
-
-/// Rotations (degrees, in [0, 360)) that turn the hull edge of the part's minimum-area bounding
-/// rectangle onto the x axis, and the three quarter turns of it: the angles at which a part
-/// packs best against a rectangle's sides.
+/// Rotations (degrees, in [0, 360)) that turn a side of the part's minimum-area bounding
+/// rectangle ([`min_area_rect`]) onto the x axis, and the three quarter turns of it: the angles
+/// at which a part packs best against a rectangle's sides.
 pub fn min_rectangle_angles(poly: &[DVec2]) -> [f64; 4] {
-    let hull = convex_hull(poly);
-    let mut best = (f64::INFINITY, 0.0);
-    for i in 0..hull.len() {
-        let e = hull[(i + 1) % hull.len()] - hull[i];
-        if e.length_squared() == 0.0 {
-            continue;
-        }
-        let a = e.y.atan2(e.x);
-        let rot = DVec2::from_angle(-a);
-        let (lo, hi) = bbox(&hull.iter().map(|&p| rot.rotate(p)).collect::<Vec<_>>());
-        let area = (hi - lo).x * (hi - lo).y;
-        if area < best.0 {
-            best = (area, -a.to_degrees());
-        }
-    }
-    let base = best.1.rem_euclid(90.0);
+    let base = min_area_rect(poly).map_or(0.0, |r| {
+        (-r.axis.y.atan2(r.axis.x).to_degrees()).rem_euclid(90.0)
+    });
     [base, base + 90.0, base + 180.0, base + 270.0]
-}
-
-/// Distance from `q` to the polygon's boundary.
-#[cfg(test)]
-pub(crate) fn boundary_distance(poly: &[DVec2], q: DVec2) -> f64 {
-    (0..poly.len())
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            let t = ((q - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-            q.distance(a + t * (b - a))
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// Whether `q` is inside the polygon (non-zero winding).
-#[cfg(test)]
-pub(crate) fn inside(poly: &[DVec2], q: DVec2) -> bool {
-    let mut winding = 0;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        let side = (b - a).perp_dot(q - a);
-        if a.y <= q.y && b.y > q.y && side > 0.0 {
-            winding += 1;
-        } else if a.y > q.y && b.y <= q.y && side < 0.0 {
-            winding -= 1;
-        }
-    }
-    winding != 0
 }
 
 #[cfg(test)]
@@ -449,5 +354,109 @@ mod tests {
         let a = min_rectangle_angles(&sq)[0];
         let expected = (-0.3f64).to_degrees().rem_euclid(90.0);
         assert!((a - expected).abs() < 1e-9, "{a} vs {expected}");
+    }
+}
+
+#[cfg(test)]
+mod tmp_compare {
+    use super::*;
+    fn old_hull(points: &[DVec2]) -> Vec<DVec2> {
+        let mut p = points.to_vec();
+        p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        p.dedup();
+        if p.len() < 3 {
+            return p;
+        }
+        let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+        let mut hull: Vec<DVec2> = Vec::with_capacity(2 * p.len());
+        for pass in 0..2 {
+            let start = hull.len();
+            let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
+                Box::new(p.iter())
+            } else {
+                Box::new(p.iter().rev())
+            };
+            for &q in iter {
+                while hull.len() >= start + 2
+                    && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+                {
+                    hull.pop();
+                }
+                hull.push(q);
+            }
+            hull.pop();
+        }
+        hull
+    }
+    fn old_angles(poly: &[DVec2]) -> [f64; 4] {
+        let hull = old_hull(poly);
+        let mut best = (f64::INFINITY, 0.0);
+        for i in 0..hull.len() {
+            let e = hull[(i + 1) % hull.len()] - hull[i];
+            if e.length_squared() == 0.0 {
+                continue;
+            }
+            let a = e.y.atan2(e.x);
+            let rot = DVec2::from_angle(-a);
+            let (lo, hi) = bbox(&hull.iter().map(|&p| rot.rotate(p)).collect::<Vec<_>>());
+            let area = (hi - lo).x * (hi - lo).y;
+            if area < best.0 {
+                best = (area, -a.to_degrees());
+            }
+        }
+        let base = best.1.rem_euclid(90.0);
+        [base, base + 90.0, base + 180.0, base + 270.0]
+    }
+    #[test]
+    fn compare_old_and_new_angles() {
+        let mut state = 7u64;
+        let mut unit = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut same, mut ulp, mut big, mut big_regular, mut hulls_differ) = (0, 0, 0, 0, 0);
+        let mut worst: f64 = 0.0;
+        let mut worst_area: f64 = 0.0;
+        let area_at = |poly: &[DVec2], deg: f64| {
+            let rot = DVec2::from_angle(deg.to_radians());
+            let (lo, hi) = bbox(&poly.iter().map(|&p| rot.rotate(p)).collect::<Vec<_>>());
+            (hi - lo).x * (hi - lo).y
+        };
+        for case in 0..200000 {
+            let n = 3 + (unit() * 8.0) as usize;
+            let regular = case % 4 == 0;
+            let turn = unit() * 6.3;
+            let s = 100.0 + 2000.0 * unit();
+            let poly: Vec<DVec2> = (0..n)
+                .map(|i| {
+                    let a = turn
+                        + std::f64::consts::TAU * i as f64 / n as f64
+                        + if regular { 0.0 } else { (unit() - 0.5) * 0.5 };
+                    let r = if regular { s } else { s * (0.5 + 0.5 * unit()) };
+                    DVec2::new(r * a.cos(), r * a.sin())
+                })
+                .collect();
+            if old_hull(&poly) != convex_hull(&poly) {
+                hulls_differ += 1;
+            }
+            let (o, w) = (old_angles(&poly)[0], min_rectangle_angles(&poly)[0]);
+            let d = (o - w).abs().min(90.0 - (o - w).abs());
+            if o == w {
+                same += 1;
+            } else if d < 1e-9 {
+                ulp += 1;
+            } else {
+                big += 1;
+                if regular {
+                    big_regular += 1;
+                }
+                worst = worst.max(d);
+                let (ao, aw) = (area_at(&poly, o), area_at(&poly, w));
+                worst_area = worst_area.max((ao - aw).abs() / ao);
+            }
+        }
+        panic!("same {same} ulp {ulp} big {big} of which regular {big_regular} worst {worst} worst rel area diff {worst_area:e} hulls differ {hulls_differ}");
     }
 }

@@ -2,11 +2,11 @@
 //! and orientation; bins with shape, stock and cost; `min_item_separation`), nested by our
 //! search and returned as a jagua-rs `ExtBPSolution` plus one drawing per used bin.
 
-use super::geometry::{ccw, signed_area};
 use super::search::{self, BinType, Budget, Orientation, PartType, Problem, Progress};
 use super::shape::{shape_holes, shape_outline};
-use super::{DrawnPart, SheetDrawing, FREE_ROTATION_STEPS};
+use super::{DrawnPart, SheetDrawing, Stock, FREE_ROTATION_STEPS};
 use crate::fabricate::gate::outline_defect;
+use crate::geom::{bbox, ccw, signed_area};
 use jagua_rs::io::ext_repr::{ExtLayout, ExtPlacedItem, ExtRotation, ExtShape, ExtTransformation};
 use jagua_rs::probs::bpp::io::ext_repr::{ExtBPInstance, ExtBPSolution};
 use std::sync::atomic::AtomicBool;
@@ -199,7 +199,7 @@ pub fn parse_instance(json: &str) -> Result<ExtBPInstance, NestError> {
             format!("bins[{i}] (id {}).shape", bin.base.id),
             &bin.base.shape,
         )?;
-        let (lo, hi) = super::geometry::bbox(&shape_outline(&bin.base.shape));
+        let (lo, hi) = bbox(&shape_outline(&bin.base.shape));
         largest_bin = largest_bin.max((hi - lo).max_element());
     }
     let points: usize = instance
@@ -285,7 +285,7 @@ pub fn nest_instance_within(
         .bins
         .iter()
         .map(|b| {
-            let (lo, hi) = super::geometry::bbox(&shape_outline(&b.base.shape));
+            let (lo, hi) = bbox(&shape_outline(&b.base.shape));
             (hi - lo).max_element()
         })
         .fold(0.0, f64::max);
@@ -360,9 +360,11 @@ pub fn nest_instance_within(
         });
         sheets.push(SheetDrawing {
             name: format!("bin {}", ext_bin.base.id),
-            outline: shape_outline(&ext_bin.base.shape),
-            holes: shape_holes(&ext_bin.base.shape),
-            usable: None,
+            stock: Stock {
+                outline: shape_outline(&ext_bin.base.shape),
+                holes: shape_holes(&ext_bin.base.shape),
+                usable: None,
+            },
             parts: drawn,
         });
     }

@@ -38,7 +38,8 @@ pub use search::{Budget, Progress};
 use crate::diagnostics::{Diagnostic, Level};
 use crate::fabricate::gate::Gate;
 use crate::fabricate::Plates;
-use crate::labels::panel_label;
+use crate::geom::rectangle;
+use crate::labels::{label_or_id, panel_label};
 use glam::DVec2;
 use jagua_rs::io::ext_repr::ExtShape;
 use search::{BinType, Orientation, PartType, Problem};
@@ -159,17 +160,28 @@ pub struct DrawnPart {
     pub inner: Option<Vec<DVec2>>,
 }
 
-/// A used sheet as plain geometry, for the SVG writer.
+/// A sheet's stock as drawn, sheet coordinates, mm: what the sheet drawings and the cut files
+/// draw for reference around the parts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stock {
+    /// Outline.
+    pub outline: Vec<DVec2>,
+    /// Holes in it.
+    pub holes: Vec<Vec<DVec2>>,
+    /// The usable area inside the edge margin, if there is one.
+    pub usable: Option<Vec<DVec2>>,
+}
+
+/// A used sheet as the nester sees it, as plain geometry: each part's footprint (what it takes
+/// up on the sheet), for the sheet pages of the assembly PDF and the SVGs of `plateshell nest`.
+/// The cut files draw the same sheets as `export::dxf::CutSheet`: both faces and the edge notes
+/// of each part instead of its footprint.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SheetDrawing {
     /// Title.
     pub name: String,
-    /// Stock outline, sheet coordinates.
-    pub outline: Vec<DVec2>,
-    /// Holes in the stock.
-    pub holes: Vec<Vec<DVec2>>,
-    /// The usable area inside the edge margin, if there is one.
-    pub usable: Option<Vec<DVec2>>,
+    /// The stock.
+    pub stock: Stock,
     /// Parts.
     pub parts: Vec<DrawnPart>,
 }
@@ -206,15 +218,6 @@ fn orientations(spec: &Nesting, part: &[DVec2]) -> Vec<Orientation> {
         }));
     }
     out
-}
-
-fn rect(x: f64, y: f64, length: f64, width: f64) -> Vec<DVec2> {
-    vec![
-        DVec2::new(x, y),
-        DVec2::new(x + length, y),
-        DVec2::new(x + length, y + width),
-        DVec2::new(x, y + width),
-    ]
 }
 
 /// The footprint of each plate in its frame (the union of outer and inner faces).
@@ -297,7 +300,7 @@ fn nest_selected(
     let panel_types: Vec<PartType> = selected
         .iter()
         .map(|&p| PartType {
-            shape: geometry::ccw(parts[p].clone()),
+            shape: crate::geom::ccw(parts[p].clone()),
             orientations: orientations(spec, &parts[p]),
             demand: 1,
         })
@@ -497,7 +500,7 @@ fn nest_selected(
     let placed_area: f64 = sheets
         .iter()
         .flat_map(|s| s.panels.iter())
-        .map(|&p| geometry::signed_area(&parts[p]).abs())
+        .map(|&p| crate::geom::signed_area(&parts[p]).abs())
         .sum();
     let sheet_area: f64 = sheets.iter().map(|s| s.length_mm * s.width_mm).sum();
     Layout {
@@ -555,7 +558,7 @@ fn sheet_bounds(parts: &[PartType], spec: &Nesting) -> bound::SheetBounds {
 /// The error for a panel that fits no sheet, with its size and, if it would fit exactly
 /// (within the clearance), the hint that touching counts as collision.
 fn fits_nowhere(panel: usize, part: &[DVec2], spec: &Nesting) -> Diagnostic {
-    let (lo, hi) = geometry::bbox(part);
+    let (lo, hi) = crate::geom::bbox(part);
     let size = hi - lo;
     let largest = spec
         .sheets
@@ -607,32 +610,49 @@ fn labels(panels: &[usize]) -> String {
         .join(", ")
 }
 
+impl Layout {
+    /// The stock of the used sheet `sheet`: its rectangle and, with an edge margin, the usable
+    /// rectangle that far inside it; no holes.
+    pub fn stock(&self, sheet: &SheetUse) -> Stock {
+        let m = self.summary.edge_margin_mm;
+        let size = DVec2::new(sheet.length_mm, sheet.width_mm);
+        Stock {
+            outline: rectangle(DVec2::ZERO, size),
+            holes: Vec::new(),
+            usable: (m > 0.0).then(|| rectangle(DVec2::splat(m), size - m)),
+        }
+    }
+
+    /// The panels on the used sheet `sheet`, in panel order, each with its pose.
+    pub fn placed<'a>(&'a self, sheet: &'a SheetUse) -> impl Iterator<Item = (usize, Pose)> + 'a {
+        sheet
+            .panels
+            .iter()
+            .filter_map(|&p| Some((p, self.placements.get(p).copied().flatten()?.pose())))
+    }
+}
+
 /// Drawings of the used sheets: stock outline, usable area, each panel's footprint (labelled
 /// `labels[panel]`) and, where it differs, its inner face.
 pub fn sheet_drawings(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<SheetDrawing> {
     let parts = footprints(plates);
-    let m = layout.summary.edge_margin_mm;
     layout
         .sheets
         .iter()
         .map(|s| SheetDrawing {
             name: s.name.clone(),
-            outline: rect(0.0, 0.0, s.length_mm, s.width_mm),
-            holes: Vec::new(),
-            usable: (m > 0.0).then(|| rect(m, m, s.length_mm - 2.0 * m, s.width_mm - 2.0 * m)),
-            parts: s
-                .panels
-                .iter()
-                .filter_map(|&p| {
-                    let pose = layout.placements.get(p).copied().flatten()?.pose();
+            stock: layout.stock(s),
+            parts: layout
+                .placed(s)
+                .map(|(p, pose)| {
                     let plate = &plates.plates[p];
                     let inner = (plate.inner_outline != plate.outline)
                         .then(|| pose.apply_polygon(&plate.inner_outline));
-                    Some(DrawnPart {
-                        label: labels.get(p).cloned().unwrap_or_else(|| format!("{p}")),
+                    DrawnPart {
+                        label: label_or_id(labels, p),
                         polygon: pose.apply_polygon(&parts[p]),
                         inner,
-                    })
+                    }
                 })
                 .collect(),
         })

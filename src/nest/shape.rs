@@ -1,6 +1,7 @@
 //! jagua-rs shapes as point lists: the outer ring and the holes of an `ExtShape`, in f64, for
 //! the search's bins and the instance's checks.
 
+use crate::geom::rectangle;
 use glam::DVec2;
 use jagua_rs::io::ext_repr::ExtShape;
 
@@ -29,12 +30,7 @@ pub(super) fn shape_outline(shape: &ExtShape) -> Vec<DVec2> {
                 f64::from(*width),
                 f64::from(*height),
             );
-            vec![
-                DVec2::new(x, y),
-                DVec2::new(x + w, y),
-                DVec2::new(x + w, y + h),
-                DVec2::new(x, y + h),
-            ]
+            rectangle(DVec2::new(x, y), DVec2::new(x + w, y + h))
         }
         ExtShape::SimplePolygon(p) => ring(p),
         ExtShape::Polygon(p) => ring(&p.outer),

@@ -1,5 +1,6 @@
 //! `[ornament] region`: an ellipse or polygon in internal uv that keeps the seeds inside it.
 
+use crate::geom::contains_even_odd;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -24,22 +25,9 @@ impl Region {
         match self {
             Region::Ellipse { center, radii } => ((p - *center) / *radii).length_squared() <= 1.0,
             Region::Polygon(pts) => {
-                // Even-odd crossing test; the border itself counts as inside.
+                // Even-odd rule; the border itself counts as inside.
                 let n = pts.len();
-                let mut inside = false;
-                for i in 0..n {
-                    let (a, b) = (pts[i], pts[(i + 1) % n]);
-                    if on_segment(a, b, p) {
-                        return true;
-                    }
-                    if (a.y > p.y) != (b.y > p.y) {
-                        let x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-                        if p.x < x {
-                            inside = !inside;
-                        }
-                    }
-                }
-                inside
+                (0..n).any(|i| on_segment(pts[i], pts[(i + 1) % n], p)) || contains_even_odd(pts, p)
             }
         }
     }

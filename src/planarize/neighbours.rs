@@ -347,7 +347,7 @@ impl Triangulation {
                 ));
                 continue;
             }
-            let o = flips::orient(uv[tri[0]], uv[tri[1]], uv[tri[2]]);
+            let o = crate::geom::orient(uv[tri[0]], uv[tri[1]], uv[tri[2]]);
             if o <= 0.0 {
                 problems.push(format!(
                     "triangle {t} {tri:?} is not ccw in uv (orient {o:e})"

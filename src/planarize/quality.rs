@@ -10,7 +10,7 @@
 
 use super::mesh::{frame, PanelMesh, PlaneRef, SeedPoint, VertexFlag};
 use super::TpiStats;
-use crate::geom::boundary_distance;
+use crate::geom::{boundary_distance, contains_nonzero};
 use crate::surface::{CurvatureClass, Surface, UvDomain};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -365,29 +365,10 @@ pub fn measure(
     }
 }
 
-/// Whether `p` lies inside a closed polygon by its winding number (non-zero rule; works for
-/// self-intersecting polygons too).
-fn winding_contains(poly: &[DVec2], p: DVec2) -> bool {
-    let n = poly.len();
-    let mut w = 0i32;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        let side = (b - a).perp_dot(p - a);
-        if a.y <= p.y {
-            if b.y > p.y && side > 0.0 {
-                w += 1;
-            }
-        } else if b.y <= p.y && side < 0.0 {
-            w -= 1;
-        }
-    }
-    w != 0
-}
-
 /// Whether the seed (the origin of the panel's `flat` outline, `size` across) lies outside
 /// the panel by more than [`SEED_ON_SIDE_TOL_REL`]·size.
 fn seed_outside(flat: &[DVec2], size: f64) -> bool {
-    !winding_contains(flat, DVec2::ZERO)
+    !contains_nonzero(flat, DVec2::ZERO)
         && boundary_distance(flat, DVec2::ZERO) > SEED_ON_SIDE_TOL_REL * size
 }
 

@@ -4,19 +4,20 @@
 
 use crate::fabricate::gate::{length_tolerance, without_short_sides};
 use crate::fabricate::Plates;
-use crate::geom::boundary_distance;
-use crate::nest::{Layout, Pose};
+use crate::geom::{deepest_point, vertex_centroid};
+use crate::labels::label_or_id;
+use crate::nest::{Layout, Pose, Stock};
 use glam::DVec2;
 
-/// One sheet (or one panel on its own) as the cut files draw it, sheet coordinates, mm.
+/// One sheet (or one panel on its own) as the cut files draw it, sheet coordinates, mm. Its
+/// stock is the nester's ([`Layout::stock`]); its parts, unlike a
+/// [`crate::nest::SheetDrawing`]'s footprints, are what is cut: both faces and the edge notes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CutSheet {
     /// Title (the stock name, or the panel label for a per-panel file).
     pub name: String,
-    /// Stock outline, `None` for a part in its own frame.
-    pub stock: Option<Vec<DVec2>>,
-    /// The usable area inside the edge margin, if there is one (drawn by the SVG only).
-    pub usable: Option<Vec<DVec2>>,
+    /// The stock (its usable area drawn by the SVG only), `None` for a part in its own frame.
+    pub stock: Option<Stock>,
     /// The parts on it.
     pub parts: Vec<CutPart>,
 }
@@ -91,31 +92,18 @@ pub const EDGE_WIDTH_OF_LENGTH: f64 = 0.6;
 /// Distance of an edge note's centre line from its edge, in note heights: half a height clear.
 pub const EDGE_INSET_OF_HEIGHT: f64 = 1.0;
 
-/// Grid steps per side of the part's bounding box in the search for the label point.
-const LABEL_GRID: usize = 16;
-
-/// Refinement rounds around the best grid point (each halves the cell).
-const LABEL_REFINE_ROUNDS: usize = 12;
-
 /// The sheets of `layout` as the cut files draw them, in sheet order; `labels[p]` names panel p.
 pub fn cut_sheets(layout: &Layout, plates: &Plates, labels: &[String]) -> Vec<CutSheet> {
-    let m = layout.summary.edge_margin_mm;
     let tol = length_tolerance(&plates.mesh);
     layout
         .sheets
         .iter()
         .map(|s| CutSheet {
             name: s.name.clone(),
-            stock: Some(rect(DVec2::ZERO, DVec2::new(s.length_mm, s.width_mm))),
-            usable: (m > 0.0)
-                .then(|| rect(DVec2::splat(m), DVec2::new(s.length_mm - m, s.width_mm - m))),
-            parts: s
-                .panels
-                .iter()
-                .filter_map(|&p| {
-                    let pose = layout.placements.get(p).copied().flatten()?.pose();
-                    Some(cut_part(plates, p, &pose, labels, tol))
-                })
+            stock: Some(layout.stock(s)),
+            parts: layout
+                .placed(s)
+                .map(|(p, pose)| cut_part(plates, p, &pose, labels, tol))
                 .collect(),
         })
         .collect()
@@ -138,13 +126,8 @@ pub fn panel_cut(plates: &Plates, panel: usize, labels: &[String]) -> CutSheet {
     CutSheet {
         name: part.label.clone(),
         stock: None,
-        usable: None,
         parts: vec![part],
     }
-}
-
-fn label_of(labels: &[String], p: usize) -> String {
-    labels.get(p).cloned().unwrap_or_else(|| format!("{p}"))
 }
 
 /// Panel `p` under `pose`. Sides no longer than `tol` (repeated points where seeds are
@@ -169,82 +152,22 @@ fn cut_part(plates: &Plates, p: usize, pose: &Pose, labels: &[String], tol: f64)
                 bevel_deg: plate.bevels.get(i).copied().unwrap_or(0.0),
                 neighbour: neighbours
                     .and_then(|ns| ns.get(i).copied().flatten())
-                    .map(|q| label_of(labels, q)),
+                    .map(|q| label_or_id(labels, q)),
             }
         })
         .collect();
     let contour = |ring: &[DVec2]| pose.apply_polygon(&without_short_sides(ring, tol));
     CutPart {
-        label: label_of(labels, p),
+        label: label_or_id(labels, p),
         top: contour(&plate.outline),
         bottom: (plate.inner_outline != plate.outline).then(|| contour(&plate.inner_outline)),
         edges,
     }
 }
 
-fn rect(lo: DVec2, hi: DVec2) -> Vec<DVec2> {
-    vec![lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)]
-}
-
-/// Whether `p` lies inside `poly` (even-odd rule).
-pub fn contains(poly: &[DVec2], p: DVec2) -> bool {
-    let mut inside = false;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-            inside = !inside;
-        }
-    }
-    inside
-}
-
-/// The point deepest inside `poly` (centre of its largest inscribed circle, found on a grid and
-/// refined) and its distance to the boundary. Deterministic; `None` for a degenerate polygon.
-pub fn deepest_point(poly: &[DVec2]) -> Option<(DVec2, f64)> {
-    let (lo, hi) = poly.iter().fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
-    let size = hi - lo;
-    if poly.len() < 3 || !(size.x > 0.0 && size.y > 0.0) {
-        return None;
-    }
-    let score = |p: DVec2| contains(poly, p).then(|| boundary_distance(poly, p));
-    let mut best: Option<(DVec2, f64)> = None;
-    let consider = |p: DVec2, best: &mut Option<(DVec2, f64)>| {
-        if let Some(d) = score(p) {
-            if best.is_none_or(|(_, b)| d > b) {
-                *best = Some((p, d));
-            }
-        }
-    };
-    let n = poly.len() as f64;
-    consider(poly.iter().copied().sum::<DVec2>() / n, &mut best);
-    let mut cell = size / LABEL_GRID as f64;
-    for i in 0..LABEL_GRID {
-        for j in 0..LABEL_GRID {
-            let p = lo + cell * DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-            consider(p, &mut best);
-        }
-    }
-    for _ in 0..LABEL_REFINE_ROUNDS {
-        let (centre, _) = best?;
-        cell *= 0.5;
-        for dx in [-1.0, 0.0, 1.0] {
-            for dy in [-1.0, 0.0, 1.0] {
-                consider(centre + cell * DVec2::new(dx, dy), &mut best);
-            }
-        }
-    }
-    best
-}
-
 /// Where a part's label goes: at its deepest point, horizontal, sized to the part.
 pub fn label_placement(part: &CutPart) -> TextPlacement {
-    let (at, clearance) = deepest_point(&part.top).unwrap_or_else(|| {
-        let n = part.top.len().max(1) as f64;
-        (part.top.iter().copied().sum::<DVec2>() / n, 0.0)
-    });
+    let (at, clearance) = deepest_point(&part.top).unwrap_or((vertex_centroid(&part.top), 0.0));
     let chars = part.label.chars().count().max(1) as f64;
     let by_width = LABEL_WIDTH_OF_DIAMETER * 2.0 * clearance / (CHAR_WIDTH_OF_HEIGHT * chars);
     TextPlacement {
@@ -281,16 +204,10 @@ pub fn edge_placements(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::rectangle;
 
     fn square(side: f64) -> Vec<DVec2> {
-        rect(DVec2::ZERO, DVec2::splat(side))
-    }
-
-    #[test]
-    fn the_deepest_point_of_a_square_is_its_centre() {
-        let (p, d) = deepest_point(&square(10.0)).expect("a square");
-        assert!(p.distance(DVec2::splat(5.0)) < 1e-3, "{p}");
-        assert!((d - 5.0).abs() < 1e-3, "{d}");
+        rectangle(DVec2::ZERO, DVec2::splat(side))
     }
 
     #[test]
@@ -311,7 +228,7 @@ mod tests {
             edges: vec![],
         };
         let t = label_placement(&part);
-        assert!(contains(&l, t.at), "{:?}", t.at);
+        assert!(crate::geom::contains_even_odd(&l, t.at), "{:?}", t.at);
         // The largest circle touches x = 0, y = 0 and the inner corner (2, 2): centre (a, a)
         // with a = √2·(2 − a). For six characters the width limit 0.8·2·a/(0.9·6) wins.
         let a = 2.0 * 2f64.sqrt() / (1.0 + 2f64.sqrt());

@@ -11,8 +11,8 @@ mod cut;
 mod writer;
 
 pub use cut::{
-    contains, cut_sheets, deepest_point, edge_placements, label_placement, panel_cut, CutPart,
-    CutSheet, EdgeNote, TextPlacement, BOUNDARY_WORD, CHAR_WIDTH_OF_HEIGHT, EDGE_HEIGHT_OF_LABEL,
-    EDGE_INSET_OF_HEIGHT, EDGE_WIDTH_OF_LENGTH, LABEL_HEIGHT_OF_CLEARANCE, LABEL_WIDTH_OF_DIAMETER,
+    cut_sheets, edge_placements, label_placement, panel_cut, CutPart, CutSheet, EdgeNote,
+    TextPlacement, BOUNDARY_WORD, CHAR_WIDTH_OF_HEIGHT, EDGE_HEIGHT_OF_LABEL, EDGE_INSET_OF_HEIGHT,
+    EDGE_WIDTH_OF_LENGTH, LABEL_HEIGHT_OF_CLEARANCE, LABEL_WIDTH_OF_DIAMETER,
 };
 pub use writer::{write_dxf, DXF_DEGREE};

@@ -10,6 +10,7 @@
 
 use super::cut::{edge_placements, label_placement, CutPart, CutSheet, TextPlacement};
 use crate::export::{DxfVersion, OutputSpec};
+use crate::geom::bounds;
 use glam::DVec2;
 use std::io::{self, Write};
 
@@ -181,7 +182,8 @@ fn content<'a>(sheet: &'a CutSheet, spec: &'a OutputSpec) -> Content<'a> {
     let mut polylines: Vec<(&str, &[DVec2])> = Vec::new();
     let mut texts = Vec::new();
     if let Some(stock) = &sheet.stock {
-        polylines.push((&l.sheet, stock));
+        polylines.push((&l.sheet, &stock.outline));
+        polylines.extend(stock.holes.iter().map(|h| (l.sheet.as_str(), h.as_slice())));
     }
     for part in &sheet.parts {
         // The inner face first, so that viewers draw the outer cut on top of it.
@@ -219,15 +221,7 @@ fn extents(c: &Content) -> (DVec2, DVec2) {
         .iter()
         .flat_map(|(_, p)| p.iter().copied())
         .chain(c.texts.iter().map(|t| t.place.at));
-    let (lo, hi) = points.fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(p), hi.max(p)),
-    );
-    if lo.x <= hi.x {
-        (lo, hi)
-    } else {
-        (DVec2::ZERO, DVec2::ONE)
-    }
+    bounds(points).unwrap_or((DVec2::ZERO, DVec2::ONE))
 }
 
 /// Writes one cut file: `sheet` in the DXF version and with the layer names of `spec`.
@@ -246,11 +240,8 @@ pub fn write_dxf(out: &mut dyn Write, sheet: &CutSheet, spec: &OutputSpec) -> io
 /// $LIMMIN/$LIMMAX: the stock when there is one, else the content.
 fn limits(sheet: &CutSheet, ext: (DVec2, DVec2)) -> (DVec2, DVec2) {
     match &sheet.stock {
-        Some(stock) if !stock.is_empty() => stock.iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        ),
-        _ => ext,
+        Some(stock) => bounds(stock.outline.iter().copied()).unwrap_or(ext),
+        None => ext,
     }
 }
 

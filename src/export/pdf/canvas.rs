@@ -430,14 +430,6 @@ pub fn scale_text(n: f64) -> String {
     format!("1:{}", n.round() as u64)
 }
 
-/// Bounding box (min, max) of points; `None` when empty.
-pub fn bounds(points: impl IntoIterator<Item = DVec2>) -> Option<(DVec2, DVec2)> {
-    points.into_iter().fold(None, |acc, p| match acc {
-        None => Some((p, p)),
-        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
-    })
-}
-
 /// Maps real coordinates (mm) into a page box at scale 1:n, centred.
 #[derive(Debug, Clone, Copy)]
 pub struct Fit {

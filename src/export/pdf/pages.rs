@@ -4,15 +4,15 @@
 //! by the caller.
 
 use super::canvas::{
-    bounds, fit_scale, scale_text, stroke_form, text_width, Align, Canvas, Fit, Form, Rgb3, Stroke,
-    BLACK, FRONT_FILL, GREY, HIGHLIGHT,
+    fit_scale, scale_text, stroke_form, text_width, Align, Canvas, Fit, Form, Rgb3, Stroke, BLACK,
+    FRONT_FILL, GREY, HIGHLIGHT,
 };
 use super::view::{best_view, draw_shell, shell_bounds, Labels, View};
 use super::{AssemblyInput, Frame, PageDraft};
-use crate::export::dxf::deepest_point;
 use crate::export::num::fixed;
 use crate::fabricate::Joint;
 use crate::fabricate::{PlateSummary, Plates};
+use crate::geom::{bounds, deepest_point};
 use crate::labels::{panel_label, sheet_label};
 use crate::nest::{sheet_drawings, DrawnPart, Layout, SheetDrawing};
 use crate::ornament::FlatOrnament;
@@ -787,16 +787,16 @@ fn sheet_label_place(part: &[DVec2], label: &str) -> Option<(DVec2, f64)> {
 fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) -> PageDraft {
     let mut c = Canvas::default();
     let use_ = &layout.sheets[index];
-    let (lo, hi) = bounds(s.outline.iter().copied()).unwrap_or((DVec2::ZERO, DVec2::ONE));
+    let (lo, hi) = bounds(s.stock.outline.iter().copied()).unwrap_or((DVec2::ZERO, DVec2::ONE));
     let room = DVec2::new(frame.room.x, frame.room.y - 10.0);
     let n = fit_scale(hi - lo, room);
     let fit = Fit::centred(lo, hi, frame.at, room, n);
     c.polygon(
-        &fit.map_all(&s.outline),
+        &fit.map_all(&s.stock.outline),
         Some([0.97, 0.97, 0.95]),
         Some(Stroke::solid(BLACK, 0.35)),
     );
-    if let Some(u) = &s.usable {
+    if let Some(u) = &s.stock.usable {
         c.polygon(
             &fit.map_all(u),
             None,
@@ -830,7 +830,7 @@ fn sheet_page(layout: &Layout, index: usize, s: &SheetDrawing, frame: &Frame) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::export::dxf::contains;
+    use crate::geom::contains_even_odd;
 
     /// An hourglass 40 wide and 30 tall, 8 wide at its waist, where its centroid lies.
     fn hourglass() -> Vec<DVec2> {
@@ -863,7 +863,10 @@ mod tests {
         // In a wing: at the waist it would fit only half as large.
         assert!((centre.y - 15.0).abs() > 5.0, "{centre}");
         for corner in [lo, hi, DVec2::new(lo.x, hi.y), DVec2::new(hi.x, lo.y)] {
-            assert!(contains(&part, corner), "{corner} outside the part");
+            assert!(
+                contains_even_odd(&part, corner),
+                "{corner} outside the part"
+            );
         }
         assert!(
             part.iter()

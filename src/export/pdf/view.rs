@@ -3,8 +3,9 @@
 //! front (painter's order by centroid depth); a panel faces the viewer when its outward normal
 //! points towards the eye.
 
-use super::canvas::{bounds, Align, Canvas, Fit, Stroke, BACK_FILL, BLACK, FRONT_FILL, HIGHLIGHT};
+use super::canvas::{Align, Canvas, Fit, Stroke, BACK_FILL, BLACK, FRONT_FILL, HIGHLIGHT};
 use crate::fabricate::gate::Gate;
+use crate::geom::{bounds, vertex_centroid};
 use crate::labels::panel_label;
 use crate::planarize::PanelMesh;
 use glam::{DVec2, DVec3};
@@ -108,13 +109,9 @@ pub fn shell_bounds(mesh: &PanelMesh, view: &View) -> (DVec2, DVec2) {
     bounds(mesh.vertices.iter().map(|v| view.project(v.point))).unwrap_or((DVec2::ZERO, DVec2::ONE))
 }
 
-fn centroid(points: &[DVec2]) -> DVec2 {
-    points.iter().copied().sum::<DVec2>() / points.len().max(1) as f64
-}
-
 /// Largest font (mm) at which a label fits a panel drawn with `points`, capped at `max_mm`.
 fn label_size(points: &[DVec2], max_mm: f64) -> f64 {
-    let c = centroid(points);
+    let c = vertex_centroid(points);
     // The nearest corner bounds the label: "P-0001" is about 3.2 em wide, so 0.4 r keeps its
     // half width (0.64 r) inside a hexagon's inscribed circle (0.87 r).
     let r = points
@@ -174,7 +171,7 @@ pub fn draw_shell(
         }
         let pts = fit.map_all(&screen[id]);
         let size = label_size(&pts, 3.0);
-        let c = centroid(&pts);
+        let c = vertex_centroid(&pts);
         canvas.text(
             c - DVec2::new(0.0, size * 0.35),
             size,

@@ -8,10 +8,10 @@
 
 use super::halfedge::{Mesh, Quad, NONE};
 use super::PhaseStats;
+use crate::geom::{incircle, orient};
 use crate::planarize::SeedPoint;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
-use robust::Coord;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -24,23 +24,6 @@ pub(super) enum Decision {
     Keep,
     /// The test is ill-conditioned here; the edge is kept and counted.
     Degenerate,
-}
-
-#[inline]
-fn coord(p: DVec2) -> Coord<f64> {
-    Coord { x: p.x, y: p.y }
-}
-
-/// Exact orientation: > 0 when a, b, c turn counter-clockwise.
-#[inline]
-pub(super) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
-    robust::orient2d(coord(a), coord(b), coord(c))
-}
-
-/// Exact in-circle: > 0 when d lies strictly inside the circle through the ccw triangle a, b, c.
-#[inline]
-pub(super) fn incircle(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
-    robust::incircle(coord(a), coord(b), coord(c), coord(d))
 }
 
 /// Whether the quad a, d, b, c (counter-clockwise) is strictly convex.
