@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use glam::{DVec2, DVec3};
 use plateshell::job::NeighbourStrategy;
-use plateshell::planarize::neighbours::build;
+use plateshell::planarize::neighbourhood;
 use plateshell::planarize::SeedPoint;
 use plateshell::surface::{local_geometry, Derivatives};
 use rand::{RngExt, SeedableRng};
@@ -57,7 +57,7 @@ fn bench(c: &mut Criterion) {
             NeighbourStrategy::Exact,
         ] {
             g.bench_with_input(BenchmarkId::new(strategy.name(), s.len()), &s, |b, s| {
-                b.iter(|| build(s, strategy, 0.05, 100))
+                b.iter(|| neighbourhood(s, strategy, 0.05, 100))
             });
         }
     }

@@ -8,8 +8,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use plateshell::job::{self, Job, NeighbourStrategy};
 use plateshell::pipeline::SUMMARY_SAMPLES;
-use plateshell::planarize::neighbours::{self, Neighbourhood};
-use plateshell::planarize::tpi::triangle_vertices;
+use plateshell::planarize::{neighbourhood, triangle_vertices, Neighbourhood};
 use plateshell::planarize::{planarize, PlanarizeInput};
 use plateshell::{fabricate, ornament, surface};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
@@ -94,7 +93,7 @@ fn bench(c: &mut Criterion) {
         // The seeds with the geometry the planarization evaluated.
         let points = &mesh.seeds;
         let spec = &job.planarize;
-        let (hood, _) = neighbours::build(
+        let (hood, _) = neighbourhood(
             points,
             NeighbourStrategy::Exact,
             spec.anisotropy_clamp,

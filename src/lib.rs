@@ -12,6 +12,10 @@
 //! the TOML into them and checks them. A module uses only its own layer and lower ones
 //! (`docs/architecture.md`; `tests/architecture.rs` keeps it so).
 //!
+//! The crate root is the front door: [`load`] or [`parse`] a job, [`run`] it, [`write_outputs`].
+//! Each stage's own types and entry points are in its namespace ([`surface`], [`planarize`],
+//! [`fabricate`], [`nest`], [`export`], …); what a stage builds them from is crate-private.
+//!
 //! Every stage is a pure function from one plain, serde-serializable data type to the next; I/O
 //! lives only in [`job`] (reading) and [`export`] (writing). [`pipeline`] runs the stages.
 #![warn(missing_docs)]
@@ -33,3 +37,5 @@ pub mod planarize;
 pub mod surface;
 
 pub use diagnostics::{Diagnostic, Level};
+pub use job::{load, parse, Job, JobError};
+pub use pipeline::{run, write_outputs, Options, Outcome, PipelineError, Stop};

@@ -273,7 +273,7 @@ fn exit_code(outcome: &pipeline::Outcome) -> ExitCode {
 }
 
 fn init(a: InitArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
-    use plateshell::job::templates::{names, template, TEMPLATES};
+    use plateshell::job::{template, template_names as names, TEMPLATES};
     if a.list {
         let lines: Vec<String> = TEMPLATES
             .iter()

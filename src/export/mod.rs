@@ -2,19 +2,19 @@
 //! decides paths; writers never touch the file system.
 
 pub mod bom;
-pub mod bom_xlsx;
+pub(crate) mod bom_xlsx;
 pub mod dxf;
 pub mod folder;
 pub mod model;
-pub mod nest_json;
-pub mod nest_svg;
-pub mod num;
-pub mod obj;
+pub(crate) mod nest_json;
+pub(crate) mod nest_svg;
+pub(crate) mod num;
+pub(crate) mod obj;
 mod options;
-pub mod ornament_svg;
+pub(crate) mod ornament_svg;
 mod outcome;
 pub mod pdf;
-pub mod report;
+pub(crate) mod report;
 
 pub use options::{
     DxfVersion, LayerNames, OutputSpec, PageSize, PdfSpec, SvgFace, DEFAULT_GROSS_AREA_STEP_MM,

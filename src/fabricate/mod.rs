@@ -9,7 +9,7 @@
 
 mod checks;
 mod frame;
-pub mod gate;
+pub(crate) mod gate;
 mod options;
 mod solid;
 

@@ -7,15 +7,15 @@
 
 mod error;
 mod fabricate;
-pub mod limits;
+pub(crate) mod limits;
 mod nest;
-pub mod nurbs_file;
+pub(crate) mod nurbs_file;
 mod ornament;
 mod output;
 mod planarize;
-pub mod seeds_file;
+pub(crate) mod seeds_file;
 mod surface;
-pub mod templates;
+pub(crate) mod templates;
 
 pub use error::{Invalid, JobError};
 pub use fabricate::*;
@@ -24,6 +24,7 @@ pub use ornament::*;
 pub use output::*;
 pub use planarize::*;
 pub use surface::*;
+pub use templates::{names as template_names, template, Template, TEMPLATES};
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};

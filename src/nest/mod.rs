@@ -21,7 +21,7 @@ mod congruent;
 mod geometry;
 mod instance;
 mod options;
-pub mod search;
+pub(crate) mod search;
 mod shape;
 
 pub use geometry::{footprint, Pose};

@@ -15,25 +15,26 @@
 //!   centre.
 
 mod assemble;
-pub mod boundary;
-pub mod error;
-pub mod mesh;
-pub mod neighbours;
+pub(crate) mod boundary;
+pub(crate) mod error;
+pub(crate) mod mesh;
+pub(crate) mod neighbours;
 mod options;
 mod peel;
-pub mod quality;
-pub mod tpi;
+pub(crate) mod quality;
+pub(crate) mod tpi;
 
 pub use error::PlanarizeError;
 pub use mesh::{
     CutPlane, Edge, Panel, PanelMesh, PlaneRef, SeedPoint, Vertex, VertexFlag, VertexKind,
 };
-pub use neighbours::{Neighbourhood, SeedFan, Triangulation};
+pub use neighbours::{build as neighbourhood, Neighbourhood, SeedFan, Triangulation};
 pub use options::{
     CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
     DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS,
 };
 pub use quality::Quality;
+pub use tpi::triangle_vertices;
 
 use crate::diagnostics::{Diagnostic, Level};
 use crate::surface::{Surface, UvDomain};

@@ -25,7 +25,7 @@ mod untangle;
 
 pub use adjacency::Adjacency;
 pub use halfedge::Twins;
-pub use untangle::{KnownFn, OpenPanelFn, PanelGeometry, VertexFn};
+pub use untangle::PanelGeometry;
 
 use super::NeighbourStrategy;
 use crate::planarize::SeedPoint;

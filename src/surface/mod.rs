@@ -12,11 +12,11 @@
 //! upward normals (κ = kx, ky at a paraboloid's apex). K = κ1κ2 does not depend on the sign, so
 //! a dome is elliptic (K > 0) either way.
 
-pub mod analytic;
-pub mod diffgeo;
-pub mod expr;
-pub mod height_field;
-pub mod nurbs;
+pub(crate) mod analytic;
+pub(crate) mod diffgeo;
+pub(crate) mod expr;
+pub(crate) mod height_field;
+pub(crate) mod nurbs;
 mod options;
 mod summary;
 

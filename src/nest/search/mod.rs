@@ -76,6 +76,5 @@ mod tests;
 
 pub use improve::solve;
 pub use problem::{
-    clearance, BinType, Budget, Orientation, PartType, Placed, Problem, Progress, SetupError,
-    Solved, SolvedBin,
+    clearance, BinType, Budget, Orientation, PartType, Problem, Progress, SetupError, Solved,
 };
