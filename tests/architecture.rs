@@ -1,8 +1,9 @@
 //! The dependency rule of docs/architecture.md, checked on the source: a module of `src/` may
 //! name (`crate::…`) only modules of its own layer or a lower one, so the stages stay a pipeline
-//! of plain data and a stage never reaches up into the job file or the orchestrator.
+//! of plain data and a stage never reaches up into the job file or the orchestrator; and no two
+//! modules of one stage import each other, directly or round a circle.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -102,10 +103,7 @@ fn upward_uses(src: &Path) -> Vec<(String, String, String)> {
             continue; // lib.rs and main.rs sit above every layer
         };
         let text = fs::read_to_string(&file).expect("readable source");
-        for (n, line) in text.lines().enumerate() {
-            if line.trim_start().starts_with("//") {
-                continue;
-            }
+        for (n, line) in code_lines(&text) {
             for to in crate_modules(line) {
                 match layer_of(&to) {
                     Some(l) if l <= from_layer => {}
@@ -115,6 +113,132 @@ fn upward_uses(src: &Path) -> Vec<(String, String, String)> {
         }
     }
     bad
+}
+
+/// The code of a source file without its inline test module (`#[cfg(test)] mod tests { … }`,
+/// which by convention ends the file) and without comment lines.
+fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let end = text.find("#[cfg(test)]\nmod tests {").unwrap_or(text.len());
+    text[..end]
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim_start().starts_with("//"))
+}
+
+/// The sibling modules of one stage (`src/STAGE/A.rs` or `src/STAGE/A/`) each sibling names,
+/// by `crate::STAGE::B` or by `super::B` from its own depth; tests are left out.
+fn sibling_uses(stage_dir: &Path, stage: &str) -> BTreeMap<String, BTreeSet<String>> {
+    let units: BTreeSet<String> = fs::read_dir(stage_dir)
+        .expect("a stage folder")
+        .map(|e| e.expect("a directory entry").path())
+        .filter_map(|p| {
+            let name = p.file_name()?.to_string_lossy().to_string();
+            if p.is_dir() {
+                Some(name)
+            } else {
+                name.strip_suffix(".rs").map(str::to_string)
+            }
+        })
+        .filter(|n| n != "mod" && n != "tests")
+        .collect();
+    let mut uses: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for file in rust_files(stage_dir) {
+        let rel: Vec<String> = file
+            .strip_prefix(stage_dir)
+            .expect("under the stage")
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().to_string())
+            .collect();
+        let unit = rel[0].trim_end_matches(".rs").to_string();
+        if !units.contains(&unit) || rel.iter().any(|c| c == "tests.rs" || c == "tests") {
+            continue;
+        }
+        let up = "super::".repeat(rel.len());
+        let absolute = format!("crate::{stage}::");
+        let text = fs::read_to_string(&file).expect("readable source");
+        for (_, line) in code_lines(&text) {
+            for prefix in [absolute.as_str(), up.as_str()] {
+                for (i, _) in line.match_indices(prefix) {
+                    let before = line[..i].chars().last();
+                    if prefix == up && before.is_some_and(|c| c == ':' || c.is_alphanumeric()) {
+                        continue; // part of a longer super::super:: path
+                    }
+                    let name: String = line[i + prefix.len()..]
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    if name != unit && units.contains(&name) {
+                        uses.entry(unit.clone()).or_default().insert(name);
+                    }
+                }
+            }
+        }
+    }
+    uses
+}
+
+/// A cycle `a → … → a` in `uses`, if there is one.
+fn a_cycle(uses: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        at: &str,
+        uses: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(i) = path.iter().position(|p| p == at) {
+            let mut cycle = path[i..].to_vec();
+            cycle.push(at.to_string());
+            return Some(cycle);
+        }
+        if done.contains(at) {
+            return None;
+        }
+        path.push(at.to_string());
+        for next in uses.get(at).into_iter().flatten() {
+            if let Some(c) = visit(next, uses, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        done.insert(at.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    uses.keys()
+        .find_map(|start| visit(start, uses, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn a_cycle_is_found_and_a_chain_is_not() {
+    let graph = |edges: &[(&str, &str)]| {
+        let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+        for (a, b) in edges {
+            g.entry(a.to_string()).or_default().insert(b.to_string());
+        }
+        g
+    };
+    assert_eq!(a_cycle(&graph(&[("a", "b"), ("b", "c")])), None);
+    assert_eq!(
+        a_cycle(&graph(&[("a", "b"), ("b", "c"), ("c", "a")])),
+        Some(vec!["a".into(), "b".into(), "c".into(), "a".into()])
+    );
+}
+
+#[test]
+fn no_two_modules_of_a_stage_use_each_other() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    for layer in LAYERS {
+        for stage in *layer {
+            let dir = src.join(stage);
+            if !dir.is_dir() {
+                continue;
+            }
+            let uses = sibling_uses(&dir, stage);
+            if let Some(cycle) = a_cycle(&uses) {
+                panic!("src/{stage}/: an import circle {}", cycle.join(" → "));
+            }
+        }
+    }
 }
 
 #[test]

@@ -160,6 +160,21 @@ pub enum NeighbourError {
     },
 }
 
+/// Offsets of a per-seed table of triangle corners: the corners of seed a are at
+/// `offsets[a]..offsets[a + 1]` (compressed sparse rows over `n` seeds).
+pub(crate) fn corner_offsets(n: usize, tris: &[[usize; 3]]) -> Vec<usize> {
+    let mut offsets = vec![0usize; n + 1];
+    for t in tris {
+        for &a in t {
+            offsets[a + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        offsets[i + 1] += offsets[i];
+    }
+    offsets
+}
+
 /// Chooses the neighbours of `seeds` with `strategy` (DESIGN §4).
 ///
 /// `anisotropy_clamp` in (0, 1] bounds the |II| metric (and the `paper` scaling): the smaller

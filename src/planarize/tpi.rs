@@ -11,7 +11,7 @@
 
 use super::error::PlanarizeError;
 use super::mesh::{PlaneRef, SeedPoint};
-use super::neighbours::TriangleFan;
+use super::neighbours::{corner_offsets, TriangleFan};
 use crate::geom::{intersect_three_planes, Plane};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -303,21 +303,6 @@ pub(crate) fn solve_all(ctx: &Ctx, all: &[[usize; 3]]) -> Vec<(DVec3, u8)> {
 pub(crate) fn sorted(mut r: [PlaneRef; 3]) -> [PlaneRef; 3] {
     r.sort_unstable();
     r
-}
-
-/// Offsets of a per-seed table of triangle corners: the corners of seed a are at
-/// `offsets[a]..offsets[a + 1]` (compressed sparse rows over `n` seeds).
-pub(crate) fn corner_offsets(n: usize, tris: &[[usize; 3]]) -> Vec<usize> {
-    let mut offsets = vec![0usize; n + 1];
-    for t in tris {
-        for &a in t {
-            offsets[a + 1] += 1;
-        }
-    }
-    for i in 0..n {
-        offsets[i + 1] += offsets[i];
-    }
-    offsets
 }
 
 /// Fans of every seed of a triangulation (ccw in uv). A seed in no triangle gets an empty fan.

@@ -3,8 +3,8 @@
 //! Half-edge `h` is edge `h % 3` of triangle `h / 3`: from `tri[h / 3][h % 3]` to
 //! `tri[h / 3][(h % 3 + 1) % 3]`. `twin[h]` is the reverse half-edge or [`NONE`] on the hull.
 
+use super::corner_offsets;
 use super::{NeighbourError, Triangulation};
-use crate::planarize::tpi::corner_offsets;
 use crate::planarize::SeedPoint;
 use glam::DVec2;
 use rayon::prelude::*;
