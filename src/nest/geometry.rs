@@ -2,13 +2,8 @@
 //! separation, placements as transforms, and the angles that align a part with the sheet's
 //! axes. Polygon measures, hulls and rectangles come from [`crate::geom`].
 
-use crate::geom::{convex_hull, min_area_rect};
+use crate::geom::{ccw, convex_hull, min_area_rect, signed_area};
 use glam::DVec2;
-
-// `search` names these as `super::geometry::…`.
-pub(crate) use crate::geom::{bbox, ccw, perimeter, signed_area};
-#[cfg(test)]
-pub(crate) use crate::geom::{boundary_distance, contains_nonzero as inside};
 
 /// The union of a plate's outer and inner faces: what must be cut from the blank. Falls back to
 /// the convex hull of both (a superset) if the boolean operation yields no single polygon.
@@ -192,6 +187,7 @@ pub fn min_rectangle_angles(poly: &[DVec2]) -> [f64; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::{bbox, boundary_distance, contains_nonzero as inside};
 
     #[test]
     fn union_of_offset_squares_is_their_outline() {

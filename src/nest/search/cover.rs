@@ -1,7 +1,7 @@
 //! A sheet's cover: the cells of a grid wholly inside its placed parts, which prove a collision
 //! with a lookup.
 
-use crate::nest::geometry::bbox;
+use crate::geom::bbox;
 use glam::DVec2;
 
 /// Cells of a sheet's [`Cover`] along its longer side: 15.6 mm on a 16 m master panel, small

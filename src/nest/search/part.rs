@@ -4,7 +4,7 @@
 
 use super::edge::{bucket_of, Edge};
 use super::problem::{Orientation, PartType};
-use crate::nest::geometry::bbox;
+use crate::geom::{bbox, perimeter, signed_area};
 use glam::DVec2;
 use jagua_rs::entities::Item;
 use jagua_rs::geometry::fail_fast::{SPSurrogate, SPSurrogateConfig};
@@ -77,8 +77,8 @@ impl PartData {
             probes,
             item,
             pre,
-            area: crate::nest::geometry::signed_area(&p.shape).abs(),
-            perimeter: crate::nest::geometry::perimeter(&p.shape),
+            area: signed_area(&p.shape).abs(),
+            perimeter: perimeter(&p.shape),
             oriented: polys.iter().map(|q| bbox(q)).collect(),
             reversed_buckets: polys
                 .iter()

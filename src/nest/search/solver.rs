@@ -9,7 +9,8 @@ use super::queue::Pool;
 use super::rng::Rng;
 use super::slots::SLOTS_SCANNED;
 use super::value::{TOUCH_BAND, TOUCH_REL};
-use crate::nest::geometry::{bbox, Pose};
+use crate::geom::{bbox, ccw};
+use crate::nest::geometry::Pose;
 use crate::nest::shape::{shape_holes, shape_outline};
 use glam::DVec2;
 use jagua_rs::collision_detection::CDEConfig;
@@ -119,16 +120,12 @@ impl<'a> Solver<'a> {
                     bin: i,
                     why: format!("{e:#}"),
                 })?;
-            let outline = crate::nest::geometry::ccw(shape_outline(&b.shape));
+            let outline = ccw(shape_outline(&b.shape));
             let (lo, hi) = bbox(&outline);
             let sep = DVec2::splat(problem.separation);
             // The outer ring clockwise and the holes counter-clockwise: outward = into the bin.
             let mut rings = vec![outline.into_iter().rev().collect::<Vec<_>>()];
-            rings.extend(
-                shape_holes(&b.shape)
-                    .into_iter()
-                    .map(crate::nest::geometry::ccw),
-            );
+            rings.extend(shape_holes(&b.shape).into_iter().map(ccw));
             let walls = rings
                 .iter()
                 .flat_map(|r| (0..r.len()).filter_map(|i| Edge::new(r[i], r[(i + 1) % r.len()])))

@@ -1,7 +1,7 @@
 //! The collision tests' shortcuts: probes, the cover, and deep collisions.
 
 use super::{far_from_the_origin, filled, pentagons, problem, six_times};
-use crate::nest::geometry::{boundary_distance, inside};
+use crate::geom::{boundary_distance, contains_nonzero as inside};
 use crate::nest::search::candidate::Cand;
 use crate::nest::search::check::JIGGLE_DIRECTIONS;
 use crate::nest::search::cover::Cover;
