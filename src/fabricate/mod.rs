@@ -347,17 +347,39 @@ fn edge_cut(mesh: &PanelMesh, e: &crate::planarize::Edge, t: f64, joint: Joint) 
 /// The tilt of the cut plane an edge lies on, from a square cut: + when the plate's inner face
 /// is the smaller (the cut's outward normal leans against the plate normal).
 fn boundary_bevel(mesh: &PanelMesh, a: usize, b: usize, n: DVec3) -> f64 {
-    let cut = mesh.vertices[a]
-        .planes
-        .iter()
-        .find(|r| matches!(r, PlaneRef::Cut(_)) && mesh.vertices[b].planes.contains(r));
-    match cut {
-        Some(PlaneRef::Cut(c)) => {
-            let beta = mesh.cuts[*c].plane.normal;
+    match edge_cut_plane(mesh, a, b) {
+        Some(c) => {
+            let beta = mesh.cuts[c].plane.normal;
             (-n.dot(beta)).clamp(-1.0, 1.0).asin().to_degrees()
         }
-        _ => 0.0,
+        None => 0.0,
     }
+}
+
+/// The cut plane a boundary edge a → b lies on: the one both ends name, else (a border whose
+/// panels have their own planes, where a junction names one of its two) the cut either end
+/// names that passes closest to both.
+fn edge_cut_plane(mesh: &PanelMesh, a: usize, b: usize) -> Option<usize> {
+    let cuts = |v: usize| {
+        mesh.vertices[v].planes.into_iter().filter_map(|r| match r {
+            PlaneRef::Cut(c) => Some(c),
+            PlaneRef::Panel(_) => None,
+        })
+    };
+    if let Some(c) = cuts(a).find(|&c| cuts(b).any(|d| d == c)) {
+        return Some(c);
+    }
+    let (pa, pb) = (mesh.vertices[a].point, mesh.vertices[b].point);
+    let off = |c: usize| {
+        let plane = &mesh.cuts[c].plane;
+        plane
+            .signed_distance(pa)
+            .abs()
+            .max(plane.signed_distance(pb).abs())
+    };
+    cuts(a)
+        .chain(cuts(b))
+        .min_by(|&c, &d| off(c).total_cmp(&off(d)))
 }
 
 #[cfg(test)]

@@ -54,12 +54,16 @@ impl CutSpec {
             Invalid::new(key(k), "…", format!("does not apply to kind = \"{kind}\""))
         };
         match self.kind {
-            CutKind::Fit => {
+            CutKind::Fit | CutKind::Normal => {
+                let kind = match self.kind {
+                    CutKind::Fit => "fit",
+                    _ => "normal",
+                };
                 if self.z.is_some() {
-                    return Err(stray("z", "fit"));
+                    return Err(stray("z", kind));
                 }
                 if self.point.is_some() || self.normal.is_some() {
-                    return Err(stray("point/normal", "fit"));
+                    return Err(stray("point/normal", kind));
                 }
             }
             CutKind::Ground => {

@@ -93,24 +93,6 @@ pub(crate) fn assemble(
                 .any(|side| matches!(side, Some(PlaneRef::Cut(_)))),
         })
         .collect();
-    let dropped: Vec<usize> = (0..n)
-        .filter(|&i| panel_of[i] == usize::MAX)
-        .map(|i| seeds[i].id)
-        .collect();
-    if !dropped.is_empty() {
-        diags.push(
-            Diagnostic::new(
-                Level::Warning,
-                "panel-dropped",
-                format!(
-                    "{} panels lie wholly outside the cut planes and were dropped (seeds {:?})",
-                    dropped.len(),
-                    dropped
-                ),
-            )
-            .with_seeds(dropped),
-        );
-    }
     if stats.orphan_vertices > 0 {
         diags.push(Diagnostic::new(
             Level::Warning,

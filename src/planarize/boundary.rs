@@ -1,9 +1,11 @@
-//! Boundary cut planes (DESIGN §4 "Boundary"): one plane per side of the uv domain (or of the
-//! ornament region), oriented so the surface's interior is inside (`signed_distance ≤ 0`).
+//! Boundary cuts (DESIGN §4 "Boundary"): per side of the uv domain (or of the ornament region)
+//! one plane, oriented so the surface's interior is inside (`signed_distance ≤ 0`), or a border
+//! that the panels' own cut planes follow ([`super::border`]).
 //!
 //! The clipping itself is symbolic and lives with the panels in [`super::tpi`]; this module
 //! only decides the planes.
 
+use super::border::{Border, BorderCurve, BorderCut};
 use super::error::PlanarizeError;
 use super::mesh::CutPlane;
 use super::{CutKind, CutSpec, Side};
@@ -32,72 +34,52 @@ pub const INSIDE_REF_REL: f64 = 1e-9;
 /// uv distance (relative to the domain size) within which the region border touches a side.
 pub const REGION_TOUCH_REL: f64 = 1e-9;
 
-/// The cut planes of a domain (and optional region border), with what was found on the way.
-pub fn build_cuts(
+/// |cos| between a cut plane's normal and the surface's inward direction at the middle of its
+/// side below which that direction cannot tell the plane's inside (the surface runs along the
+/// plane there): the reference point decides instead.
+pub const INWARD_COS: f64 = 1e-9;
+
+/// How the shell's border is closed: the planes of the sides closed by one plane (their
+/// [`PlaneRef::Cut`](super::mesh::PlaneRef) indices), and every border with its curve, the
+/// one-plane borders first.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Boundary {
+    /// The one-plane cuts, normal pointing out of the shell.
+    pub planes: Vec<CutPlane>,
+    /// Every border: the one-plane ones first, then those that follow the surface.
+    pub borders: Vec<Border>,
+}
+
+/// One side to close: its name, the uv samples along it, its curve (as a polyline) and the
+/// uv direction into the shell at its middle.
+struct SideCurve {
+    side: Side,
+    samples: Vec<DVec2>,
+    polyline: Vec<DVec2>,
+    closed: bool,
+    outward_left: bool,
+    middle: (DVec2, DVec2),
+}
+
+/// The cuts of a domain (and optional region border), with what was found on the way.
+pub(crate) fn build_cuts(
     surface: &dyn Surface,
     domain: &UvDomain,
     flip: bool,
     region_border: Option<&[DVec2]>,
     specs: &[CutSpec],
     seed_centroid: DVec3,
-) -> Result<(Vec<CutPlane>, Vec<Diagnostic>), PlanarizeError> {
+) -> Result<(Boundary, Vec<Diagnostic>), PlanarizeError> {
     let mut diags = Vec::new();
-    let (u0, u1, v0, v1) = (domain.u[0], domain.u[1], domain.v[0], domain.v[1]);
-    let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
-    let side_uv = |side: Side, t: f64| match side {
-        Side::U0 => DVec2::new(u0, lerp(v0, v1, t)),
-        Side::U1 => DVec2::new(u1, lerp(v0, v1, t)),
-        Side::V0 => DVec2::new(lerp(u0, u1, t), v0),
-        Side::V1 => DVec2::new(lerp(u0, u1, t), v1),
-        Side::Region => DVec2::ZERO,
-    };
     let extent = surface_extent(surface, domain);
-    let size = domain.width().max(domain.height());
-    let mut sides: Vec<(Side, Vec<DVec2>)> = Vec::new();
-    let mut reference_uv = DVec2::new(0.5 * (u0 + u1), 0.5 * (v0 + v1));
-    let n = SIDE_SAMPLES;
-    let line = |s: Side| -> Vec<DVec2> {
-        (0..n)
-            .map(|k| side_uv(s, k as f64 / (n - 1) as f64))
-            .collect()
-    };
-    match region_border {
-        None => {
-            for s in [Side::U0, Side::U1, Side::V0, Side::V1] {
-                sides.push((s, line(s)));
-            }
-        }
-        Some(border) => {
-            let tol = REGION_TOUCH_REL * size;
-            let on = |p: DVec2, s: Side| match s {
-                Side::U0 => (p.x - u0).abs() <= tol,
-                Side::U1 => (p.x - u1).abs() <= tol,
-                Side::V0 => (p.y - v0).abs() <= tol,
-                Side::V1 => (p.y - v1).abs() <= tol,
-                Side::Region => false,
-            };
-            let domain_sides = [Side::U0, Side::U1, Side::V0, Side::V1];
-            for s in domain_sides {
-                if border.iter().any(|&p| on(p, s)) {
-                    sides.push((s, line(s)));
-                }
-            }
-            let inner: Vec<DVec2> = densify(border)
-                .into_iter()
-                .filter(|&p| !domain_sides.iter().any(|&s| on(p, s)))
-                .collect();
-            if inner.len() >= 3 {
-                sides.push((Side::Region, inner));
-            }
-            if !border.is_empty() {
-                reference_uv = border.iter().copied().sum::<DVec2>() / border.len() as f64;
-            }
-        }
-    }
+    let (sides, reference_uv) = side_curves(domain, region_border);
     let reference = surface.eval(reference_uv.x, reference_uv.y).s;
-    let mut cuts = Vec::new();
-    for (side, uvs) in sides {
+    let mut planes = Vec::new();
+    let mut borders_out = Vec::new();
+    for curve in sides {
+        let side = curve.side;
         let spec = specs.iter().find(|c| c.side == side);
+        let uvs = &curve.samples;
         let pts: Vec<DVec3> = uvs.iter().map(|p| surface.eval(p.x, p.y).s).collect();
         let span = pts
             .iter()
@@ -115,71 +97,241 @@ pub fn build_cuts(
             continue;
         }
         let kind = spec.map(|s| s.kind).unwrap_or_default();
+        let fitted = || {
+            let normals: Vec<DVec3> = uvs
+                .iter()
+                .filter_map(|p| surface.geometry(p.x, p.y, flip).ok())
+                .map(|g| g.normal)
+                .collect();
+            fit_plane(&pts, &normals).ok_or_else(|| PlanarizeError::BadCut {
+                side: side.name().into(),
+                reason: "the boundary curve gives no plane (not finite)".into(),
+            })
+        };
         let plane = match kind {
-            CutKind::Fit => {
-                let normals: Vec<DVec3> = uvs
-                    .iter()
-                    .filter_map(|p| surface.geometry(p.x, p.y, flip).ok())
-                    .map(|g| g.normal)
-                    .collect();
-                fit_plane(&pts, &normals).ok_or_else(|| PlanarizeError::BadCut {
-                    side: side.name().into(),
-                    reason: "the boundary curve gives no plane (not finite)".into(),
-                })?
-            }
+            CutKind::Fit => Some(fitted()?),
+            CutKind::Normal => None,
             CutKind::Ground => {
                 let z = spec
                     .and_then(|s| s.z)
                     .unwrap_or_else(|| pts.iter().map(|p| p.z).fold(f64::INFINITY, f64::min));
-                Plane::through(DVec3::new(0.0, 0.0, z), DVec3::Z)
+                Some(Plane::through(DVec3::new(0.0, 0.0, z), DVec3::Z))
             }
-            CutKind::Plane => {
-                let (Some(p), Some(nrm)) =
-                    (spec.and_then(|s| s.point), spec.and_then(|s| s.normal))
-                else {
-                    return Err(PlanarizeError::BadCut {
-                        side: side.name().into(),
-                        reason: "kind = \"plane\" needs point and normal".into(),
-                    });
-                };
-                let nrm = DVec3::from(nrm);
-                if !(nrm.length() > 0.0) || !nrm.is_finite() {
-                    return Err(PlanarizeError::BadCut {
-                        side: side.name().into(),
-                        reason: format!("normal {nrm:?} is not a finite non-zero vector"),
-                    });
-                }
-                Plane::through(DVec3::from(p), nrm.normalize())
-            }
+            CutKind::Plane => Some(given_plane(side, spec)?),
         };
-        let mut d = plane.signed_distance(reference);
-        if d.abs() <= INSIDE_REF_REL * extent {
-            d = plane.signed_distance(seed_centroid);
+        let border_curve = BorderCurve::new(
+            surface,
+            curve.polyline.clone(),
+            curve.closed,
+            curve.outward_left,
+        );
+        let Some(plane) = plane else {
+            borders_out.push(Border {
+                side,
+                curve: border_curve,
+                cut: BorderCut::Normal,
+            });
+            continue;
+        };
+        let plane = outward(
+            surface,
+            plane,
+            &curve,
+            [reference, seed_centroid],
+            extent,
+            &mut diags,
+        );
+        let cut = BorderCut::Plane(planes.len());
+        planes.push(CutPlane {
+            side: side.name().to_string(),
+            plane,
+        });
+        borders_out.insert(
+            planes.len() - 1,
+            Border {
+                side,
+                curve: border_curve,
+                cut,
+            },
+        );
+    }
+    Ok((
+        Boundary {
+            planes,
+            borders: borders_out,
+        },
+        diags,
+    ))
+}
+
+/// The sides to close (domain sides the region touches, and the region's own border) and the
+/// uv of the reference point that tells a cut's inside where the surface cannot.
+fn side_curves(domain: &UvDomain, region_border: Option<&[DVec2]>) -> (Vec<SideCurve>, DVec2) {
+    let (u0, u1, v0, v1) = (domain.u[0], domain.u[1], domain.v[0], domain.v[1]);
+    let corner = [
+        DVec2::new(u0, v0),
+        DVec2::new(u1, v0),
+        DVec2::new(u1, v1),
+        DVec2::new(u0, v1),
+    ];
+    // Each side runs from one corner to another; the outside is to the left of u0 (running
+    // up in v) and v1 (running up in u), to the right of u1 and v0.
+    let ends = |s: Side| match s {
+        Side::U0 => (corner[0], corner[3], true, DVec2::X),
+        Side::U1 => (corner[1], corner[2], false, -DVec2::X),
+        Side::V0 => (corner[0], corner[1], false, DVec2::Y),
+        Side::V1 => (corner[3], corner[2], true, -DVec2::Y),
+        Side::Region => unreachable!("the region is not a domain side"),
+    };
+    let n = SIDE_SAMPLES;
+    let domain_side = |s: Side| {
+        let (a, b, outward_left, inward) = ends(s);
+        SideCurve {
+            side: s,
+            samples: (0..n)
+                .map(|k| a.lerp(b, k as f64 / (n - 1) as f64))
+                .collect(),
+            polyline: vec![a, b],
+            closed: false,
+            outward_left,
+            middle: (a.lerp(b, 0.5), inward),
         }
-        if d.abs() <= INSIDE_REF_REL * extent {
+    };
+    let domain_sides = [Side::U0, Side::U1, Side::V0, Side::V1];
+    let mut reference_uv = DVec2::new(0.5 * (u0 + u1), 0.5 * (v0 + v1));
+    let Some(border) = region_border else {
+        return (domain_sides.map(domain_side).into(), reference_uv);
+    };
+    let size = domain.width().max(domain.height());
+    let tol = REGION_TOUCH_REL * size;
+    let on = |p: DVec2, s: Side| match s {
+        Side::U0 => (p.x - u0).abs() <= tol,
+        Side::U1 => (p.x - u1).abs() <= tol,
+        Side::V0 => (p.y - v0).abs() <= tol,
+        Side::V1 => (p.y - v1).abs() <= tol,
+        Side::Region => false,
+    };
+    let off_sides = |p: DVec2| !domain_sides.iter().any(|&s| on(p, s));
+    let mut sides: Vec<SideCurve> = domain_sides
+        .into_iter()
+        .filter(|&s| border.iter().any(|&p| on(p, s)))
+        .map(domain_side)
+        .collect();
+    let dense = densify(border);
+    let inner: Vec<DVec2> = dense.iter().copied().filter(|&p| off_sides(p)).collect();
+    if inner.len() >= 3 {
+        let outward_left = crate::geom::signed_area(border) < 0.0;
+        let closed = border.iter().all(|&p| off_sides(p));
+        // The curve: the whole border when it touches no side, else its longest run off the
+        // sides (from the first point after a touching one).
+        let polyline = if closed {
+            border.to_vec()
+        } else {
+            longest_run(&dense, off_sides)
+        };
+        let mid = inner.len() / 2;
+        let along = inner[(mid + 1) % inner.len()] - inner[mid];
+        let inward = if outward_left {
+            -along.perp()
+        } else {
+            along.perp()
+        };
+        let middle = (inner[mid], inward);
+        sides.push(SideCurve {
+            side: Side::Region,
+            samples: inner,
+            polyline,
+            closed,
+            outward_left,
+            middle,
+        });
+    }
+    if !border.is_empty() {
+        reference_uv = border.iter().copied().sum::<DVec2>() / border.len() as f64;
+    }
+    (sides, reference_uv)
+}
+
+/// The longest cyclic run of consecutive points of `ring` that `keep` holds.
+fn longest_run(ring: &[DVec2], keep: impl Fn(DVec2) -> bool) -> Vec<DVec2> {
+    let n = ring.len();
+    let Some(start) = (0..n).find(|&k| !keep(ring[k])) else {
+        return ring.to_vec();
+    };
+    let mut best: Vec<DVec2> = Vec::new();
+    let mut run = Vec::new();
+    for k in 1..=n {
+        let p = ring[(start + k) % n];
+        if keep(p) {
+            run.push(p);
+        } else {
+            if run.len() > best.len() {
+                best = std::mem::take(&mut run);
+            }
+            run.clear();
+        }
+    }
+    best
+}
+
+/// The plane of `kind = "plane"`: its point and normal, checked.
+fn given_plane(side: Side, spec: Option<&CutSpec>) -> Result<Plane, PlanarizeError> {
+    let (Some(p), Some(nrm)) = (spec.and_then(|s| s.point), spec.and_then(|s| s.normal)) else {
+        return Err(PlanarizeError::BadCut {
+            side: side.name().into(),
+            reason: "kind = \"plane\" needs point and normal".into(),
+        });
+    };
+    let nrm = DVec3::from(nrm);
+    if !(nrm.length() > 0.0) || !nrm.is_finite() {
+        return Err(PlanarizeError::BadCut {
+            side: side.name().into(),
+            reason: format!("normal {nrm:?} is not a finite non-zero vector"),
+        });
+    }
+    Ok(Plane::through(DVec3::from(p), nrm.normalize()))
+}
+
+/// The plane with its normal pointing out of the shell: away from the surface's inward
+/// direction at the middle of its side, or, where the surface runs along the plane there, away
+/// from the first reference point (then the second) not on it.
+fn outward(
+    surface: &dyn Surface,
+    plane: Plane,
+    curve: &SideCurve,
+    references: [DVec3; 2],
+    extent: f64,
+    diags: &mut Vec<Diagnostic>,
+) -> Plane {
+    let (at, inward) = curve.middle;
+    let d = surface.eval_first(at.x, at.y);
+    let into = (d.su * inward.x + d.sv * inward.y).normalize_or_zero();
+    let mut towards = plane.normal.dot(into);
+    if !(towards.abs() > INWARD_COS) {
+        towards = references
+            .iter()
+            .map(|&r| plane.signed_distance(r))
+            .find(|d| d.abs() > INSIDE_REF_REL * extent)
+            .unwrap_or(0.0);
+        if towards == 0.0 {
             diags.push(Diagnostic::new(
                 Level::Warning,
                 "cut-inside-unclear",
                 format!(
                     "cut plane of side {} passes through the surface's centre: its inside is a guess",
-                    side.name()
+                    curve.side.name()
                 ),
             ));
         }
-        let plane = if d > 0.0 {
-            Plane {
-                normal: -plane.normal,
-                offset: -plane.offset,
-            }
-        } else {
-            plane
-        };
-        cuts.push(CutPlane {
-            side: side.name().to_string(),
-            plane,
-        });
     }
-    Ok((cuts, diags))
+    if towards > 0.0 {
+        Plane {
+            normal: -plane.normal,
+            offset: -plane.offset,
+        }
+    } else {
+        plane
+    }
 }
 
 /// The surface's size: the diagonal of the bounding box of a coarse sample grid.

@@ -15,6 +15,8 @@
 //!   centre.
 
 mod assemble;
+pub(crate) mod border;
+mod border_planes;
 pub(crate) mod boundary;
 pub(crate) mod error;
 pub(crate) mod mesh;
@@ -141,30 +143,22 @@ pub fn planarize(
         hi = hi.max(s.geo.point);
     }
     let extent = (hi - lo).length();
-    let (cuts, cut_diags) = cuts?;
+    let (boundary, cut_diags) = cuts?;
     diags.extend(cut_diags);
-    if cuts.len() >= tpi::MAX_SEEDS {
-        return Err(PlanarizeError::BadCut {
-            side: "region".into(),
-            reason: format!(
-                "{} cut planes; the planarization takes at most {}",
-                cuts.len(),
-                tpi::MAX_SEEDS - 1
-            ),
-        });
-    }
     let far_dist = spec.far_factor * h;
     let ctx = Ctx {
         seeds: &seeds,
         tangents: seeds.iter().map(|s| s.tangent_plane()).collect(),
-        cuts: cuts.iter().map(|c| c.plane).collect(),
+        cuts: boundary.planes.iter().map(|c| c.plane).collect(),
+        borders: &boundary.borders,
+        surface: Some(surface),
         far_dist,
         ray_len: tpi::RAY_LENGTH_FACTOR * (extent + far_dist),
         centre: centroid,
     };
 
     let mut stats = TpiStats::default();
-    let (polys, reverse) = match hood {
+    let (polys, reverse, by_design) = match hood {
         Neighbourhood::Global(t) => {
             let mut triangles = t.triangles;
             let mut tri_v = solve_all(&ctx, &triangles);
@@ -219,24 +213,19 @@ pub fn planarize(
                     .map_err(|i| PlanarizeError::BrokenFan { seed: seeds[i].id })?,
             };
             let tri_key = |t_idx: usize| VKey::Planes(triangle_refs(triangles[t_idx]));
-            let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
-                .into_par_iter()
-                .map(|i| {
-                    let f = &fans[i];
-                    if f.tris.is_empty() {
-                        return Ok(Vec::new());
-                    }
-                    let verts: Vec<(VKey, DVec3, u8)> = f
-                        .tris
+            let corners = |i: usize| {
+                let f = &fans[i];
+                (!f.tris.is_empty()).then(|| {
+                    f.tris
                         .iter()
                         .map(|&t_idx| (tri_key(t_idx), tri_v[t_idx].0, tri_v[t_idx].1))
-                        .collect();
-                    let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
-                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, !reverse, far)
-                        .map_err(|_| tpi::unclosed(&seeds[i]))
+                        .collect()
                 })
-                .collect();
-            (polys?, reverse)
+            };
+            let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
+            let fan = |i: usize| (fans[i].ring.as_slice(), fans[i].closed);
+            let (polys, by_design) = clip_panels(&ctx, fan, corners, !reverse, far)?;
+            (polys, reverse, by_design)
         }
         Neighbourhood::PerSeed(fans) => {
             // Which triples occur in all three fans: only those vertices are shared.
@@ -273,36 +262,64 @@ pub fn planarize(
                 }
             }
             stats.one_sided_pairs = one_sided;
-            let polys: Result<Vec<Vec<Corner>>, PlanarizeError> = (0..n)
-                .into_par_iter()
-                .map(|i| {
-                    let f = &fans[i];
-                    let m = f.ring.len();
-                    let pairs = if f.closed { m } else { m.saturating_sub(1) };
-                    if pairs == 0 || (f.closed && m < 3) {
-                        return Ok(Vec::new());
-                    }
-                    let verts: Vec<(VKey, DVec3, u8)> = (0..pairs)
-                        .map(|k| {
-                            let mut t = [i, f.ring[k], f.ring[(k + 1) % m]];
-                            t.sort_unstable();
-                            let refs = t.map(PlaneRef::Panel);
-                            let (p, fl) = ctx.solve(refs);
-                            let key = if full.binary_search(&t).is_ok() {
-                                VKey::Planes(refs)
-                            } else {
-                                VKey::Own(i, refs)
-                            };
-                            (key, p, fl)
-                        })
-                        .collect();
-                    close_and_clip(&ctx, i, &f.ring, &verts, f.closed, true, VKey::FarOwn)
-                        .map_err(|_| tpi::unclosed(&seeds[i]))
-                })
-                .collect();
-            (polys?, false)
+            let corners = |i: usize| {
+                let f = &fans[i];
+                let m = f.ring.len();
+                let pairs = if f.closed { m } else { m.saturating_sub(1) };
+                if pairs == 0 || (f.closed && m < 3) {
+                    return None;
+                }
+                let verts: Vec<(VKey, DVec3, u8)> = (0..pairs)
+                    .map(|k| {
+                        let mut t = [i, f.ring[k], f.ring[(k + 1) % m]];
+                        t.sort_unstable();
+                        let refs = t.map(PlaneRef::Panel);
+                        let (p, fl) = ctx.solve(refs);
+                        let key = if full.binary_search(&t).is_ok() {
+                            VKey::Planes(refs)
+                        } else {
+                            VKey::Own(i, refs)
+                        };
+                        (key, p, fl)
+                    })
+                    .collect();
+                Some(verts)
+            };
+            let fan = |i: usize| (fans[i].ring.as_slice(), fans[i].closed);
+            let (polys, by_design) = clip_panels(&ctx, fan, corners, true, VKey::FarOwn)?;
+            (polys, false, by_design)
         }
     };
+    let (mut polys, reverse, by_design) = (polys, reverse, by_design);
+    let mut cuts = boundary.planes;
+    let mut border_stats = None;
+    if boundary
+        .borders
+        .iter()
+        .any(|b| b.cut == border::BorderCut::Normal)
+    {
+        let normals: Vec<DVec3> = ctx.tangents.iter().map(|t| t.normal).collect();
+        let (planes, bstats) = border_planes::finish_planes(
+            surface,
+            &boundary.borders,
+            cuts.len(),
+            &normals,
+            &mut polys,
+        );
+        cuts.extend(planes);
+        border_stats = Some(bstats);
+    }
+    if cuts.len() >= tpi::MAX_SEEDS {
+        return Err(PlanarizeError::BadCut {
+            side: "region".into(),
+            reason: format!(
+                "{} cut planes; the planarization takes at most {}",
+                cuts.len(),
+                tpi::MAX_SEEDS - 1
+            ),
+        });
+    }
+    dropped_diagnostics(&seeds, &polys, &by_design, &mut diags);
     let tangents = ctx.tangents;
     let (mut mesh, astats, adiags) = assemble::assemble(seeds, &tangents, polys, reverse);
     if mesh.panels.is_empty() {
@@ -334,7 +351,8 @@ pub fn planarize(
     mesh.cuts = cuts;
     mesh.spacing = h;
     mesh.diagnostics = diags;
-    let quality = quality::measure(surface, &input.domain, &mesh, &stats);
+    let mut quality = quality::measure(surface, &input.domain, &mesh, &stats);
+    quality.border = border_stats;
     Ok(Planarized {
         mesh: Arc::new(mesh),
         quality,
@@ -409,13 +427,156 @@ fn close_and_clip(
     far: impl Fn(usize, usize) -> VKey + Copy,
 ) -> Result<Vec<Corner>, ()> {
     let poly = tpi::fan_polygon(ctx, i, ring, verts, closed, None, far);
-    match tpi::clip_all(ctx, i, poly) {
+    match tpi::clip_all(ctx, i, ring, poly) {
         Ok(p) => Ok(p),
         Err(()) if !closed => {
             let poly = tpi::fan_polygon(ctx, i, ring, verts, closed, Some(ccw), far);
-            tpi::clip_all(ctx, i, poly)
+            tpi::clip_all(ctx, i, ring, poly)
         }
         Err(()) => Err(()),
+    }
+}
+
+/// Every seed's panel from its fan (`fan(i)`: ring and whether it closes; `corners(i)`: its
+/// TPI corners, `None` for no panel), clipped by the borders. Returns the polygons and, for
+/// each seed, whether its panel was cut away wholly by design (its seed lies outside a border
+/// that clipped it).
+///
+/// Each panel is first clipped by its own borders ([`tpi::own_borders`]): those near it in uv,
+/// so a plane that crosses the shell again far from its side (a meridian plane of a sphere
+/// band, a latitude plane of a torus) leaves the panels there whole. Then, until nothing
+/// changes, a panel whose side shared with a neighbour reaches outside a border that clipped
+/// the neighbour is clipped by that border too: a shared side is cut alike in both panels and
+/// the mesh stays watertight. An open fan the borders leave open is tried again with its rays
+/// joined by an arc (`ccw`: the ring's sense seen from the normal).
+fn clip_panels<'r>(
+    ctx: &Ctx,
+    fan: impl Fn(usize) -> (&'r [usize], bool) + Sync,
+    corners: impl Fn(usize) -> Option<Vec<(VKey, DVec3, u8)>> + Sync,
+    ccw: bool,
+    far: impl Fn(usize, usize) -> VKey + Copy + Sync,
+) -> Result<(Vec<Vec<Corner>>, Vec<bool>), PlanarizeError> {
+    let n = ctx.seeds.len();
+    let polygon = |i: usize, arc: Option<bool>| {
+        let (ring, closed) = fan(i);
+        corners(i)
+            .map(|verts| tpi::fan_polygon(ctx, i, ring, &verts, closed, arc, far))
+            .unwrap_or_default()
+    };
+    let clip = |i: usize, order: &[usize]| match tpi::clip_by(ctx, i, order, polygon(i, None)) {
+        Ok(p) => Ok(p),
+        Err(()) if !fan(i).1 => tpi::clip_by(ctx, i, order, polygon(i, Some(ccw)))
+            .map_err(|()| tpi::unclosed(&ctx.seeds[i])),
+        Err(()) => Err(tpi::unclosed(&ctx.seeds[i])),
+    };
+    let mut orders: Vec<Vec<usize>> = (0..n)
+        .into_par_iter()
+        .map(|i| tpi::own_borders(ctx, i, fan(i).0, &polygon(i, None)))
+        .collect();
+    let mut polys = (0..n)
+        .into_par_iter()
+        .map(|i| clip(i, &orders[i]))
+        .collect::<Result<Vec<_>, _>>()?;
+    loop {
+        let mut owed = owed_borders(ctx, &orders, &polys);
+        if owed.is_empty() {
+            break;
+        }
+        owed.sort_unstable();
+        owed.dedup();
+        for &(j, b) in &owed {
+            orders[j].push(b);
+            // In border order (one-plane cuts first), as `own_borders` gives them.
+            orders[j].sort_unstable();
+        }
+        let mut touched: Vec<usize> = owed.iter().map(|&(j, _)| j).collect();
+        touched.dedup();
+        let redone = touched
+            .par_iter()
+            .map(|&j| clip(j, &orders[j]))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (&j, poly) in touched.iter().zip(redone) {
+            polys[j] = poly;
+        }
+    }
+    let by_design = (0..n)
+        .map(|i| polys[i].is_empty() && tpi::seed_outside(ctx, i, &orders[i]))
+        .collect();
+    Ok((polys, by_design))
+}
+
+/// The (panel, border) pairs where a panel's side shared with a neighbour reaches outside a
+/// border that clipped the neighbour but not the panel.
+fn owed_borders(ctx: &Ctx, orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<(usize, usize)> {
+    let n = polys.len();
+    (0..n)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let mut owed = Vec::new();
+            for c in &polys[i] {
+                let Some(PlaneRef::Panel(j)) = c.side else {
+                    continue;
+                };
+                if j >= n {
+                    continue;
+                }
+                for &b in &orders[i] {
+                    if !orders[j].contains(&b) && tpi::side_crosses(ctx, b, &polys[j], i) {
+                        owed.push((j, b));
+                    }
+                }
+            }
+            owed
+        })
+        .collect()
+}
+
+/// The diagnostics of the panels that clipping left empty: an info for those cut away by
+/// design (their seed lies outside a border), an error for those lost (no cut closes them, or
+/// a cut took an inner part of the shell away: a hole).
+fn dropped_diagnostics(
+    seeds: &[SeedPoint],
+    polys: &[Vec<Corner>],
+    by_design: &[bool],
+    diags: &mut Vec<Diagnostic>,
+) {
+    let (mut clipped, mut lost) = (Vec::new(), Vec::new());
+    for (i, p) in polys.iter().enumerate() {
+        if p.is_empty() {
+            if by_design[i] {
+                clipped.push(seeds[i].id);
+            } else {
+                lost.push(seeds[i].id);
+            }
+        }
+    }
+    if !clipped.is_empty() {
+        diags.push(
+            Diagnostic::new(
+                Level::Info,
+                "panel-clipped",
+                format!(
+                    "{} seeds lie outside the border and their panels were cut away (seeds {:?})",
+                    clipped.len(),
+                    clipped
+                ),
+            )
+            .with_seeds(clipped),
+        );
+    }
+    if !lost.is_empty() {
+        diags.push(
+            Diagnostic::new(
+                Level::Error,
+                "panel-lost",
+                format!(
+                    "{} panels inside the border were cut away (a hole in the shell): a cut plane crosses the shell away from its side; use kind = \"normal\" for that side (seeds {:?})",
+                    lost.len(),
+                    lost
+                ),
+            )
+            .with_seeds(lost),
+        );
     }
 }
 

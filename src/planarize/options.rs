@@ -79,6 +79,9 @@ pub enum CutKind {
     /// Least-squares plane of the side's boundary curve (the default).
     #[default]
     Fit,
+    /// One plane per border panel that follows the border: through the border curve where the
+    /// panel meets it, containing the surface normal there (a ruled border).
+    Normal,
     /// Horizontal plane at `z`, or at the side's lowest point.
     Ground,
     /// The plane through `point` with `normal`.

@@ -137,6 +137,9 @@ pub struct Quality {
     pub fold_deg: Spread,
     /// Seed spacing h, mm.
     pub spacing: f64,
+    /// The borders whose panels have their own cut planes (`kind = "normal"`), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub border: Option<super::border_planes::BorderStats>,
 }
 
 struct PanelFig {
@@ -362,6 +365,7 @@ pub fn measure(
                 .collect(),
         ),
         spacing: h,
+        border: None,
     }
 }
 

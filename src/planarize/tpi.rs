@@ -9,10 +9,12 @@
 //! of them; since a shared corner is classified against a cut by the same numbers in every
 //! panel, the panels are cut consistently and the mesh stays watertight.
 
+use super::border::{Border, BorderCut};
 use super::error::PlanarizeError;
 use super::mesh::{PlaneRef, SeedPoint};
 use super::neighbours::{corner_offsets, TriangleFan};
 use crate::geom::{intersect_three_planes, Plane};
+use crate::surface::Surface;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -77,7 +79,7 @@ pub const MAX_SEEDS: usize = 1 << (PACKED_FIELD_BITS - 1);
 
 /// A [`VKey`] packed into one integer ([`VKey::packed`]): 16 bytes where the key takes 64, so
 /// a large shell's corners take half the memory, and sorting them compares integers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub(crate) struct PackedKey(pub u128);
 
 /// The variant tags of a packed key, in [`VKey`]'s declaration order.
@@ -91,7 +93,7 @@ const TAG_ARC: u128 = 5;
 impl PackedKey {
     /// Whether the key is a point at the far end of an open fan (must be cut away): every
     /// variant after `Own`.
-    fn is_far(self) -> bool {
+    pub(crate) fn is_far(self) -> bool {
         self.tag() >= TAG_FAR
     }
 
@@ -168,8 +170,12 @@ pub(crate) struct Ctx<'a> {
     pub seeds: &'a [SeedPoint],
     /// Tangent planes, by seed index.
     pub tangents: Vec<Plane>,
-    /// Cut planes (normal out of the shell).
+    /// One-plane cuts (normal out of the shell), by [`PlaneRef::Cut`] index.
     pub cuts: Vec<Plane>,
+    /// Every border, one-plane ones first; a panel is cut only by the borders that reach it.
+    pub borders: &'a [Border],
+    /// The surface the `normal` borders follow (`None` where no panel is clipped).
+    pub surface: Option<&'a dyn Surface>,
     /// `far_factor`·h.
     pub far_dist: f64,
     /// Length of the open fans' outer rays beyond the seeds' region.
@@ -274,6 +280,8 @@ pub fn triangle_vertices(
         seeds,
         tangents: seeds.iter().map(SeedPoint::tangent_plane).collect(),
         cuts: Vec::new(),
+        borders: &[],
+        surface: None,
         far_dist,
         // Only the far rays of open fans use these; a triangle's vertex does not.
         ray_len: 0.0,
@@ -451,8 +459,9 @@ pub(crate) fn fan_polygon(
     poly
 }
 
-/// Clips panel `i`'s polygon by cut `c` (keeps `signed_distance ≤ 0`); a polygon wholly
-/// inside (most panels, against most cuts) comes back as it is.
+/// Clips panel `i`'s polygon by one-plane cut `c` (keeps `signed_distance ≤ 0`); a polygon
+/// wholly inside (most panels, against most cuts) comes back as it is. A new corner on a side
+/// is τ_i ∩ side ∩ cut, solved from the sorted triple.
 pub(crate) fn clip(
     ctx: &Ctx,
     i: usize,
@@ -461,26 +470,90 @@ pub(crate) fn clip(
     serial: &mut usize,
 ) -> Vec<Corner> {
     let cut = &ctx.cuts[c];
-    let n = poly.len();
-    if poly.iter().all(|p| cut.signed_distance(p.point) <= 0.0) {
+    let d: Vec<f64> = poly.iter().map(|p| cut.signed_distance(p.point)).collect();
+    sutherland_hodgman(
+        i,
+        PlaneRef::Cut(c),
+        poly,
+        &d,
+        serial,
+        |a, b, refs| match refs {
+            Some(refs) => ctx.solve(refs),
+            None => {
+                let (da, db) = (cut.signed_distance(a.point), cut.signed_distance(b.point));
+                (a.point.lerp(b.point, da / (da - db)), 0)
+            }
+        },
+    )
+}
+
+/// Clips panel `i`'s polygon by a border that the panels' own planes follow
+/// ([`super::border`]): its corners are classified by the side of the swept surface, a new
+/// corner is where the side crosses it (on a ray, within `reach` of its inner end). The border side left is named `Cut(placeholder)`
+/// until [`super::border_planes::finish_planes`] gives it its plane.
+fn clip_following(
+    surface: &dyn Surface,
+    reach: f64,
+    i: usize,
+    border: &Border,
+    placeholder: usize,
+    poly: Vec<Corner>,
+    serial: &mut usize,
+) -> Vec<Corner> {
+    // The far ends of open fans lie outside every border; the swept surface's side is only
+    // meaningful near the border, so they are not asked.
+    let d: Vec<f64> = poly
+        .iter()
+        .map(|p| {
+            if p.key.is_far() {
+                f64::INFINITY
+            } else {
+                border.curve.side_of(surface, p.point)
+            }
+        })
+        .collect();
+    sutherland_hodgman(
+        i,
+        PlaneRef::Cut(placeholder),
+        poly,
+        &d,
+        serial,
+        |a, b, _| {
+            let (lo, hi) = if a.key <= b.key { (a, b) } else { (b, a) };
+            let end = |c: &Corner| (c.point, c.key.is_far());
+            (border.curve.crossing(surface, end(lo), end(hi), reach), 0)
+        },
+    )
+}
+
+/// Sutherland–Hodgman on a symbolic polygon whose corners lie at `d` from the cut (inside
+/// ≤ 0): `cross(a, b, refs)` places the corner where side a → b leaves or enters, with `refs`
+/// the sorted triple τ_i, the side's plane, `cut` when the side lies on a plane (then the
+/// corner's key), `None` for a far side (then a corner of this panel alone).
+fn sutherland_hodgman(
+    i: usize,
+    cut: PlaneRef,
+    poly: Vec<Corner>,
+    d: &[f64],
+    serial: &mut usize,
+    cross: impl Fn(&Corner, &Corner, Option<[PlaneRef; 3]>) -> (DVec3, u8),
+) -> Vec<Corner> {
+    if d.iter().all(|&x| x <= 0.0) {
         return poly;
     }
-    let d: Vec<f64> = poly.iter().map(|p| cut.signed_distance(p.point)).collect();
+    let n = poly.len();
     let mut out = Vec::with_capacity(n + 2);
     for k in 0..n {
         let (a, b) = (&poly[k], &poly[(k + 1) % n]);
         let (a_in, b_in) = (d[k] <= 0.0, d[(k + 1) % n] <= 0.0);
-        let cross = |out: &mut Vec<Corner>, side: Option<PlaneRef>, serial: &mut usize| {
-            let (key, point, flags) = match a.side {
-                Some(s) => {
-                    let refs = sorted([PlaneRef::Panel(i), s, PlaneRef::Cut(c)]);
-                    let (p, f) = ctx.solve(refs);
-                    (VKey::Planes(refs), p, f)
-                }
+        let mut crossing = |out: &mut Vec<Corner>, side: Option<PlaneRef>| {
+            let refs = a.side.map(|s| sorted([PlaneRef::Panel(i), s, cut]));
+            let (point, flags) = cross(a, b, refs);
+            let key = match refs {
+                Some(refs) => VKey::Planes(refs),
                 None => {
-                    let t = d[k] / (d[k] - d[(k + 1) % n]);
                     *serial += 1;
-                    (VKey::Local(i, *serial), a.point.lerp(b.point, t), 0)
+                    VKey::Local(i, *serial)
                 }
             };
             out.push(Corner {
@@ -494,28 +567,133 @@ pub(crate) fn clip(
             (true, true) => out.push(*a),
             (true, false) => {
                 out.push(*a);
-                cross(&mut out, Some(PlaneRef::Cut(c)), serial);
+                crossing(&mut out, Some(cut));
             }
-            (false, true) => cross(&mut out, a.side, serial),
+            (false, true) => crossing(&mut out, a.side),
             (false, false) => {}
         }
     }
     out
 }
 
-/// Clips by every cut in order and checks that the panel closed.
-pub(crate) fn clip_all(ctx: &Ctx, i: usize, mut poly: Vec<Corner>) -> Result<Vec<Corner>, ()> {
+/// Clips panel `i`'s polygon by border `b`.
+fn clip_by_border(
+    ctx: &Ctx,
+    i: usize,
+    b: usize,
+    poly: Vec<Corner>,
+    serial: &mut usize,
+) -> Vec<Corner> {
+    match (&ctx.borders[b].cut, ctx.surface) {
+        (BorderCut::Plane(c), _) => clip(ctx, i, *c, poly, serial),
+        (BorderCut::Normal, Some(surface)) => {
+            let placeholder = ctx.cuts.len() + b;
+            clip_following(
+                surface,
+                ctx.far_dist,
+                i,
+                &ctx.borders[b],
+                placeholder,
+                poly,
+                serial,
+            )
+        }
+        (BorderCut::Normal, None) => poly,
+    }
+}
+
+/// Whether a polygon still runs out to the far ends of an open fan.
+pub(crate) fn is_open(poly: &[Corner]) -> bool {
+    poly.iter().any(|p| p.key.is_far() || p.side.is_none())
+}
+
+/// Whether any corner of the polygon lies outside border `b`.
+fn crosses(ctx: &Ctx, b: usize, poly: &[Corner]) -> bool {
+    let border = &ctx.borders[b];
+    poly.iter().any(|c| match (&border.cut, ctx.surface) {
+        (BorderCut::Plane(p), _) => ctx.cuts[*p].signed_distance(c.point) > 0.0,
+        (BorderCut::Normal, Some(surface)) => {
+            c.key.is_far() || border.curve.side_of(surface, c.point) > 0.0
+        }
+        (BorderCut::Normal, None) => false,
+    })
+}
+
+/// Whether border `b` reaches the panel of seed `i` in uv ([`Border::reaches`]).
+fn reaches(ctx: &Ctx, b: usize, i: usize, ring: &[usize]) -> bool {
+    ctx.borders[b].reaches(ctx.seeds[i].uv, ring.iter().map(|&j| ctx.seeds[j].uv))
+}
+
+/// The borders that close panel `i` (polygon `poly`, ring `ring`) by themselves: those that
+/// reach it in uv, in order (the one-plane ones first), and, if they leave it open (on a saddle
+/// a hull ray may run back across the shell), every other one after them.
+pub(crate) fn own_borders(ctx: &Ctx, i: usize, ring: &[usize], poly: &[Corner]) -> Vec<usize> {
+    let (mut near, far): (Vec<usize>, Vec<usize>) =
+        (0..ctx.borders.len()).partition(|&b| reaches(ctx, b, i, ring));
+    if clip_by(ctx, i, &near, poly.to_vec()).is_err() {
+        near.extend(far);
+        // In border order: the one-plane cuts before the followed borders, whose sides only
+        // the followed borders' clipping can cross.
+        near.sort_unstable();
+    }
+    near
+}
+
+/// Clips one panel by its own borders ([`own_borders`]) and checks that it closed: the
+/// judgement of a single border panel while the neighbours are still changing.
+pub(crate) fn clip_all(
+    ctx: &Ctx,
+    i: usize,
+    ring: &[usize],
+    poly: Vec<Corner>,
+) -> Result<Vec<Corner>, ()> {
+    let order = own_borders(ctx, i, ring, &poly);
+    clip_by(ctx, i, &order, poly)
+}
+
+/// Whether the side of polygon `poly` on the tangent plane of seed `other` has an end outside
+/// border `b`: then a neighbour that border cuts cuts that shared side, and so must this panel.
+pub(crate) fn side_crosses(ctx: &Ctx, b: usize, poly: &[Corner], other: usize) -> bool {
+    let m = poly.len();
+    (0..m).any(|k| {
+        poly[k].side == Some(PlaneRef::Panel(other))
+            && crosses(ctx, b, &[poly[k], poly[(k + 1) % m]])
+    })
+}
+
+/// Clips panel `i`'s polygon by the borders `applied`, in order, and checks that it closed.
+pub(crate) fn clip_by(
+    ctx: &Ctx,
+    i: usize,
+    applied: &[usize],
+    mut poly: Vec<Corner>,
+) -> Result<Vec<Corner>, ()> {
     let mut serial = 0;
-    for c in 0..ctx.cuts.len() {
-        poly = clip(ctx, i, c, poly, &mut serial);
+    for &b in applied {
+        poly = clip_by_border(ctx, i, b, poly, &mut serial);
         if poly.is_empty() {
             return Ok(poly);
         }
     }
-    if poly.iter().any(|p| p.key.is_far() || p.side.is_none()) {
+    if is_open(&poly) {
         return Err(());
     }
     Ok(poly)
+}
+
+/// Whether seed `i` lies outside one of the borders that clipped it: its panel, if cut away
+/// wholly, was cut away by design, not lost.
+pub(crate) fn seed_outside(ctx: &Ctx, i: usize, applied: &[usize]) -> bool {
+    let seed = &ctx.seeds[i];
+    applied
+        .iter()
+        .any(|&b| match (&ctx.borders[b].cut, ctx.surface) {
+            (BorderCut::Plane(c), _) => ctx.cuts[*c].signed_distance(seed.geo.point) > 0.0,
+            (BorderCut::Normal, Some(surface)) => {
+                ctx.borders[b].curve.side_of(surface, seed.geo.point) > 0.0
+            }
+            (BorderCut::Normal, None) => false,
+        })
 }
 
 /// Shorthand for errors naming a seed.
