@@ -169,8 +169,7 @@ fn an_ellipse_region_on_a_nurbs_closes_by_following_its_border() {
         &format!(
             "[surface]\ntype = \"nurbs\"\nfile = {surface:?}\n\
              [ornament]\nlattice = \"hex\"\ncells = [14, 10]\n\
-             region = {{ ellipse = {{ center = [1.5, 1.5], radii = [1.1, 0.9] }} }}\n\
-             [[planarize.cut]]\nside = \"region\"\nkind = \"normal\"\n"
+             region = {{ ellipse = {{ center = [1.5, 1.5], radii = [1.1, 0.9] }} }}\n"
         ),
     );
     let seeds = o.planarized.mesh.seeds.len();
@@ -190,4 +189,98 @@ fn an_ellipse_region_on_a_nurbs_closes_by_following_its_border() {
         off <= 2.0 * twist + 1e-6,
         "{off} mm against twist {twist} mm"
     );
+}
+
+#[test]
+fn an_ellipse_region_closes_on_every_surface_type() {
+    // Each type over its default domain with an ellipse in the middle of it (uv as written).
+    let cases = [
+        ("type = \"sphere\"\nradius = 5.0", [0.0, 42.5], [45.0, 30.0]),
+        (
+            "type = \"ellipsoid\"\nradii = [6.0, 5.0, 4.0]",
+            [0.0, 42.5],
+            [45.0, 30.0],
+        ),
+        (
+            "type = \"paraboloid\"\nkx = 0.2\nky = 0.1",
+            [0.0, 0.0],
+            [1.6, 1.3],
+        ),
+        ("type = \"hypar\"\nc = 0.1", [0.0, 0.0], [1.6, 1.3]),
+        (
+            "type = \"torus\"\nmajor_radius = 5.0\nminor_radius = 1.5",
+            [0.0, 60.0],
+            [35.0, 50.0],
+        ),
+        ("type = \"monkey_saddle\"\nc = 0.02", [0.0, 0.0], [1.6, 1.3]),
+        (
+            "type = \"height_field\"\nexpr = \"0.1*x*x - 0.05*y*y + 0.02*x*y*y\"",
+            [0.0, 0.0],
+            [1.6, 1.3],
+        ),
+    ];
+    for (surface, center, radii) in cases {
+        let o = run(
+            "region",
+            &format!(
+                "[surface]\n{surface}\n[ornament]\nlattice = \"hex\"\ncells = [12, 10]\n\
+                 region = {{ ellipse = {{ center = {center:?}, radii = {radii:?} }} }}\n"
+            ),
+        );
+        let seeds = o.planarized.mesh.seeds.len();
+        assert!(seeds > 20, "{surface}: {seeds} seeds");
+        assert_closed(&o, seeds);
+    }
+}
+
+#[test]
+fn a_cap_up_to_the_pole_needs_no_cut_there() {
+    let o = run(
+        "cap",
+        "[surface]\ntype = \"sphere\"\nradius = 5.0\n\
+         [surface.domain]\nu = [-60.0, 60.0]\nv = [30.0, 90.0]\n\
+         [ornament]\nlattice = \"hex\"\ncells = [8, 5]\n",
+    );
+    assert_closed(&o, 40);
+    let mesh = &o.planarized.mesh;
+    assert!(
+        mesh.cuts.iter().all(|c| c.side != "v1"),
+        "no cut at the pole"
+    );
+    assert!(mesh.diagnostics.iter().any(|d| d.code == "collapsed-side"));
+}
+
+#[test]
+fn panels_outside_a_cut_are_clipped_by_design_and_named() {
+    // A plane across the middle of a roof closes its u0 side: the panels wholly on its far side
+    // are cut away and named by an info (their seeds lie beyond it), and what is left is
+    // watertight.
+    let o = run(
+        "half roof",
+        "[surface]\ntype = \"paraboloid\"\nkx = 0.06\nky = -0.03\n\
+         [surface.domain]\nu = [-6.0, 6.0]\nv = [-4.0, 4.0]\n\
+         [ornament]\nlattice = \"square\"\ncells = [12, 8]\n\
+         [[planarize.cut]]\nside = \"u0\"\nkind = \"plane\"\npoint = [0.3, 0.0, 0.0]\nnormal = [1.0, 0.0, 0.0]\n",
+    );
+    let mesh = &o.planarized.mesh;
+    let clipped = mesh
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "panel-clipped")
+        .expect("the panels beyond the plane are named");
+    assert_eq!(clipped.level, plateshell::diagnostics::Level::Info);
+    let x = |id: usize| mesh.seeds[mesh.seed_index(id).expect("a seed")].geo.point.x;
+    assert!(
+        clipped.seeds.iter().all(|&s| x(s) < 300.0),
+        "{:?}",
+        clipped.seeds
+    );
+    let far_west = mesh.seeds.iter().filter(|s| s.geo.point.x < -1000.0);
+    assert!(far_west.clone().all(|s| clipped.seeds.contains(&s.id)));
+    assert!(far_west.count() >= 40);
+    assert!(!mesh.diagnostics.iter().any(|d| d.code == "panel-lost"));
+    assert_eq!(mesh.panels.len() + clipped.seeds.len(), 96);
+    if let Err(bad) = mesh.sanity_check() {
+        panic!("not watertight: {bad:?}");
+    }
 }

@@ -54,8 +54,9 @@ impl CutSpec {
             Invalid::new(key(k), "…", format!("does not apply to kind = \"{kind}\""))
         };
         match self.kind {
-            CutKind::Fit | CutKind::Normal => {
+            CutKind::Auto | CutKind::Fit | CutKind::Normal => {
                 let kind = match self.kind {
+                    CutKind::Auto => "auto",
                     CutKind::Fit => "fit",
                     _ => "normal",
                 };

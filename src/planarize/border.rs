@@ -24,9 +24,14 @@ pub const BORDER_SAMPLES: usize = 512;
 /// sample within a few hundredths of the curve settles in four or five.
 const FOOT_STEPS: usize = 12;
 
-/// Bisection steps for a side's crossing with the swept surface: 2⁻⁶⁰ of the side's length is
-/// far below the f64 resolution of any point of a shell.
+/// The most steps of a side's crossing search with the swept surface (bisection alone reaches
+/// 2⁻⁶⁰ of the side's length in as many, far below the f64 resolution of any point of a shell;
+/// regula falsi takes a handful).
 const CROSSING_STEPS: usize = 60;
+
+/// A crossing is found when its bracket is this fraction of the side's length: 1e-14 of a side
+/// is below the f64 resolution of a point on it.
+const CROSSING_TOL: f64 = 1e-14;
 
 /// A border curve in uv and the outward sense across it.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,15 +125,28 @@ impl BorderCurve {
 
     /// The foot of `x` on the curve, or `None` where the surface is not finite or degenerate.
     pub fn foot(&self, surface: &dyn Surface, x: DVec3) -> Option<Foot> {
-        let mut t = self
-            .samples
-            .iter()
-            .min_by(|a, b| {
-                (a.1 - x)
-                    .length_squared()
-                    .total_cmp(&(b.1 - x).length_squared())
-            })?
-            .0;
+        self.foot_from(surface, x, None).map(|(f, _)| f)
+    }
+
+    /// The foot of `x` and its t, searched from `start` (a nearby point's t), else from the
+    /// nearest sample.
+    fn foot_from(
+        &self,
+        surface: &dyn Surface,
+        x: DVec3,
+        start: Option<f64>,
+    ) -> Option<(Foot, f64)> {
+        let nearest = || {
+            self.samples
+                .iter()
+                .min_by(|a, b| {
+                    (a.1 - x)
+                        .length_squared()
+                        .total_cmp(&(b.1 - x).length_squared())
+                })
+                .map(|s| s.0)
+        };
+        let mut t = start.or_else(nearest)?;
         for _ in 0..FOOT_STEPS {
             let (p, dp) = self.at(t);
             let d = surface.eval_first(p.x, p.y);
@@ -161,19 +179,27 @@ impl BorderCurve {
         } else {
             across
         };
-        (d.s.is_finite() && normal != DVec3::ZERO && outward != DVec3::ZERO).then_some(Foot {
-            point: d.s,
-            normal,
-            outward,
-        })
+        (d.s.is_finite() && normal != DVec3::ZERO && outward != DVec3::ZERO).then_some((
+            Foot {
+                point: d.s,
+                normal,
+                outward,
+            },
+            t,
+        ))
     }
 
     /// Which side of the swept surface `x` lies on: > 0 outside the shell. A point whose foot
     /// cannot be found counts as outside.
     pub fn side_of(&self, surface: &dyn Surface, x: DVec3) -> f64 {
-        match self.foot(surface, x) {
-            Some(f) => (x - f.point).dot(f.outward),
-            None => f64::INFINITY,
+        self.side_from(surface, x, None).0
+    }
+
+    /// [`Self::side_of`] with the foot searched from `start`, and the foot's t.
+    fn side_from(&self, surface: &dyn Surface, x: DVec3, start: Option<f64>) -> (f64, Option<f64>) {
+        match self.foot_from(surface, x, start) {
+            Some((f, t)) => ((x - f.point).dot(f.outward), Some(t)),
+            None => (f64::INFINITY, None),
         }
     }
 
@@ -199,17 +225,46 @@ impl BorderCurve {
             (true, false) => (b.0, within(b.0, a.0)),
             _ => (a.0, b.0),
         };
-        let p_out = self.side_of(surface, p) > 0.0;
-        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        // Regula falsi with the Illinois halving on the side along p → q, bracket kept by
+        // sign, each foot searched from the last one's; plain bisection where a side is not
+        // finite.
+        let (f_lo, t0) = self.side_from(surface, p, None);
+        let (f_hi, _) = self.side_from(surface, q, t0);
+        let p_out = f_lo > 0.0;
+        let (mut lo, mut hi) = ((0.0_f64, f_lo), (1.0_f64, f_hi));
+        let mut last = t0;
+        let mut kept = 0i8;
         for _ in 0..CROSSING_STEPS {
-            let mid = 0.5 * (lo + hi);
-            if (self.side_of(surface, p.lerp(q, mid)) > 0.0) == p_out {
-                lo = mid;
+            let s = if lo.1.is_finite() && hi.1.is_finite() && lo.1 != hi.1 {
+                (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1)
             } else {
-                hi = mid;
+                0.5 * (lo.0 + hi.0)
+            };
+            let s = if s > lo.0.min(hi.0) && s < lo.0.max(hi.0) {
+                s
+            } else {
+                0.5 * (lo.0 + hi.0)
+            };
+            let (f, t) = self.side_from(surface, p.lerp(q, s), last);
+            last = t.or(last);
+            if (f > 0.0) == p_out {
+                lo = (s, f);
+                if kept == -1 {
+                    hi.1 *= 0.5;
+                }
+                kept = -1;
+            } else {
+                hi = (s, f);
+                if kept == 1 {
+                    lo.1 *= 0.5;
+                }
+                kept = 1;
+            }
+            if f == 0.0 || (hi.0 - lo.0).abs() <= CROSSING_TOL {
+                break;
             }
         }
-        p.lerp(q, 0.5 * (lo + hi))
+        p.lerp(q, 0.5 * (lo.0 + hi.0))
     }
 }
 

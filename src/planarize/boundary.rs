@@ -34,6 +34,13 @@ pub const INSIDE_REF_REL: f64 = 1e-9;
 /// uv distance (relative to the domain size) within which the region border touches a side.
 pub const REGION_TOUCH_REL: f64 = 1e-9;
 
+/// A side whose boundary curve lies within this fraction of the surface's extent of its
+/// least-squares plane is planar: `kind = "auto"` closes it with that plane (`fit`), any other
+/// with cut planes that follow it (`normal`). 1e-6 is 0.01 mm on a 10 m shell, below any saw's
+/// tolerance, so a planar side's fit plane follows its border as closely as the shop can tell,
+/// while a border that bends out of its plane by more than that is followed exactly.
+pub const PLANAR_SIDE_REL: f64 = 1e-6;
+
 /// |cos| between a cut plane's normal and the surface's inward direction at the middle of its
 /// side below which that direction cannot tell the plane's inside (the surface runs along the
 /// plane there): the reference point decides instead.
@@ -109,6 +116,14 @@ pub(crate) fn build_cuts(
             })
         };
         let plane = match kind {
+            CutKind::Auto => {
+                let plane = fitted()?;
+                let off = pts
+                    .iter()
+                    .map(|p| plane.signed_distance(*p).abs())
+                    .fold(0.0_f64, f64::max);
+                (off <= PLANAR_SIDE_REL * extent).then_some(plane)
+            }
             CutKind::Fit => Some(fitted()?),
             CutKind::Normal => None,
             CutKind::Ground => {

@@ -437,6 +437,9 @@ fn close_and_clip(
     }
 }
 
+/// A panel's clipped polygon, or why it could not be closed.
+type Clipped = Result<Vec<Corner>, PlanarizeError>;
+
 /// Every seed's panel from its fan (`fan(i)`: ring and whether it closes; `corners(i)`: its
 /// TPI corners, `None` for no panel), clipped by the borders. Returns the polygons and, for
 /// each seed, whether its panel was cut away wholly by design (its seed lies outside a border
@@ -445,9 +448,9 @@ fn close_and_clip(
 /// Each panel is first clipped by its own borders ([`tpi::own_borders`]): those near it in uv,
 /// so a plane that crosses the shell again far from its side (a meridian plane of a sphere
 /// band, a latitude plane of a torus) leaves the panels there whole. Then, until nothing
-/// changes, a panel whose side shared with a neighbour reaches outside a border that clipped
-/// the neighbour is clipped by that border too: a shared side is cut alike in both panels and
-/// the mesh stays watertight. An open fan the borders leave open is tried again with its rays
+/// changes, two neighbours whose shared side came out differently are clipped by each other's
+/// borders too ([`owed_borders`]): a shared side is cut alike in both panels and the mesh stays
+/// watertight. An open fan the borders leave open is tried again with its rays
 /// joined by an arc (`ccw`: the ring's sense seen from the normal).
 fn clip_panels<'r>(
     ctx: &Ctx,
@@ -469,16 +472,21 @@ fn clip_panels<'r>(
             .map_err(|()| tpi::unclosed(&ctx.seeds[i])),
         Err(()) => Err(tpi::unclosed(&ctx.seeds[i])),
     };
-    let mut orders: Vec<Vec<usize>> = (0..n)
+    let first: Vec<(Vec<usize>, Clipped)> = (0..n)
         .into_par_iter()
-        .map(|i| tpi::own_borders(ctx, i, fan(i).0, &polygon(i, None)))
+        .map(|i| {
+            let (order, clipped) = tpi::own_borders(ctx, i, fan(i).0, polygon(i, None));
+            let poly = match clipped {
+                Ok(p) => Ok(p),
+                Err(()) => clip(i, &order),
+            };
+            (order, poly)
+        })
         .collect();
-    let mut polys = (0..n)
-        .into_par_iter()
-        .map(|i| clip(i, &orders[i]))
-        .collect::<Result<Vec<_>, _>>()?;
+    let (mut orders, polys): (Vec<Vec<usize>>, Vec<_>) = first.into_iter().unzip();
+    let mut polys = polys.into_iter().collect::<Result<Vec<_>, _>>()?;
     loop {
-        let mut owed = owed_borders(ctx, &orders, &polys);
+        let mut owed = owed_borders(&orders, &polys);
         if owed.is_empty() {
             break;
         }
@@ -505,10 +513,21 @@ fn clip_panels<'r>(
     Ok((polys, by_design))
 }
 
-/// The (panel, border) pairs where a panel's side shared with a neighbour reaches outside a
-/// border that clipped the neighbour but not the panel.
-fn owed_borders(ctx: &Ctx, orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<(usize, usize)> {
+/// The (panel, border) pairs that make shared sides agree: where a panel's side on a
+/// neighbour's plane has no matching side (the same two corners, the other way) in the
+/// neighbour, each of the two gets the borders only the other was clipped by. Clipped by the
+/// same borders in the same order, a side shared by two panels is cut alike in both (its ends
+/// and every crossing on it are found from the same corners), so the loop ends with every
+/// shared side matched, or with two panels that already agree on their borders.
+fn owed_borders(orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<(usize, usize)> {
     let n = polys.len();
+    let sides_on = |p: usize, q: usize| {
+        let poly = &polys[p];
+        let m = poly.len();
+        (0..m)
+            .filter(move |&k| poly[k].side == Some(PlaneRef::Panel(q)))
+            .map(move |k| (poly[k].key, poly[(k + 1) % m].key))
+    };
     (0..n)
         .into_par_iter()
         .flat_map_iter(|i| {
@@ -517,13 +536,20 @@ fn owed_borders(ctx: &Ctx, orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<
                 let Some(PlaneRef::Panel(j)) = c.side else {
                     continue;
                 };
-                if j >= n {
+                if j >= n || orders[i] == orders[j] {
                     continue;
                 }
-                for &b in &orders[i] {
-                    if !orders[j].contains(&b) && tpi::side_crosses(ctx, b, &polys[j], i) {
-                        owed.push((j, b));
-                    }
+                let matched = sides_on(i, j).all(|(a, b)| sides_on(j, i).any(|s| s == (b, a)));
+                if !matched {
+                    let lacks = |p: usize, q: usize| {
+                        orders[q]
+                            .iter()
+                            .filter(|b| !orders[p].contains(b))
+                            .map(move |&b| (p, b))
+                            .collect::<Vec<_>>()
+                    };
+                    owed.extend(lacks(j, i));
+                    owed.extend(lacks(i, j));
                 }
             }
             owed

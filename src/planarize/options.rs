@@ -76,8 +76,11 @@ impl Side {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CutKind {
-    /// Least-squares plane of the side's boundary curve (the default).
+    /// `fit` where the side's boundary curve is planar (within
+    /// [`super::boundary::PLANAR_SIDE_REL`] of the surface's size), else `normal` (the default).
     #[default]
+    Auto,
+    /// Least-squares plane of the side's boundary curve.
     Fit,
     /// One plane per border panel that follows the border: through the border curve where the
     /// panel meets it, containing the surface normal there (a ruled border).

@@ -607,18 +607,6 @@ pub(crate) fn is_open(poly: &[Corner]) -> bool {
     poly.iter().any(|p| p.key.is_far() || p.side.is_none())
 }
 
-/// Whether any corner of the polygon lies outside border `b`.
-fn crosses(ctx: &Ctx, b: usize, poly: &[Corner]) -> bool {
-    let border = &ctx.borders[b];
-    poly.iter().any(|c| match (&border.cut, ctx.surface) {
-        (BorderCut::Plane(p), _) => ctx.cuts[*p].signed_distance(c.point) > 0.0,
-        (BorderCut::Normal, Some(surface)) => {
-            c.key.is_far() || border.curve.side_of(surface, c.point) > 0.0
-        }
-        (BorderCut::Normal, None) => false,
-    })
-}
-
 /// Whether border `b` reaches the panel of seed `i` in uv ([`Border::reaches`]).
 fn reaches(ctx: &Ctx, b: usize, i: usize, ring: &[usize]) -> bool {
     ctx.borders[b].reaches(ctx.seeds[i].uv, ring.iter().map(|&j| ctx.seeds[j].uv))
@@ -627,16 +615,25 @@ fn reaches(ctx: &Ctx, b: usize, i: usize, ring: &[usize]) -> bool {
 /// The borders that close panel `i` (polygon `poly`, ring `ring`) by themselves: those that
 /// reach it in uv, in order (the one-plane ones first), and, if they leave it open (on a saddle
 /// a hull ray may run back across the shell), every other one after them.
-pub(crate) fn own_borders(ctx: &Ctx, i: usize, ring: &[usize], poly: &[Corner]) -> Vec<usize> {
+/// Returns them with the polygon they clip `poly` to.
+pub(crate) fn own_borders(
+    ctx: &Ctx,
+    i: usize,
+    ring: &[usize],
+    poly: Vec<Corner>,
+) -> (Vec<usize>, Result<Vec<Corner>, ()>) {
     let (mut near, far): (Vec<usize>, Vec<usize>) =
         (0..ctx.borders.len()).partition(|&b| reaches(ctx, b, i, ring));
-    if clip_by(ctx, i, &near, poly.to_vec()).is_err() {
-        near.extend(far);
-        // In border order: the one-plane cuts before the followed borders, whose sides only
-        // the followed borders' clipping can cross.
-        near.sort_unstable();
+    let clipped = clip_by(ctx, i, &near, poly.clone());
+    if clipped.is_ok() || far.is_empty() {
+        return (near, clipped);
     }
-    near
+    near.extend(far);
+    // In border order: the one-plane cuts before the followed borders, whose sides only the
+    // followed borders' clipping can cross.
+    near.sort_unstable();
+    let clipped = clip_by(ctx, i, &near, poly);
+    (near, clipped)
 }
 
 /// Clips one panel by its own borders ([`own_borders`]) and checks that it closed: the
@@ -647,18 +644,7 @@ pub(crate) fn clip_all(
     ring: &[usize],
     poly: Vec<Corner>,
 ) -> Result<Vec<Corner>, ()> {
-    let order = own_borders(ctx, i, ring, &poly);
-    clip_by(ctx, i, &order, poly)
-}
-
-/// Whether the side of polygon `poly` on the tangent plane of seed `other` has an end outside
-/// border `b`: then a neighbour that border cuts cuts that shared side, and so must this panel.
-pub(crate) fn side_crosses(ctx: &Ctx, b: usize, poly: &[Corner], other: usize) -> bool {
-    let m = poly.len();
-    (0..m).any(|k| {
-        poly[k].side == Some(PlaneRef::Panel(other))
-            && crosses(ctx, b, &[poly[k], poly[(k + 1) % m]])
-    })
+    own_borders(ctx, i, ring, poly).1
 }
 
 /// Clips panel `i`'s polygon by the borders `applied`, in order, and checks that it closed.
