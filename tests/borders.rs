@@ -284,3 +284,30 @@ fn panels_outside_a_cut_are_clipped_by_design_and_named() {
         panic!("not watertight: {bad:?}");
     }
 }
+
+/// The Euler characteristic V − E + F of the panel mesh.
+fn euler(o: &Outcome) -> i64 {
+    let m = &o.planarized.mesh;
+    m.vertices.len() as i64 - m.edges.len() as i64 + m.panels.len() as i64
+}
+
+#[test]
+fn a_full_turn_joins_its_seam() {
+    // A sphere band over all 360° of longitude and a torus band all the way round: no cut on
+    // the seam, every panel kept, and the mesh an annulus (V − E + F = 0) with no open side.
+    let band = sphere_band(180.0, 30, "");
+    let torus = run(
+        "torus ring",
+        "[surface]\ntype = \"torus\"\nmajor_radius = 5.0\nminor_radius = 1.0\n\
+         [surface.domain]\nu = [-180.0, 180.0]\nv = [-150.0, 150.0]\n\
+         [ornament]\nlattice = \"hex\"\ncells = [28, 10]\n",
+    );
+    for (o, seeds) in [(band, 120), (torus, 280)] {
+        assert_closed(&o, seeds);
+        let mesh = &o.planarized.mesh;
+        assert!(mesh.cuts.iter().all(|c| c.side != "u0" && c.side != "u1"));
+        assert!(mesh.diagnostics.iter().any(|d| d.code == "seam-joined"));
+        assert_eq!(euler(&o), 0, "an annulus");
+        assert!(max_boundary_off_cut(&o) < 1e-6);
+    }
+}

@@ -76,10 +76,27 @@ pub(crate) fn build_cuts(
     region_border: Option<&[DVec2]>,
     specs: &[CutSpec],
     seed_centroid: DVec3,
+    joined: [bool; 2],
 ) -> Result<(Boundary, Vec<Diagnostic>), PlanarizeError> {
     let mut diags = Vec::new();
     let extent = surface_extent(surface, domain);
-    let (sides, reference_uv) = side_curves(domain, region_border);
+    let (mut sides, reference_uv) = side_curves(domain, region_border);
+    for (axis, pair) in [(0, "u0 and u1"), (1, "v0 and v1")] {
+        if joined[axis] {
+            diags.push(Diagnostic::new(
+                Level::Info,
+                "seam-joined",
+                format!(
+                    "the surface closes on itself across sides {pair}: the seam joins, with no cut"
+                ),
+            ));
+        }
+    }
+    sides.retain(|c| match c.side {
+        Side::U0 | Side::U1 => !joined[0],
+        Side::V0 | Side::V1 => !joined[1],
+        Side::Region => true,
+    });
     let reference = surface.eval(reference_uv.x, reference_uv.y).s;
     let mut planes = Vec::new();
     let mut borders_out = Vec::new();

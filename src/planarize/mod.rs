@@ -24,6 +24,7 @@ pub(crate) mod neighbours;
 mod options;
 mod peel;
 pub(crate) mod quality;
+mod seam;
 pub(crate) mod tpi;
 
 pub use error::PlanarizeError;
@@ -104,25 +105,46 @@ pub fn planarize(
     // need only the seeds' centroid. Errors are still reported in stage order: seeds,
     // neighbours, cuts.
     let uv: Vec<DVec2> = raw.iter().map(|s| s.1).collect();
+    // A surface that closes on itself across the domain joins its seam (not with a region,
+    // which keeps its own border): the seeds near it are copied across, see `seam`.
+    let periods = match input.region_border {
+        None => seam::periods(surface, &input.domain),
+        Some(_) => [None, None],
+    };
+    let joined = periods.map(|p| p.is_some());
     let (geometry, early) = rayon::join(
         || {
             let seeds = seed_geometry(surface, input.flip_normal, &raw, &mut diags)?;
             let centroid = seeds.iter().map(|s| s.geo.point).sum::<DVec3>() / seeds.len() as f64;
+            let (seeds, real_of, domain) = if joined.contains(&true) {
+                seam::with_ghosts(&seeds, &input.domain, periods)
+            } else {
+                let real_of = (0..seeds.len()).collect();
+                (seeds, real_of, input.domain)
+            };
             let cuts = boundary::build_cuts(
                 surface,
-                &input.domain,
+                &domain,
                 input.flip_normal,
                 input.region_border.as_deref(),
                 &spec.cut,
                 centroid,
+                joined,
             );
-            Ok::<_, PlanarizeError>((seeds, centroid, cuts))
+            Ok::<_, PlanarizeError>((seeds, real_of, centroid, cuts))
         },
         || neighbours::uv_delaunay(&uv),
     );
     drop((raw, uv));
-    let (seeds, centroid, cuts) = geometry?;
+    let (seeds, real_of, centroid, cuts) = geometry?;
     let n = seeds.len();
+    // The real seeds come first; their ghosts (a joined seam) after them.
+    let real = real_of
+        .iter()
+        .enumerate()
+        .take_while(|&(k, &r)| k == r)
+        .count();
+
     let (hood, mut neighbour_stats, twins) = neighbours::build_on(
         &seeds,
         early,
@@ -224,7 +246,7 @@ pub fn planarize(
             };
             let far = |a: usize, b: usize| VKey::Far(a.min(b), a.max(b));
             let fan = |i: usize| (fans[i].ring.as_slice(), fans[i].closed);
-            let (polys, by_design) = clip_panels(&ctx, fan, corners, !reverse, far)?;
+            let (polys, by_design) = clip_panels(&ctx, real, fan, corners, !reverse, far)?;
             (polys, reverse, by_design)
         }
         Neighbourhood::PerSeed(fans) => {
@@ -286,11 +308,15 @@ pub fn planarize(
                 Some(verts)
             };
             let fan = |i: usize| (fans[i].ring.as_slice(), fans[i].closed);
-            let (polys, by_design) = clip_panels(&ctx, fan, corners, true, VKey::FarOwn)?;
+            let (polys, by_design) = clip_panels(&ctx, real, fan, corners, true, VKey::FarOwn)?;
             (polys, false, by_design)
         }
     };
-    let (mut polys, reverse, by_design) = (polys, reverse, by_design);
+    let (mut polys, reverse, mut by_design) = (polys, reverse, by_design);
+    if real < n {
+        polys = seam::real_polygons(&ctx, polys, &real_of);
+        by_design.truncate(real);
+    }
     let mut cuts = boundary.planes;
     let mut border_stats = None;
     if boundary
@@ -298,7 +324,7 @@ pub fn planarize(
         .iter()
         .any(|b| b.cut == border::BorderCut::Normal)
     {
-        let normals: Vec<DVec3> = ctx.tangents.iter().map(|t| t.normal).collect();
+        let normals: Vec<DVec3> = ctx.tangents[..real].iter().map(|t| t.normal).collect();
         let (planes, bstats) = border_planes::finish_planes(
             surface,
             &boundary.borders,
@@ -319,8 +345,11 @@ pub fn planarize(
             ),
         });
     }
-    dropped_diagnostics(&seeds, &polys, &by_design, &mut diags);
-    let tangents = ctx.tangents;
+    dropped_diagnostics(&seeds[..real], &polys, &by_design, &mut diags);
+    let mut tangents = ctx.tangents;
+    tangents.truncate(real);
+    let mut seeds = seeds;
+    seeds.truncate(real);
     let (mut mesh, astats, adiags) = assemble::assemble(seeds, &tangents, polys, reverse);
     if mesh.panels.is_empty() {
         return Err(PlanarizeError::NoPanels);
@@ -441,7 +470,8 @@ fn close_and_clip(
 type Clipped = Result<Vec<Corner>, PlanarizeError>;
 
 /// Every seed's panel from its fan (`fan(i)`: ring and whether it closes; `corners(i)`: its
-/// TPI corners, `None` for no panel), clipped by the borders. Returns the polygons and, for
+/// TPI corners, `None` for no panel), clipped by the borders; seeds from `real` on are ghosts
+/// of a joined seam. Returns the polygons and, for
 /// each seed, whether its panel was cut away wholly by design (its seed lies outside a border
 /// that clipped it).
 ///
@@ -454,6 +484,7 @@ type Clipped = Result<Vec<Corner>, PlanarizeError>;
 /// joined by an arc (`ccw`: the ring's sense seen from the normal).
 fn clip_panels<'r>(
     ctx: &Ctx,
+    real: usize,
     fan: impl Fn(usize) -> (&'r [usize], bool) + Sync,
     corners: impl Fn(usize) -> Option<Vec<(VKey, DVec3, u8)>> + Sync,
     ccw: bool,
@@ -466,15 +497,32 @@ fn clip_panels<'r>(
             .map(|verts| tpi::fan_polygon(ctx, i, ring, &verts, closed, arc, far))
             .unwrap_or_default()
     };
+    // A ghost (`i ≥ real`) at the outer edge of a seam's margin has no border to close it:
+    // it is only there for its neighbours, and left empty.
+    let unclosed = |i: usize| {
+        if i < real {
+            Err(tpi::unclosed(&ctx.seeds[i]))
+        } else {
+            Ok(Vec::new())
+        }
+    };
     let clip = |i: usize, order: &[usize]| match tpi::clip_by(ctx, i, order, polygon(i, None)) {
         Ok(p) => Ok(p),
-        Err(()) if !fan(i).1 => tpi::clip_by(ctx, i, order, polygon(i, Some(ccw)))
-            .map_err(|()| tpi::unclosed(&ctx.seeds[i])),
-        Err(()) => Err(tpi::unclosed(&ctx.seeds[i])),
+        Err(()) if !fan(i).1 => {
+            tpi::clip_by(ctx, i, order, polygon(i, Some(ccw))).or_else(|()| unclosed(i))
+        }
+        Err(()) => unclosed(i),
     };
+    // A ghost is clipped by the borders near it only: one its near borders leave open lies at
+    // the outer edge of the margin, and is left empty and out of the agreement below.
     let first: Vec<(Vec<usize>, Clipped)> = (0..n)
         .into_par_iter()
         .map(|i| {
+            if i >= real {
+                let order = tpi::near_borders(ctx, i, fan(i).0).0;
+                let poly = tpi::clip_by(ctx, i, &order, polygon(i, None)).unwrap_or_default();
+                return (order, Ok(poly));
+            }
             let (order, clipped) = tpi::own_borders(ctx, i, fan(i).0, polygon(i, None));
             let poly = match clipped {
                 Ok(p) => Ok(p),
@@ -485,10 +533,17 @@ fn clip_panels<'r>(
         .collect();
     let (mut orders, polys): (Vec<Vec<usize>>, Vec<_>) = first.into_iter().unzip();
     let mut polys = polys.into_iter().collect::<Result<Vec<_>, _>>()?;
+    // First only the borders that cross a side; if sides still differ (a border crossing a
+    // side twice can remove it in one panel only), every border either panel lacks.
+    let mut unify = false;
     loop {
-        let mut owed = owed_borders(&orders, &polys);
+        let mut owed = owed_borders(ctx, &orders, &polys, real, unify);
         if owed.is_empty() {
-            break;
+            if unify {
+                break;
+            }
+            unify = true;
+            continue;
         }
         owed.sort_unstable();
         owed.dedup();
@@ -513,20 +568,47 @@ fn clip_panels<'r>(
     Ok((polys, by_design))
 }
 
-/// The (panel, border) pairs that make shared sides agree: where a panel's side on a
+/// The (panel, border) pairs that make shared sides agree. Where a panel's side on a
 /// neighbour's plane has no matching side (the same two corners, the other way) in the
-/// neighbour, each of the two gets the borders only the other was clipped by. Clipped by the
-/// same borders in the same order, a side shared by two panels is cut alike in both (its ends
-/// and every crossing on it are found from the same corners), so the loop ends with every
-/// shared side matched, or with two panels that already agree on their borders.
-fn owed_borders(orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<(usize, usize)> {
+/// neighbour, each of the two gets the borders only the other was clipped by that cross its
+/// own side there (an end outside); a neighbour left with no side there at all gets all of
+/// them (a border crossing the side twice removed it there). Clipped by the same borders in
+/// the same order, a shared side is cut alike in both panels: its ends and every crossing on
+/// it are found from the same corners. With `unify`, each gets every border only the other has.
+/// Seeds from `real` on are ghosts.
+fn owed_borders(
+    ctx: &Ctx,
+    orders: &[Vec<usize>],
+    polys: &[Vec<Corner>],
+    real: usize,
+    unify: bool,
+) -> Vec<(usize, usize)> {
     let n = polys.len();
     let sides_on = |p: usize, q: usize| {
         let poly = &polys[p];
         let m = poly.len();
         (0..m)
             .filter(move |&k| poly[k].side == Some(PlaneRef::Panel(q)))
-            .map(move |k| (poly[k].key, poly[(k + 1) % m].key))
+            .map(move |k| (k, poly[k].key, poly[(k + 1) % m].key))
+    };
+    // The borders `q` has and `p` lacks that `p` must take for its side on τ_q.
+    let lacks = |p: usize, q: usize| {
+        let mine: Vec<usize> = sides_on(p, q).map(|(k, _, _)| k).collect();
+        let poly = &polys[p];
+        let m = poly.len();
+        orders[q]
+            .iter()
+            .copied()
+            .filter(|b| !orders[p].contains(b))
+            .filter(|&b| {
+                unify
+                    || mine.is_empty()
+                    || mine
+                        .iter()
+                        .any(|&k| tpi::crosses(ctx, b, &[poly[k], poly[(k + 1) % m]]))
+            })
+            .map(move |b| (p, b))
+            .collect::<Vec<_>>()
     };
     (0..n)
         .into_par_iter()
@@ -536,18 +618,14 @@ fn owed_borders(orders: &[Vec<usize>], polys: &[Vec<Corner>]) -> Vec<(usize, usi
                 let Some(PlaneRef::Panel(j)) = c.side else {
                     continue;
                 };
-                if j >= n || orders[i] == orders[j] {
+                // An empty ghost (the margin's outer edge) asks and owes nothing.
+                let dead = |p: usize| p >= real && polys[p].is_empty();
+                if j >= n || orders[i] == orders[j] || dead(i) || dead(j) {
                     continue;
                 }
-                let matched = sides_on(i, j).all(|(a, b)| sides_on(j, i).any(|s| s == (b, a)));
+                let matched = sides_on(i, j)
+                    .all(|(_, a, b)| sides_on(j, i).any(|(_, x, y)| (x, y) == (b, a)));
                 if !matched {
-                    let lacks = |p: usize, q: usize| {
-                        orders[q]
-                            .iter()
-                            .filter(|b| !orders[p].contains(b))
-                            .map(move |&b| (p, b))
-                            .collect::<Vec<_>>()
-                    };
                     owed.extend(lacks(j, i));
                     owed.extend(lacks(i, j));
                 }

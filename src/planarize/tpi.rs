@@ -607,6 +607,18 @@ pub(crate) fn is_open(poly: &[Corner]) -> bool {
     poly.iter().any(|p| p.key.is_far() || p.side.is_none())
 }
 
+/// Whether any corner of `corners` lies outside border `b` (a far end always does).
+pub(crate) fn crosses(ctx: &Ctx, b: usize, corners: &[Corner]) -> bool {
+    let border = &ctx.borders[b];
+    corners.iter().any(|c| match (&border.cut, ctx.surface) {
+        (BorderCut::Plane(p), _) => ctx.cuts[*p].signed_distance(c.point) > 0.0,
+        (BorderCut::Normal, Some(surface)) => {
+            c.key.is_far() || border.curve.side_of(surface, c.point) > 0.0
+        }
+        (BorderCut::Normal, None) => false,
+    })
+}
+
 /// Whether border `b` reaches the panel of seed `i` in uv ([`Border::reaches`]).
 fn reaches(ctx: &Ctx, b: usize, i: usize, ring: &[usize]) -> bool {
     ctx.borders[b].reaches(ctx.seeds[i].uv, ring.iter().map(|&j| ctx.seeds[j].uv))
@@ -622,8 +634,7 @@ pub(crate) fn own_borders(
     ring: &[usize],
     poly: Vec<Corner>,
 ) -> (Vec<usize>, Result<Vec<Corner>, ()>) {
-    let (mut near, far): (Vec<usize>, Vec<usize>) =
-        (0..ctx.borders.len()).partition(|&b| reaches(ctx, b, i, ring));
+    let (mut near, far) = near_borders(ctx, i, ring);
     let clipped = clip_by(ctx, i, &near, poly.clone());
     if clipped.is_ok() || far.is_empty() {
         return (near, clipped);
@@ -634,6 +645,11 @@ pub(crate) fn own_borders(
     near.sort_unstable();
     let clipped = clip_by(ctx, i, &near, poly);
     (near, clipped)
+}
+
+/// The borders that reach panel `i` in uv, and the others, each in order.
+pub(crate) fn near_borders(ctx: &Ctx, i: usize, ring: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    (0..ctx.borders.len()).partition(|&b| reaches(ctx, b, i, ring))
 }
 
 /// Clips one panel by its own borders ([`own_borders`]) and checks that it closed: the
