@@ -83,13 +83,16 @@ impl BorderCurve {
         if self.closed {
             self.uv.len()
         } else {
-            self.uv.len() - 1
+            self.uv.len().saturating_sub(1)
         }
     }
 
     /// uv(t) and duv/dt.
     fn at(&self, t: f64) -> (DVec2, DVec2) {
         let n = self.segments();
+        if n == 0 {
+            return (self.uv[0], DVec2::ZERO);
+        }
         let j = (t.floor().max(0.0) as usize).min(n - 1);
         let a = self.uv[j];
         let b = self.uv[(j + 1) % self.uv.len()];

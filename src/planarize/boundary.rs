@@ -256,10 +256,11 @@ fn side_curves(domain: &UvDomain, region_border: Option<&[DVec2]>) -> (Vec<SideC
         let closed = border.iter().all(|&p| off_sides(p));
         // The curve: the whole border when it touches no side, else its longest run off the
         // sides (from the first point after a touching one).
-        let polyline = if closed {
-            border.to_vec()
-        } else {
-            longest_run(&dense, off_sides)
+        let polyline = match (closed, longest_run(&dense, off_sides)) {
+            (true, _) => border.to_vec(),
+            (false, run) if run.len() >= 2 => run,
+            // The border only grazes the inside between touches: its inner points in order.
+            (false, _) => inner.clone(),
         };
         let mid = inner.len() / 2;
         let along = inner[(mid + 1) % inner.len()] - inner[mid];
