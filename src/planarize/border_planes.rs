@@ -129,10 +129,9 @@ fn chains(sides: &[BorderSide], mine: &[usize]) -> Vec<Chain> {
         .iter()
         .copied()
         .filter(|&s| !led_to.contains(&sides[s].start));
-    let rest: Vec<usize> = mine.to_vec();
     for (head, open) in heads
         .map(|s| (s, true))
-        .chain(rest.into_iter().map(|s| (s, false)))
+        .chain(mine.iter().map(|&s| (s, false)))
     {
         if seen[head] {
             continue;

@@ -368,7 +368,7 @@ fn outward(
 }
 
 /// The surface's size: the diagonal of the bounding box of a coarse sample grid.
-fn surface_extent(surface: &dyn Surface, domain: &UvDomain) -> f64 {
+pub(crate) fn surface_extent(surface: &dyn Surface, domain: &UvDomain) -> f64 {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
     for a in 0..=8 {

@@ -314,7 +314,7 @@ pub fn planarize(
     };
     let (mut polys, reverse, mut by_design) = (polys, reverse, by_design);
     if real < n {
-        polys = seam::real_polygons(&ctx, polys, &real_of);
+        polys = seam::real_polygons(&ctx, polys, &real_of, real);
         by_design.truncate(real);
     }
     let mut cuts = boundary.planes;
@@ -506,13 +506,16 @@ fn clip_panels<'r>(
             Ok(Vec::new())
         }
     };
-    let clip = |i: usize, order: &[usize]| match tpi::clip_by(ctx, i, order, polygon(i, None)) {
+    // The straight-sided polygon clipped by `order`, else tried again with the arc.
+    let or_arc = |i: usize, order: &[usize], straight: Result<Vec<Corner>, ()>| match straight {
         Ok(p) => Ok(p),
         Err(()) if !fan(i).1 => {
             tpi::clip_by(ctx, i, order, polygon(i, Some(ccw))).or_else(|()| unclosed(i))
         }
         Err(()) => unclosed(i),
     };
+    let clip =
+        |i: usize, order: &[usize]| or_arc(i, order, tpi::clip_by(ctx, i, order, polygon(i, None)));
     // A ghost is clipped by the borders near it only: one its near borders leave open lies at
     // the outer edge of the margin, and is left empty and out of the agreement below.
     let first: Vec<(Vec<usize>, Clipped)> = (0..n)
@@ -524,10 +527,7 @@ fn clip_panels<'r>(
                 return (order, Ok(poly));
             }
             let (order, clipped) = tpi::own_borders(ctx, i, fan(i).0, polygon(i, None));
-            let poly = match clipped {
-                Ok(p) => Ok(p),
-                Err(()) => clip(i, &order),
-            };
+            let poly = or_arc(i, &order, clipped);
             (order, poly)
         })
         .collect();

@@ -30,21 +30,7 @@ const MARGIN_CELLS: f64 = 4.0;
 pub(crate) fn periods(surface: &dyn Surface, domain: &UvDomain) -> [Option<f64>; 2] {
     let (u0, u1, v0, v1) = (domain.u[0], domain.u[1], domain.v[0], domain.v[1]);
     let at = |u: f64, v: f64| surface.eval_first(u, v).s;
-    let mut lo = glam::DVec3::splat(f64::INFINITY);
-    let mut hi = glam::DVec3::splat(f64::NEG_INFINITY);
-    for a in 0..=8 {
-        for b in 0..=8 {
-            let p = at(
-                u0 + (u1 - u0) * a as f64 / 8.0,
-                v0 + (v1 - v0) * b as f64 / 8.0,
-            );
-            if p.is_finite() {
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
-        }
-    }
-    let tol = SEAM_REL * (hi - lo).length();
+    let tol = SEAM_REL * super::boundary::surface_extent(surface, domain);
     let closes = |side: &dyn Fn(f64, f64) -> [glam::DVec3; 2]| {
         (0..SEAM_SAMPLES).all(|k| {
             let t = k as f64 / (SEAM_SAMPLES - 1) as f64;
@@ -104,19 +90,15 @@ pub(crate) fn with_ghosts(
     (all, real_of, grown)
 }
 
-/// The real seeds' polygons (the first `real_of`-identity entries of `polys`), every ghost's
-/// plane renamed as its seed's: in the keys (re-solved from the renamed planes, so the bits
-/// are the same as the neighbour's across the seam) and in the sides.
+/// The polygons of the `real` seeds (the first ones), every ghost's plane renamed as its
+/// seed's (`real_of`): in the keys (re-solved from the renamed planes, so the bits are the
+/// same as the neighbour's across the seam) and in the sides.
 pub(crate) fn real_polygons(
     ctx: &Ctx,
     polys: Vec<Vec<Corner>>,
     real_of: &[usize],
+    real: usize,
 ) -> Vec<Vec<Corner>> {
-    let real = real_of
-        .iter()
-        .enumerate()
-        .take_while(|&(k, &r)| k == r)
-        .count();
     let rename = |r: PlaneRef| match r {
         PlaneRef::Panel(g) => PlaneRef::Panel(real_of[g]),
         cut => cut,

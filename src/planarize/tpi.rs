@@ -609,14 +609,21 @@ pub(crate) fn is_open(poly: &[Corner]) -> bool {
 
 /// Whether any corner of `corners` lies outside border `b` (a far end always does).
 pub(crate) fn crosses(ctx: &Ctx, b: usize, corners: &[Corner]) -> bool {
+    let follows = ctx.borders[b].cut == BorderCut::Normal;
+    corners
+        .iter()
+        .any(|c| (follows && c.key.is_far()) || outside(ctx, b, c.point))
+}
+
+/// Whether `x` lies outside border `b`: beyond its plane, or on the outer side of the surface
+/// a followed border sweeps.
+fn outside(ctx: &Ctx, b: usize, x: DVec3) -> bool {
     let border = &ctx.borders[b];
-    corners.iter().any(|c| match (&border.cut, ctx.surface) {
-        (BorderCut::Plane(p), _) => ctx.cuts[*p].signed_distance(c.point) > 0.0,
-        (BorderCut::Normal, Some(surface)) => {
-            c.key.is_far() || border.curve.side_of(surface, c.point) > 0.0
-        }
+    match (&border.cut, ctx.surface) {
+        (BorderCut::Plane(p), _) => ctx.cuts[*p].signed_distance(x) > 0.0,
+        (BorderCut::Normal, Some(surface)) => border.curve.side_of(surface, x) > 0.0,
         (BorderCut::Normal, None) => false,
-    })
+    }
 }
 
 /// Whether border `b` reaches the panel of seed `i` in uv ([`Border::reaches`]).
@@ -686,16 +693,8 @@ pub(crate) fn clip_by(
 /// Whether seed `i` lies outside one of the borders that clipped it: its panel, if cut away
 /// wholly, was cut away by design, not lost.
 pub(crate) fn seed_outside(ctx: &Ctx, i: usize, applied: &[usize]) -> bool {
-    let seed = &ctx.seeds[i];
-    applied
-        .iter()
-        .any(|&b| match (&ctx.borders[b].cut, ctx.surface) {
-            (BorderCut::Plane(c), _) => ctx.cuts[*c].signed_distance(seed.geo.point) > 0.0,
-            (BorderCut::Normal, Some(surface)) => {
-                ctx.borders[b].curve.side_of(surface, seed.geo.point) > 0.0
-            }
-            (BorderCut::Normal, None) => false,
-        })
+    let point = ctx.seeds[i].geo.point;
+    applied.iter().any(|&b| outside(ctx, b, point))
 }
 
 /// Shorthand for errors naming a seed.
