@@ -51,6 +51,7 @@ fn bench(c: &mut Criterion) {
         neighbours: outcome.strategy.name(),
         gate: &outcome.gate,
         diagnostics: &diagnostics,
+        moves: &[],
     };
     g.bench_function(format!("model_json/{n}"), |b| {
         b.iter(|| {

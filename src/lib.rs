@@ -34,6 +34,7 @@ pub mod nest;
 pub mod ornament;
 pub mod pipeline;
 pub mod planarize;
+pub mod repair;
 pub mod surface;
 
 pub use diagnostics::{Diagnostic, Level};

@@ -5,7 +5,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use plateshell::export::folder::{OutputError, OutputFolder, Replace};
-use plateshell::job::NeighbourStrategy;
+use plateshell::job::{NeighbourStrategy, RepairSpec};
 use plateshell::nest::Progress;
 use plateshell::pipeline::{self, Options, Stop};
 use std::io::Write;
@@ -82,6 +82,10 @@ struct RunArgs {
     /// Override `[planarize] neighbours`.
     #[arg(long, value_name = "STRATEGY", value_parser = parse_strategy)]
     neighbours: Option<NeighbourStrategy>,
+    /// Repair unbuildable panels by moving seeds (as `[planarize] repair = true`, when the job
+    /// leaves repair off).
+    #[arg(long)]
+    repair: bool,
     /// Print the wall time per stage and add `timings_ms` to report.json (which then differs
     /// between runs).
     #[arg(long)]
@@ -105,6 +109,14 @@ struct CheckArgs {
     /// Run all five neighbour strategies and print their quality side by side.
     #[arg(long)]
     compare: bool,
+    /// Repair unbuildable panels by moving seeds (as `[planarize] repair = true`, when the job
+    /// leaves repair off).
+    #[arg(long, conflicts_with = "compare")]
+    repair: bool,
+    /// Print the repair's moves as `[[ornament.adjust]]` entries for the job file (turns
+    /// `--repair` on).
+    #[arg(long, conflicts_with = "compare")]
+    repair_adjust: bool,
     /// Replace the output folder even if it holds files plateshell did not write (never one
     /// that holds the job's own input files).
     #[arg(long)]
@@ -180,6 +192,7 @@ fn run(a: RunArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError> {
     let options = Options {
         stop: Stop::Everything,
         neighbours: a.neighbours,
+        repair: a.repair.then(RepairSpec::default),
         timings: a.timings,
         interrupt: Some(&interrupt),
     };
@@ -210,6 +223,7 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
     let options = Options {
         stop: Stop::AfterPlates,
         neighbours: a.neighbours,
+        repair: (a.repair || a.repair_adjust).then(RepairSpec::default),
         timings: false,
         interrupt: None,
     };
@@ -228,6 +242,9 @@ fn check(a: CheckArgs, quiet: bool) -> Result<ExitCode, pipeline::PipelineError>
         if let Some(dir) = &a.output {
             print_lines(&[format!("wrote {}", dir.display())]);
         }
+    }
+    if a.repair_adjust {
+        print_lines(&pipeline::repair_adjust_lines(&job, &outcome));
     }
     Ok(exit_code(&outcome))
 }

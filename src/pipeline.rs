@@ -12,14 +12,15 @@ use crate::export::{
 };
 use crate::fabricate::gate::Gate;
 use crate::fabricate::{self, Plates};
-use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec};
+use crate::job::{Job, JobError, Joint, NeighbourStrategy, OutputSpec, RepairSpec};
 use crate::labels::{panel_label, sheet_file_stem};
 use crate::nest::{self, Layout, Progress};
 use crate::ornament::{self, OrnamentError};
 use crate::planarize::PanelMesh;
 use crate::planarize::{self, error::PlanarizeError, PlanarizeInput};
+use crate::repair;
 use crate::surface;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -47,6 +48,8 @@ pub struct Options<'a> {
     pub stop: Stop,
     /// Overrides `[planarize] neighbours`.
     pub neighbours: Option<NeighbourStrategy>,
+    /// Turns `[planarize] repair` on with these settings when the job leaves it off.
+    pub repair: Option<RepairSpec>,
     /// Record wall times into report.json (making it differ between runs).
     pub timings: bool,
     /// Set from outside (the command's Ctrl-C) to stop the nesting search early and keep the
@@ -244,13 +247,28 @@ pub fn run(
     };
     let mut spec = job.planarize.clone();
     spec.neighbours = strategy;
-    let mut planarized =
-        planarize::planarize(surface.as_ref(), &input, &spec).map_err(|source| {
-            PipelineError::Planarize {
-                path: job.path.clone(),
-                source: source.in_job_uv(job.surface.uv_scale),
-            }
-        })?;
+    spec.repair = spec.repair.or(options.repair);
+    let planarize_error = |source: PlanarizeError| PipelineError::Planarize {
+        path: job.path.clone(),
+        source: source.in_job_uv(job.surface.uv_scale),
+    };
+    let (mut planarized, repair) = match spec.repair {
+        Some(options) => {
+            let repaired = repair::repair(
+                surface.as_ref(),
+                &input,
+                &spec,
+                job.fabricate.as_ref(),
+                options,
+            )
+            .map_err(planarize_error)?;
+            (repaired.planarized, Some(repaired.report))
+        }
+        None => (
+            planarize::planarize(surface.as_ref(), &input, &spec).map_err(planarize_error)?,
+            None,
+        ),
+    };
     clock.lap("planarize");
     let plates = job
         .fabricate
@@ -292,6 +310,7 @@ pub fn run(
         surface: summary,
         seeds,
         planarized,
+        repair,
         plates,
         gate,
         layout,
@@ -320,10 +339,11 @@ pub fn write_outputs(
         neighbours: outcome.strategy.name(),
         gate: &outcome.gate,
         diagnostics: &diagnostics,
+        moves: outcome.repair.as_ref().map_or(&[], |r| r.moves.as_slice()),
     };
     let plates = outcome.plates.as_ref();
     let layout = outcome.layout.as_ref();
-    let flat = ornament::flat_ornament(&job.ornament, &outcome.seeds);
+    let flat = flat_ornament_as_used(job, outcome);
     let seed_panels = seed_panels(outcome);
     let shell = plates.map_or(mesh, |p| &p.mesh);
     // The writers are pure and independent, each file its own: all run in parallel, the
@@ -531,6 +551,32 @@ pub fn write_new_files(files: &[(PathBuf, String)]) -> Result<(), PipelineError>
     Ok(())
 }
 
+/// The flat ornament with the seeds where the shell uses them: moved and removed by the repair,
+/// with the moves and removals drawn.
+fn flat_ornament_as_used(job: &Job, outcome: &Outcome) -> ornament::FlatOrnament {
+    let Some(r) = &outcome.repair else {
+        return ornament::flat_ornament(&job.ornament, &outcome.seeds);
+    };
+    let mut seeds = outcome.seeds.clone();
+    let removed = |id: usize| r.removed.binary_search(&id).is_ok();
+    let removed_at: Vec<DVec2> = seeds
+        .seeds
+        .iter()
+        .filter(|s| removed(s.id))
+        .map(|s| s.uv)
+        .collect();
+    seeds.seeds.retain(|s| !removed(s.id));
+    for s in &mut seeds.seeds {
+        if let Some(m) = r.moves.iter().find(|m| m.id == s.id) {
+            s.uv = m.uv;
+        }
+    }
+    let mut flat = ornament::flat_ornament(&job.ornament, &seeds);
+    flat.moves = r.moves.iter().map(|m| (m.ornament_uv, m.uv)).collect();
+    flat.removed = removed_at;
+    flat
+}
+
 /// Per seed id, the panel it became (label, and whether the gate rejects it).
 fn seed_panels(outcome: &Outcome) -> Vec<Option<ornament_svg::SeedPanel>> {
     let mesh = &outcome.planarized.mesh;
@@ -578,8 +624,7 @@ pub fn compare(job: &Job) -> Result<Vec<(NeighbourStrategy, Outcome)>, PipelineE
             let options = Options {
                 stop: Stop::AfterPlates,
                 neighbours: Some(s),
-                timings: false,
-                interrupt: None,
+                ..Options::default()
             };
             run(job, &options, &|_| {}).map(|o| (s, o))
         })
@@ -612,6 +657,9 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
             bevel_text(s)
         ));
     }
+    if let Some(r) = &outcome.repair {
+        lines.push(repair_line(r));
+    }
     let rejected = outcome.gate.rejected_count();
     if rejected > 0 {
         lines.push(format!(
@@ -627,6 +675,67 @@ pub fn summary_lines(outcome: &Outcome) -> Vec<String> {
             s.lower_bound,
             100.0 * s.utilization
         ));
+    }
+    lines
+}
+
+/// What the repair did, in one line: panels mended, seeds moved (how far, in seed spacings)
+/// and removed, and what is left.
+fn repair_line(r: &repair::RepairReport) -> String {
+    if r.unbuildable_before == 0 {
+        return "repair: every panel buildable, no seed moved".to_string();
+    }
+    format!(
+        "repair: {} of {} unbuildable panels repaired; {} seeds moved (max {:.3}, mean {:.3} \
+         spacings), {} removed; {} left",
+        r.panels_repaired,
+        r.unbuildable_before,
+        r.seeds_moved,
+        r.max_move,
+        r.mean_move,
+        r.seeds_removed,
+        r.unbuildable_left
+    )
+}
+
+/// The repair's moves and removals as `[[ornament.adjust]]` entries (du, dv in the job's own
+/// uv units), so a designer can take them into the job and turn the repair off; empty without
+/// a repair that changed anything.
+pub fn repair_adjust_lines(job: &Job, outcome: &Outcome) -> Vec<String> {
+    let Some(r) = &outcome.repair else {
+        return Vec::new();
+    };
+    if r.moves.is_empty() && r.removed.is_empty() {
+        return Vec::new();
+    }
+    let scale = job.surface.uv_scale;
+    let mut lines = vec![format!(
+        "# [planarize] repair of {:?}: {} seeds moved, {} removed. Add these to the job's \
+         [ornament] and the repair has nothing left to do.",
+        job.meta.name, r.seeds_moved, r.seeds_removed
+    )];
+    let mut entries: Vec<(usize, Vec<String>)> = r
+        .moves
+        .iter()
+        .map(|m| {
+            let d = (m.uv - m.ornament_uv) / scale;
+            (
+                m.id,
+                vec![format!("du = {:?}", d.x), format!("dv = {:?}", d.y)],
+            )
+        })
+        .chain(
+            r.removed
+                .iter()
+                .map(|&id| (id, vec!["remove = true".to_string()])),
+        )
+        .collect();
+    entries.sort_by_key(|(id, _)| *id);
+    for (id, keys) in entries {
+        lines.push(String::new());
+        lines.push("[[ornament.adjust]]".to_string());
+        lines.push(format!("id = {id}"));
+        lines.extend(keys);
     }
     lines
 }

@@ -14,6 +14,7 @@ const LAYERS: &[&[&str]] = &[
     &["ornament"],
     &["planarize"],
     &["fabricate"],
+    &["repair"],
     &["nest"],
     &["export"],
     &["job"],

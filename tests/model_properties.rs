@@ -29,9 +29,7 @@ fn check_job(job: &str, nurbs: Option<&str>) -> Result<(), TestCaseError> {
     };
     let options = Options {
         stop: Stop::AfterPlates,
-        neighbours: None,
-        timings: false,
-        interrupt: None,
+        ..Options::default()
     };
     let outcome = match pipeline::run(&job, &options, &|_| {}) {
         Ok(o) => o,

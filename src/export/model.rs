@@ -8,6 +8,7 @@ use crate::labels::sheet_file_stem;
 use crate::labels::{edge_label, panel_label, sheet_label};
 use crate::nest::Layout;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
+use crate::repair::SeedMove;
 use crate::surface::CurvatureClass;
 use serde::Serialize;
 use serde_json::ser::Formatter;
@@ -48,6 +49,8 @@ struct ModelOut<'a> {
 struct SeedOut {
     id: usize,
     uv: [f64; 2],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ornament_uv: Option<[f64; 2]>,
     point: [f64; 3],
     normal: [f64; 3],
     k1: f64,
@@ -150,6 +153,8 @@ pub struct ModelMeta<'a> {
     pub gate: &'a Gate,
     /// Every stage's diagnostics.
     pub diagnostics: &'a [Diagnostic],
+    /// The seeds the repair moved: each one's ornament uv beside the uv used.
+    pub moves: &'a [SeedMove],
 }
 
 fn flat(points: &[glam::DVec2]) -> Vec<[f64; 2]> {
@@ -197,6 +202,11 @@ pub fn write_model(
             .map(|s| SeedOut {
                 id: s.id,
                 uv: s.uv.to_array(),
+                ornament_uv: meta
+                    .moves
+                    .iter()
+                    .find(|m| m.id == s.id)
+                    .map(|m| m.ornament_uv.to_array()),
                 point: s.geo.point.to_array(),
                 normal: s.geo.normal.to_array(),
                 k1: s.geo.k1,

@@ -1,7 +1,8 @@
 //! The flat ornament as SVG (`ornament.svg`, the paper's Fig. 10, left): the uv domain, each
 //! seed's Voronoi cell filled by the symmetry copy it came from, the seeds as dots labelled with
 //! their ids (what `[[ornament.adjust]]` refers to) and their panels' labels (what the
-//! diagnostics name), unbuildable panels in red, and the region's border.
+//! diagnostics name), unbuildable panels in red, the region's border, and what the repair
+//! changed: each moved seed's path from its ornament position, each removed seed's position.
 //!
 //! The drawing is 200 mm wide; u runs right and v up, both at the same scale. Numbers have
 //! fixed decimals and elements come in seed order, so the same job gives the same bytes.
@@ -155,7 +156,49 @@ pub fn write_ornament_svg(
         )?;
     }
     writeln!(w, "</g>")?;
+    write_moves(w, flat, &points, r, stroke)?;
     writeln!(w, "</svg>")
+}
+
+/// Colour of the repair's marks: a seed's move from its ornament position (hollow dot) to where
+/// it is used, and a removed seed (hollow dot with a cross).
+const MOVE_COLOUR: &str = "#1f77b4";
+
+fn write_moves(
+    w: &mut impl Write,
+    flat: &FlatOrnament,
+    points: &dyn Fn(&[DVec2]) -> String,
+    r: f64,
+    stroke: f64,
+) -> io::Result<()> {
+    if flat.moves.is_empty() && flat.removed.is_empty() {
+        return Ok(());
+    }
+    writeln!(
+        w,
+        r#"<g id="repair" fill="none" stroke="{MOVE_COLOUR}" stroke-width="{}">"#,
+        num(2.0 * stroke)
+    )?;
+    for (from, to) in &flat.moves {
+        let line = points(&[*from, *to]);
+        let at = points(&[*from]);
+        let (x, y) = at.split_once(',').unwrap_or(("0", "0"));
+        writeln!(
+            w,
+            r#"<polyline class="move" points="{line}"/><circle cx="{x}" cy="{y}" r="{}"/>"#,
+            num(r)
+        )?;
+    }
+    for at in &flat.removed {
+        let at = points(&[*at]);
+        let (x, y) = at.split_once(',').unwrap_or(("0", "0"));
+        writeln!(
+            w,
+            r#"<circle class="removed" cx="{x}" cy="{y}" r="{}"/>"#,
+            num(2.0 * r)
+        )?;
+    }
+    writeln!(w, "</g>")
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ use crate::fabricate::Plates;
 use crate::nest::Layout;
 use crate::ornament::SeedSet;
 use crate::planarize::{NeighbourStrategy, Planarized};
+use crate::repair::RepairReport;
 use crate::surface::SurfaceSummary;
 
 /// Everything the stages produced.
@@ -24,6 +25,8 @@ pub struct Outcome {
     pub seeds: SeedSet,
     /// The panels and their quality.
     pub planarized: Planarized,
+    /// What `[planarize] repair` did, when the job asks for it.
+    pub repair: Option<RepairReport>,
     /// The plates, when the job has `[fabricate]`.
     pub plates: Option<Plates>,
     /// Which panels can be built (both faces of the plates, or the panels without them).
@@ -40,6 +43,9 @@ impl Outcome {
         let mut all = self.job_diagnostics.clone();
         all.extend(self.seeds.diagnostics.iter().cloned());
         all.extend(self.planarized.mesh.diagnostics.iter().cloned());
+        if let Some(r) = &self.repair {
+            all.extend(r.diagnostics.iter().cloned());
+        }
         if let Some(p) = &self.plates {
             all.extend(p.diagnostics.iter().cloned());
         }

@@ -20,6 +20,8 @@ struct ReportOut<'a> {
     surface: &'a crate::surface::SurfaceSummary,
     quality: &'a crate::planarize::quality::Quality,
     #[serde(skip_serializing_if = "Option::is_none")]
+    repair: Option<&'a crate::repair::RepairReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     plates: Option<&'a crate::fabricate::PlateSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
     nesting: Option<serde_json::Value>,
@@ -156,6 +158,7 @@ pub fn write_report(w: &mut dyn Write, outcome: &Outcome, timings: bool) -> io::
         },
         surface: &outcome.surface,
         quality: &outcome.planarized.quality,
+        repair: outcome.repair.as_ref(),
         plates: outcome.plates.as_ref().map(|p| &p.summary),
         nesting: outcome.layout.as_ref().map(|l| nesting(l, timings)),
         diagnostics: outcome.diagnostics(),

@@ -2,8 +2,8 @@
 
 use super::{limits, Invalid};
 pub use crate::planarize::{
-    CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
-    DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS,
+    CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, RepairSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
+    DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS, DEFAULT_MAX_MOVE, DEFAULT_MAX_REMOVED,
 };
 
 impl PlanarizeSpec {
@@ -31,6 +31,9 @@ impl PlanarizeSpec {
                 "must be at least 1",
             ));
         }
+        if let Some(repair) = &self.repair {
+            repair.validate()?;
+        }
         let mut seen = Vec::new();
         for (i, cut) in self.cut.iter_mut().enumerate() {
             let key = |k: &str| format!("planarize.cut[{i}].{k}");
@@ -45,6 +48,26 @@ impl PlanarizeSpec {
             cut.resolve(len_mm, key)?;
         }
         Ok(self)
+    }
+}
+
+impl RepairSpec {
+    fn validate(&self) -> Result<(), Invalid> {
+        if !(self.max_move > 0.0 && self.max_move <= 1.0) {
+            return Err(Invalid::new(
+                "planarize.repair.max_move",
+                self.max_move,
+                "must be in (0, 1] seed spacings; 0.35 is the default",
+            ));
+        }
+        if !(0.0..=0.5).contains(&self.max_removed) {
+            return Err(Invalid::new(
+                "planarize.repair.max_removed",
+                self.max_removed,
+                "must be a fraction of the seeds in [0, 0.5]; 0.01 is the default",
+            ));
+        }
+        Ok(())
     }
 }
 

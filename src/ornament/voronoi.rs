@@ -33,6 +33,11 @@ pub struct FlatOrnament {
     pub copies: usize,
     /// The region's border, if any (internal uv).
     pub region: Option<Vec<DVec2>>,
+    /// Seeds moved after the ornament (by `[planarize] repair`): from where the ornament put
+    /// them to where they are used (internal uv). `seeds` and `cells` are where they are used.
+    pub moves: Vec<(DVec2, DVec2)>,
+    /// Where the ornament put seeds that were removed after it (by the repair).
+    pub removed: Vec<DVec2>,
 }
 
 /// Voronoi corners closer than this fraction of the mean seed spacing are merged.
@@ -143,5 +148,7 @@ pub fn flat_ornament(o: &ResolvedOrnament, seeds: &SeedSet) -> FlatOrnament {
         cells: voronoi_cells(&seeds.seeds, &seeds.domain),
         copies: seeds.copies,
         region: o.region_border(256),
+        moves: Vec::new(),
+        removed: Vec::new(),
     }
 }

@@ -33,8 +33,8 @@ pub use mesh::{
 };
 pub use neighbours::{build as neighbourhood, Neighbourhood, SeedFan, Triangulation};
 pub use options::{
-    CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
-    DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS,
+    CutKind, CutSpec, NeighbourStrategy, PlanarizeSpec, RepairSpec, Side, DEFAULT_ANISOTROPY_CLAMP,
+    DEFAULT_FAR_FACTOR, DEFAULT_MAX_FLIP_ROUNDS, DEFAULT_MAX_MOVE, DEFAULT_MAX_REMOVED,
 };
 pub use quality::Quality;
 pub use tpi::triangle_vertices;

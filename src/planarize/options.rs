@@ -142,6 +142,75 @@ pub struct PlanarizeSpec {
     /// Cut plane overrides, at most one per side.
     #[serde(default)]
     pub cut: Vec<CutSpec>,
+    /// `repair`: move seeds (or remove a few) until every panel can be built; off by default.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "repair_setting"
+    )]
+    pub repair: Option<RepairSpec>,
+}
+
+/// Default `max_move`: a repair moves a seed at most 0.35 seed spacings (3D, on the surface)
+/// from where the ornament put it: far enough to step off a parabolic line or out of a
+/// near-co-circular quad, near enough that the ornament stays recognisable.
+pub const DEFAULT_MAX_MOVE: f64 = 0.35;
+/// Default `max_removed`: at most 1 % of the seeds may be removed where no move helps.
+pub const DEFAULT_MAX_REMOVED: f64 = 0.01;
+
+/// `[planarize] repair = { max_move, max_removed }` (or `repair = true` for the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RepairSpec {
+    /// The farthest a seed moves from its ornament position, in seed spacings (3D distance).
+    #[serde(default = "default_max_move")]
+    pub max_move: f64,
+    /// The largest fraction of the seeds that may be removed.
+    #[serde(default = "default_max_removed")]
+    pub max_removed: f64,
+}
+
+impl Default for RepairSpec {
+    fn default() -> Self {
+        RepairSpec {
+            max_move: DEFAULT_MAX_MOVE,
+            max_removed: DEFAULT_MAX_REMOVED,
+        }
+    }
+}
+
+fn default_max_move() -> f64 {
+    DEFAULT_MAX_MOVE
+}
+fn default_max_removed() -> f64 {
+    DEFAULT_MAX_REMOVED
+}
+
+/// `repair` is a switch (`true` = the defaults, `false` = off) or a table of its settings.
+mod repair_setting {
+    use super::RepairSpec;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Deserialize)]
+    #[serde(
+        untagged,
+        expecting = "true, false or a table { max_move, max_removed }"
+    )]
+    enum Setting {
+        Switch(bool),
+        Table(RepairSpec),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<RepairSpec>, D::Error> {
+        Ok(match Setting::deserialize(d)? {
+            Setting::Switch(on) => on.then(RepairSpec::default),
+            Setting::Table(spec) => Some(spec),
+        })
+    }
+
+    pub fn serialize<S: Serializer>(spec: &Option<RepairSpec>, s: S) -> Result<S::Ok, S::Error> {
+        spec.serialize(s)
+    }
 }
 
 fn default_clamp() -> f64 {
@@ -162,6 +231,7 @@ impl Default for PlanarizeSpec {
             far_factor: DEFAULT_FAR_FACTOR,
             max_flip_rounds: DEFAULT_MAX_FLIP_ROUNDS,
             cut: Vec::new(),
+            repair: None,
         }
     }
 }
