@@ -194,7 +194,7 @@ mod repair_setting {
     #[derive(Deserialize)]
     #[serde(
         untagged,
-        expecting = "true, false or a table { max_move, max_removed }"
+        expecting = "planarize.repair must be true, false or a table { max_move, max_removed }"
     )]
     enum Setting {
         Switch(bool),
