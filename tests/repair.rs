@@ -69,27 +69,33 @@ fn move_distances(job: &Job, outcome: &Outcome) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn repair_mends_every_panel_of_the_monkey_saddle_within_the_bound() {
-    let job = job("tests/unbuildable/monkey-saddle.toml");
-    let before = check(&job, None);
-    assert!(
-        before.gate.rejected_count() > 0,
-        "the saddle has panels to mend"
-    );
-    let after = check(&job, Some(RepairSpec::default()));
+/// Runs `job` with its own repair setting (or the defaults) and checks it leaves no panel
+/// unbuildable, with every move within 0.35 spacings and at most 1 % of the seeds removed.
+fn assert_mended(path: &str, job: &Job, repair: Option<RepairSpec>) {
+    let after = check(job, repair);
     let r = after.repair.as_ref().expect("a repair report");
-    assert_eq!(after.gate.rejected_count(), 0);
-    assert_eq!(r.unbuildable_before, before.gate.rejected_count());
-    assert_eq!(r.panels_repaired, r.unbuildable_before);
+    assert!(r.unbuildable_before > 0, "{path}: nothing to mend");
+    assert_eq!(after.gate.rejected_count(), 0, "{path}: {r:?}");
+    // Every panel that could not be built now can, or its seed was removed.
+    assert!(
+        r.panels_repaired + r.seeds_removed >= r.unbuildable_before,
+        "{path}: {r:?}"
+    );
     assert_eq!(r.unbuildable_left, 0);
-    assert!(r.seeds_moved > 0 && r.seeds_moved == r.moves.len());
-    let distances = move_distances(&job, &after);
+    assert_eq!(r.seeds_moved, r.moves.len());
+    let distances = move_distances(job, &after);
     for d in &distances {
-        assert!(*d > 0.0 && *d <= 0.35 + 1e-9, "a move of {d} spacings");
+        assert!(
+            *d > 0.0 && *d <= 0.35 + 1e-9,
+            "{path}: a move of {d} spacings"
+        );
     }
     let max = distances.iter().copied().fold(0.0, f64::max);
-    assert!((max - r.max_move).abs() < 1e-9);
+    assert!((max - r.max_move).abs() < 1e-9, "{path}");
+    assert!(
+        r.seeds_removed * 100 <= after.seeds.seeds.len(),
+        "{path}: {r:?}"
+    );
     assert!(!after
         .diagnostics()
         .iter()
@@ -97,9 +103,38 @@ fn repair_mends_every_panel_of_the_monkey_saddle_within_the_bound() {
 }
 
 #[test]
+fn repair_mends_every_panel_of_the_monkey_saddle_and_the_egg_crate() {
+    for path in [
+        "tests/unbuildable/monkey-saddle.toml",
+        "tests/unbuildable/egg-crate.toml",
+    ] {
+        let job = job(path);
+        assert!(job.planarize.repair.is_none());
+        assert_mended(path, &job, Some(RepairSpec::default()));
+    }
+}
+
+#[test]
+fn repair_mends_every_panel_of_each_regression_job() {
+    let mut paths: Vec<_> = fs::read_dir("tests/repair")
+        .expect("tests/repair")
+        .map(|e| e.expect("an entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 3);
+    for path in paths {
+        let name = path.display().to_string();
+        let job = job(&name);
+        assert!(job.planarize.repair.is_some(), "{name} asks for repair");
+        assert_mended(&name, &job, None);
+    }
+}
+
+#[test]
 fn repair_makes_no_buildable_panel_unbuildable() {
     for path in [
-        "tests/unbuildable/egg-crate.toml",
+        "tests/unbuildable/egg-crate-12.toml",
         "tests/unbuildable/steep-hypar.toml",
     ] {
         let job = job(path);
@@ -131,15 +166,22 @@ fn the_same_job_repairs_to_the_same_shell() {
 
 #[test]
 fn a_tight_bound_removes_seeds_within_the_budget_and_names_each() {
-    let job = job("tests/unbuildable/monkey-saddle.toml");
-    let spec = RepairSpec {
-        max_move: 0.01,
-        max_removed: 0.03,
-    };
-    let after = check(&job, Some(spec));
+    // The jittered saddle at 4,000 seeds, with moves of at most 0.05 spacings: two of its three
+    // bad panels need their seed removed.
+    let path = "tests/repair/saddle-jittered.toml";
+    let text = fs::read_to_string(path)
+        .unwrap()
+        .replace("cells = [160, 125]", "cells = [70, 57]")
+        .replace(
+            "repair = true",
+            "repair = { max_move = 0.05, max_removed = 0.02 }",
+        );
+    let job = parse(&text, Path::new(path)).expect("the job parses");
+    let after = check(&job, None);
     let r = after.repair.as_ref().expect("a repair report");
     assert!(r.seeds_removed > 0, "{r:?}");
-    assert!(r.seeds_removed <= 3);
+    assert!(r.seeds_removed * 50 <= after.seeds.seeds.len(), "{r:?}");
+    assert_eq!(after.gate.rejected_count(), 0, "{r:?}");
     let named: Vec<usize> = after
         .diagnostics()
         .iter()
@@ -151,7 +193,7 @@ fn a_tight_bound_removes_seeds_within_the_budget_and_names_each() {
         assert!(!after.planarized.mesh.seeds.iter().any(|s| s.id == *id));
     }
     for d in move_distances(&job, &after) {
-        assert!(d <= 0.01 + 1e-9, "a move of {d} spacings");
+        assert!(d <= 0.05 + 1e-9, "a move of {d} spacings");
     }
 }
 

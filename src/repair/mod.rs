@@ -36,10 +36,14 @@ use std::sync::Arc;
 
 /// Rings of neighbours around an unbuildable panel's seed on which a candidate is judged: the
 /// panel, its neighbours (whose seeds move too) and theirs (whose vertices those moves change).
-pub const JUDGED_RINGS: usize = 2;
+pub const JUDGED_RINGS: usize = 3;
 /// Rings planarized for a candidate: two beyond the judged ones, so every judged panel's
 /// vertices and flips see the neighbours they see in the whole shell.
-pub const WINDOW_RINGS: usize = 3;
+pub const WINDOW_RINGS: usize = 4;
+/// Shells of at most this many seeds judge every candidate on the whole shell: the answer is
+/// then exactly the final one, and a shell this small planarizes in about the time a window
+/// does.
+pub const WHOLE_SHELL_SEEDS: usize = 400;
 /// Directions a seed is tried in, evenly spaced by angle in uv with equal 3D step lengths.
 pub const DIRECTIONS: usize = 8;
 /// Step lengths tried, as fractions of `max_move`, shortest first: the shortest step that
@@ -192,6 +196,16 @@ impl Change {
     }
 }
 
+/// A candidate found better than the shell as it is.
+#[derive(Debug, Clone, Copy)]
+struct Found {
+    change: Change,
+    /// Unbuildable judged panels it leaves.
+    left: usize,
+    /// Whether the panel it was sought for can then be built (or is removed).
+    mends_target: bool,
+}
+
 /// The search's state: the seeds, where the ornament put them and what has been changed.
 struct Search<'a> {
     surface: &'a dyn Surface,
@@ -316,8 +330,8 @@ impl Search<'_> {
             if self.removed.contains(&bad) {
                 continue;
             }
-            let judged = verdict.rings(bad, JUDGED_RINGS);
-            let window = self.window_seeds(&verdict.rings(bad, WINDOW_RINGS));
+            let (judged, window) = self.window(verdict, bad);
+            let window = self.window_seeds(&window);
             let Some(base) = self.judge_window(&window, None) else {
                 continue;
             };
@@ -333,33 +347,51 @@ impl Search<'_> {
                 .collect();
             let best = if removing {
                 let candidates: Vec<Change> = movable.iter().map(|&s| Change::Remove(s)).collect();
-                self.best(&candidates, &window, &judged, &base, base_bad)
+                self.best(&candidates, &window, &judged, &base, base_bad, bad)
             } else {
-                let mut best: Option<(Change, usize)> = None;
-                for step in STEPS {
-                    let candidates: Vec<Change> =
-                        movable.iter().flat_map(|&s| self.moves(s, step)).collect();
-                    let found = self.best(&candidates, &window, &judged, &base, base_bad);
-                    if let Some((c, left)) = found {
-                        if best.is_none_or(|(_, b)| left < b) {
-                            best = Some((c, left));
-                        }
-                    }
-                    if best.is_some_and(|(_, left)| left == 0) {
-                        break;
-                    }
-                }
-                best
+                self.best_move(&movable, &window, &judged, &base, base_bad, bad)
             };
-            if let Some((change, _)) = best {
-                made.push((change, self.apply(change)));
+            if let Some(found) = best {
+                made.push((found.change, self.apply(found.change)));
             }
         }
         made
     }
 
+    /// The best move for the unbuildable panel of seed `bad`: the panel's own seed first, then
+    /// its neighbours', each at the steps of [`STEPS`] in turn, stopping at the first step
+    /// whose best candidate makes `bad`'s panel buildable.
+    fn best_move(
+        &mut self,
+        movable: &[usize],
+        window: &[(usize, DVec2)],
+        judged: &BTreeSet<usize>,
+        base: &Verdict,
+        base_bad: usize,
+        bad: usize,
+    ) -> Option<Found> {
+        let mut best: Option<Found> = None;
+        let (own, others) = movable.split_at(movable.len().min(1));
+        for seeds in [own, others] {
+            for step in STEPS {
+                let candidates: Vec<Change> =
+                    seeds.iter().flat_map(|&s| self.moves(s, step)).collect();
+                let found = self.best(&candidates, window, judged, base, base_bad, bad);
+                if let Some(f) = found {
+                    if best.is_none_or(|b| f.left < b.left) {
+                        best = Some(f);
+                    }
+                }
+                if best.is_some_and(|b| b.mends_target) {
+                    return best;
+                }
+            }
+        }
+        best
+    }
+
     /// The candidate leaving the fewest unbuildable judged panels (fewer than `base_bad`),
-    /// ties to the shortest move, then the first; with how many it leaves.
+    /// ties to the shortest move, then the first.
     fn best(
         &mut self,
         candidates: &[Change],
@@ -367,9 +399,10 @@ impl Search<'_> {
         judged: &BTreeSet<usize>,
         base: &Verdict,
         base_bad: usize,
-    ) -> Option<(Change, usize)> {
+        target: usize,
+    ) -> Option<Found> {
         self.evaluations += candidates.len();
-        let scored: Vec<Option<(usize, f64)>> = candidates
+        let scored: Vec<Option<(usize, bool, f64)>> = candidates
             .par_iter()
             .map(|&c| {
                 let verdict = self.judge_window(window, Some(c))?;
@@ -378,20 +411,43 @@ impl Search<'_> {
                     judged.remove(&s);
                 }
                 let bad = verdict.score(&judged, base)?;
-                Some((bad, self.distance_of(c)))
+                let mends = c == Change::Remove(target) || verdict.is_buildable(target);
+                Some((bad, mends, self.distance_of(c)))
             })
             .collect();
-        let mut best: Option<(usize, usize, f64)> = None;
+        let mut best: Option<(usize, Found, f64)> = None;
         for (i, s) in scored.iter().enumerate() {
-            let Some((bad, dist)) = *s else { continue };
-            if bad >= base_bad {
+            let Some((left, mends_target, dist)) = *s else {
+                continue;
+            };
+            if left >= base_bad {
                 continue;
             }
-            if best.is_none_or(|(_, b, d)| bad < b || (bad == b && dist < d)) {
-                best = Some((i, bad, dist));
+            if best.is_none_or(|(_, b, d)| left < b.left || (left == b.left && dist < d)) {
+                let change = candidates[i];
+                let found = Found {
+                    change,
+                    left,
+                    mends_target,
+                };
+                best = Some((i, found, dist));
             }
         }
-        best.map(|(i, bad, _)| (candidates[i], bad))
+        best.map(|(_, found, _)| found)
+    }
+
+    /// The seeds a candidate near `bad` is judged on, and the seeds planarized to judge it: the
+    /// whole shell when it is small (exact, and cheaper than a window, whose open outer ring
+    /// the untangle pass works hard on), else rings around `bad`.
+    fn window(&self, verdict: &Verdict, bad: usize) -> (BTreeSet<usize>, BTreeSet<usize>) {
+        if self.seeds.len() <= WHOLE_SHELL_SEEDS {
+            let all: BTreeSet<usize> = verdict.buildable.keys().copied().collect();
+            return (all.clone(), self.seeds.iter().map(|s| s.0).collect());
+        }
+        (
+            verdict.rings(bad, JUDGED_RINGS),
+            verdict.rings(bad, WINDOW_RINGS),
+        )
     }
 
     /// The seeds of `ids` as used now, in the input's order.
