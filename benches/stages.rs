@@ -73,6 +73,7 @@ fn bench(c: &mut Criterion) {
             domain,
             flip_normal: false,
             region_border: None,
+            focus: None,
         };
         for strategy in [
             NeighbourStrategy::Uv,

@@ -244,6 +244,7 @@ pub fn run(
         domain,
         flip_normal: job.surface.flip_normal,
         region_border: job.ornament.region_border(REGION_BORDER_SAMPLES),
+        focus: None,
     };
     let mut spec = job.planarize.clone();
     spec.neighbours = strategy;

@@ -58,6 +58,10 @@ pub struct PlanarizeInput {
     pub flip_normal: bool,
     /// The closed uv polyline of `[ornament] region`, if any: one more cut side, `region`.
     pub region_border: Option<Vec<DVec2>>,
+    /// The seed ids whose panels the caller reads, ascending, when not all (a repair's window:
+    /// its outer ring is open and would cost the untangle pass most of its time). The untangle
+    /// pass then mends only these seeds' panels; `None` mends every panel.
+    pub focus: Option<Vec<usize>>,
 }
 
 /// The stage's result: the panel mesh and its quality figures.
@@ -205,8 +209,19 @@ pub fn planarize(
                     triangles: &triangles,
                     known: &known,
                 };
-                let untangled =
-                    neighbours::untangle(&seeds, geometry, twins.take(), spec.max_flip_rounds);
+                let focus: Option<Vec<bool>> = input.focus.as_ref().map(|ids| {
+                    seeds
+                        .iter()
+                        .map(|s| ids.binary_search(&s.id).is_ok())
+                        .collect()
+                });
+                let untangled = neighbours::untangle(
+                    &seeds,
+                    geometry,
+                    twins.take(),
+                    spec.max_flip_rounds,
+                    focus.as_deref(),
+                );
                 let changed = untangled.changed;
                 mesh_fans = untangled.fans;
                 neighbour_stats.push_phase(untangled.phase);

@@ -290,11 +290,14 @@ pub struct Untangled {
 /// unusable vertex. Its `known` vertices spare solving the unchanged triangles again.
 /// `twins`, when given, are those of `geometry.triangles` (from [`build_on`], kept through
 /// any hull peel by [`Twins::retain`]); twins of another count of triangles are not used.
+/// `focus`, when given, marks (per seed) the panels worth mending; the others are left as
+/// they are.
 pub fn untangle(
     seeds: &[SeedPoint],
     geometry: PanelGeometry<'_>,
     twins: Option<Twins>,
     max_flip_rounds: usize,
+    focus: Option<&[bool]>,
 ) -> Untangled {
     let before = geometry.triangles;
     let n = seeds.len();
@@ -305,7 +308,14 @@ pub fn untangle(
         _ => halfedge::Mesh::from_triangles(before.to_vec(), n),
     };
     let orient = flips::orientation(seeds, &mesh);
-    let (phase, fans) = untangle::run(&mut mesh, seeds, orient, geometry, max_flip_rounds.max(1));
+    let (phase, fans) = untangle::run(
+        &mut mesh,
+        seeds,
+        orient,
+        geometry,
+        max_flip_rounds.max(1),
+        focus,
+    );
     Untangled {
         changed: mesh.changed_slots(before),
         fans,

@@ -52,6 +52,7 @@ fn input(d: UvDomain, seeds: Vec<(usize, DVec2)>) -> PlanarizeInput {
         domain: d,
         flip_normal: false,
         region_border: None,
+        focus: None,
     }
 }
 

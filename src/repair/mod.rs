@@ -41,8 +41,8 @@ pub const JUDGED_RINGS: usize = 3;
 /// vertices and flips see the neighbours they see in the whole shell.
 pub const WINDOW_RINGS: usize = 4;
 /// Shells of at most this many seeds judge every candidate on the whole shell: the answer is
-/// then exactly the final one, and a shell this small planarizes in about the time a window
-/// does.
+/// then exactly the final one (a window's can differ where co-circular lattice seeds let the
+/// triangulation choose), at a few times a window's cost.
 pub const WHOLE_SHELL_SEEDS: usize = 400;
 /// Directions a seed is tried in, evenly spaced by angle in uv with equal 3D step lengths.
 pub const DIRECTIONS: usize = 8;
@@ -196,6 +196,13 @@ impl Change {
     }
 }
 
+/// The seeds planarized to judge a candidate, and those whose panels are read.
+struct Window {
+    seeds: Vec<(usize, DVec2)>,
+    /// `None`: the whole shell, every panel read and mended as in the final run.
+    focus: Option<Vec<usize>>,
+}
+
 /// A candidate found better than the shell as it is.
 #[derive(Debug, Clone, Copy)]
 struct Found {
@@ -331,7 +338,6 @@ impl Search<'_> {
                 continue;
             }
             let (judged, window) = self.window(verdict, bad);
-            let window = self.window_seeds(&window);
             let Some(base) = self.judge_window(&window, None) else {
                 continue;
             };
@@ -364,7 +370,7 @@ impl Search<'_> {
     fn best_move(
         &mut self,
         movable: &[usize],
-        window: &[(usize, DVec2)],
+        window: &Window,
         judged: &BTreeSet<usize>,
         base: &Verdict,
         base_bad: usize,
@@ -395,7 +401,7 @@ impl Search<'_> {
     fn best(
         &mut self,
         candidates: &[Change],
-        window: &[(usize, DVec2)],
+        window: &Window,
         judged: &BTreeSet<usize>,
         base: &Verdict,
         base_bad: usize,
@@ -437,17 +443,24 @@ impl Search<'_> {
     }
 
     /// The seeds a candidate near `bad` is judged on, and the seeds planarized to judge it: the
-    /// whole shell when it is small (exact, and cheaper than a window, whose open outer ring
-    /// the untangle pass works hard on), else rings around `bad`.
-    fn window(&self, verdict: &Verdict, bad: usize) -> (BTreeSet<usize>, BTreeSet<usize>) {
+    /// whole shell when it is small (every panel judged exactly as the final run will build
+    /// it), else rings around `bad`, the untangle pass mending only the judged ones (the
+    /// window's open outer ring would cost it most of its time).
+    fn window(&self, verdict: &Verdict, bad: usize) -> (BTreeSet<usize>, Window) {
         if self.seeds.len() <= WHOLE_SHELL_SEEDS {
-            let all: BTreeSet<usize> = verdict.buildable.keys().copied().collect();
-            return (all.clone(), self.seeds.iter().map(|s| s.0).collect());
+            let all = verdict.buildable.keys().copied().collect();
+            let whole = Window {
+                seeds: self.used(),
+                focus: None,
+            };
+            return (all, whole);
         }
-        (
-            verdict.rings(bad, JUDGED_RINGS),
-            verdict.rings(bad, WINDOW_RINGS),
-        )
+        let judged = verdict.rings(bad, JUDGED_RINGS);
+        let window = Window {
+            seeds: self.window_seeds(&verdict.rings(bad, WINDOW_RINGS)),
+            focus: Some(judged.iter().copied().collect()),
+        };
+        (judged, window)
     }
 
     /// The seeds of `ids` as used now, in the input's order.
@@ -461,8 +474,9 @@ impl Search<'_> {
 
     /// Planarizes the `window` seeds (with `change` applied) and judges them; `None` when
     /// they give no shell (too few, or collinear).
-    fn judge_window(&self, window: &[(usize, DVec2)], change: Option<Change>) -> Option<Verdict> {
+    fn judge_window(&self, window: &Window, change: Option<Change>) -> Option<Verdict> {
         let seeds = window
+            .seeds
             .iter()
             .filter_map(|&(id, uv)| match change {
                 Some(Change::Remove(s)) if s == id => None,
@@ -470,16 +484,18 @@ impl Search<'_> {
                 _ => Some((id, uv)),
             })
             .collect();
-        let (shell, gate) = self.judge_seeds(seeds).ok()?;
+        let (shell, gate) = self.judge_seeds(seeds, window.focus.clone()).ok()?;
         Some(Verdict::of(&shell, &gate))
     }
 
     fn judge_seeds(
         &self,
         seeds: Vec<(usize, DVec2)>,
+        focus: Option<Vec<usize>>,
     ) -> Result<(Planarized, Gate), PlanarizeError> {
         let input = PlanarizeInput {
             seeds,
+            focus,
             ..self.input.clone()
         };
         let shell = planarize::planarize(self.surface, &input, &self.spec)?;
@@ -584,7 +600,7 @@ impl Search<'_> {
         mut changes: Vec<(Change, Option<DVec2>)>,
     ) -> Result<(Planarized, Verdict, Vec<Change>), PlanarizeError> {
         loop {
-            let (shell, gate) = self.judge_seeds(self.used())?;
+            let (shell, gate) = self.judge_seeds(self.used(), None)?;
             self.evaluations += 1;
             let verdict = Verdict::of(&shell, &gate);
             let worse: Vec<usize> = before

@@ -398,7 +398,9 @@ pub(super) fn run(
     orient: f64,
     geometry: PanelGeometry<'_>,
     max_rounds: usize,
+    focus: Option<&[bool]>,
 ) -> (PhaseStats, Option<Vec<TriangleFan>>) {
+    let wanted = |s: usize| focus.is_none_or(|f| f.get(s).copied().unwrap_or(false));
     let judge = Judge {
         seeds,
         orient,
@@ -426,7 +428,7 @@ pub(super) fn run(
             .collect(),
     };
     let mut current: Vec<usize> = (0..seeds.len())
-        .filter(|&s| is_bad_interior(status[s]))
+        .filter(|&s| wanted(s) && is_bad_interior(status[s]))
         .collect();
     while !current.is_empty() && stats.rounds < max_rounds {
         stats.rounds += 1;
@@ -454,7 +456,7 @@ pub(super) fn run(
         }
         next.sort_unstable();
         next.dedup();
-        next.retain(|&s| is_bad_interior(status[s]));
+        next.retain(|&s| wanted(s) && is_bad_interior(status[s]));
         current = next;
     }
     stats.round_cap_hit = !current.is_empty() && stats.rounds == max_rounds;
