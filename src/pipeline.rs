@@ -253,7 +253,7 @@ pub fn run(
         path: job.path.clone(),
         source: source.in_job_uv(job.surface.uv_scale),
     };
-    let (mut planarized, repair) = match spec.repair {
+    let (mut planarized, repair, repaired_plates) = match spec.repair {
         Some(options) => {
             let repaired = repair::repair(
                 surface.as_ref(),
@@ -263,18 +263,21 @@ pub fn run(
                 options,
             )
             .map_err(planarize_error)?;
-            (repaired.planarized, Some(repaired.report))
+            (repaired.planarized, Some(repaired.report), repaired.plates)
         }
         None => (
             planarize::planarize(surface.as_ref(), &input, &spec).map_err(planarize_error)?,
             None,
+            None,
         ),
     };
     clock.lap("planarize");
-    let plates = job
-        .fabricate
-        .as_ref()
-        .map(|spec| fabricate::make_plates(Arc::clone(&planarized.mesh), surface.as_ref(), spec));
+    // The repair judged the final shell on its plates: they are these.
+    let plates = repaired_plates.or_else(|| {
+        job.fabricate.as_ref().map(|spec| {
+            fabricate::make_plates(Arc::clone(&planarized.mesh), surface.as_ref(), spec)
+        })
+    });
     if plates.is_some() {
         clock.lap("plates");
     }

@@ -22,7 +22,7 @@
 //! order with ties broken by candidate index, so the same job gives the same seeds.
 
 use crate::diagnostics::{Diagnostic, Level};
-use crate::fabricate::{self, gate::Gate, Fabrication};
+use crate::fabricate::{self, gate::Gate, Fabrication, Plates};
 use crate::geom::contains_nonzero;
 use crate::planarize::{
     self, PlanarizeError, PlanarizeInput, PlanarizeSpec, Planarized, RepairSpec,
@@ -110,6 +110,8 @@ pub struct Repaired {
     pub seeds: Vec<(usize, DVec2)>,
     /// The shell of those seeds (what `planarize` gives for them).
     pub planarized: Planarized,
+    /// Its plates (what `make_plates` gives for it), when the repair was given a fabrication.
+    pub plates: Option<Plates>,
     /// What the repair did.
     pub report: RepairReport,
 }
@@ -242,9 +244,9 @@ pub fn repair(
     let mut spec = spec.clone();
     spec.repair = None;
     let first = planarize::planarize(surface, input, &spec)?;
-    let gate = judge(surface, &first, fabrication);
-    let verdict = Verdict::of(&first, &gate);
-    let unbuildable_before = gate.rejected_count();
+    let first = judge(surface, first, fabrication);
+    let verdict = Verdict::of(&first.shell, &first.gate);
+    let unbuildable_before = first.gate.rejected_count();
     let mut search = Search {
         surface,
         input,
@@ -255,11 +257,11 @@ pub fn repair(
         ornament: input.seeds.iter().copied().collect(),
         removed: BTreeSet::new(),
         frozen: BTreeSet::new(),
-        spacing: first.quality.spacing,
+        spacing: first.shell.quality.spacing,
         evaluations: 1,
     };
     let bad_before: Vec<usize> = bad_seeds(&verdict);
-    let (planarized, verdict, rounds, diagnostics) = if bad_before.is_empty() {
+    let (last, verdict, rounds, diagnostics) = if bad_before.is_empty() {
         (first, verdict, 0, Vec::new())
     } else {
         search.run(first, verdict)?
@@ -269,17 +271,40 @@ pub fn repair(
     report.diagnostics = diagnostics;
     Ok(Repaired {
         seeds: search.used(),
-        planarized,
+        planarized: last.shell,
+        plates: last.plates,
         report,
     })
 }
 
+/// A planarized shell with the gate's verdict on it, and its plates when the job makes them.
+struct Judged {
+    shell: Planarized,
+    gate: Gate,
+    plates: Option<Plates>,
+}
+
 /// The gate on a planarized shell: on its plates when the job makes them (a mitre's inner
 /// face can fold where the outer one does not), else on its panels.
-fn judge(surface: &dyn Surface, p: &Planarized, fabrication: Option<&Fabrication>) -> Gate {
+fn judge(surface: &dyn Surface, shell: Planarized, fabrication: Option<&Fabrication>) -> Judged {
     match fabrication {
-        Some(f) => fabricate::make_plates(Arc::clone(&p.mesh), surface, f).gate,
-        None => Gate::of_panels(&p.mesh),
+        Some(f) => {
+            let plates = fabricate::make_plates(Arc::clone(&shell.mesh), surface, f);
+            let gate = plates.gate.clone();
+            Judged {
+                shell,
+                gate,
+                plates: Some(plates),
+            }
+        }
+        None => {
+            let gate = Gate::of_panels(&shell.mesh);
+            Judged {
+                shell,
+                gate,
+                plates: None,
+            }
+        }
     }
 }
 
@@ -298,9 +323,9 @@ impl Search<'_> {
     /// rounds run and the removals' diagnostics.
     fn run(
         &mut self,
-        mut shell: Planarized,
+        mut shell: Judged,
         mut verdict: Verdict,
-    ) -> Result<(Planarized, Verdict, usize, Vec<Diagnostic>), PlanarizeError> {
+    ) -> Result<(Judged, Verdict, usize, Vec<Diagnostic>), PlanarizeError> {
         let mut diagnostics = Vec::new();
         let mut rounds = 0;
         let mut removing = false;
@@ -484,23 +509,22 @@ impl Search<'_> {
                 _ => Some((id, uv)),
             })
             .collect();
-        let (shell, gate) = self.judge_seeds(seeds, window.focus.clone()).ok()?;
-        Some(Verdict::of(&shell, &gate))
+        let judged = self.judge_seeds(seeds, window.focus.clone()).ok()?;
+        Some(Verdict::of(&judged.shell, &judged.gate))
     }
 
     fn judge_seeds(
         &self,
         seeds: Vec<(usize, DVec2)>,
         focus: Option<Vec<usize>>,
-    ) -> Result<(Planarized, Gate), PlanarizeError> {
+    ) -> Result<Judged, PlanarizeError> {
         let input = PlanarizeInput {
             seeds,
             focus,
             ..self.input.clone()
         };
         let shell = planarize::planarize(self.surface, &input, &self.spec)?;
-        let gate = judge(self.surface, &shell, self.fabrication);
-        Ok((shell, gate))
+        Ok(judge(self.surface, shell, self.fabrication))
     }
 
     /// The candidate positions of seed `s` at `step` × `max_move` spacings from its ornament
@@ -598,11 +622,22 @@ impl Search<'_> {
         &mut self,
         before: &Verdict,
         mut changes: Vec<(Change, Option<DVec2>)>,
-    ) -> Result<(Planarized, Verdict, Vec<Change>), PlanarizeError> {
+    ) -> Result<(Judged, Verdict, Vec<Change>), PlanarizeError> {
         loop {
-            let (shell, gate) = self.judge_seeds(self.used(), None)?;
             self.evaluations += 1;
-            let verdict = Verdict::of(&shell, &gate);
+            let shell = match self.judge_seeds(self.used(), None) {
+                Ok(shell) => shell,
+                // The round's seeds give no shell (a candidate its window could planarize):
+                // take the whole round back; the shell before it planarized.
+                Err(_) if !changes.is_empty() => {
+                    for (c, was) in changes.drain(..).rev() {
+                        self.undo(c, was);
+                    }
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            let verdict = Verdict::of(&shell.shell, &shell.gate);
             let worse: Vec<usize> = before
                 .buildable
                 .iter()
