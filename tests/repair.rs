@@ -6,6 +6,7 @@ use plateshell::job::RepairSpec;
 use plateshell::pipeline::{self, Options, Outcome, Stop};
 use plateshell::surface::Surface;
 use plateshell::{parse, Job};
+use proptest::prelude::*;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
@@ -282,5 +283,78 @@ fn the_repair_setting_is_a_switch_or_a_table() {
     ] {
         let e = with(bad).expect_err(bad).to_string();
         assert!(e.contains(key), "{bad}: {e}");
+    }
+}
+
+/// Random egg crates z = a sin(bx) cos(cy) + d·xy with random hex lattices and jitter: the
+/// repair never makes a buildable panel unbuildable, moves every seed within its bound,
+/// removes within its budget and reports what is left as the gate does.
+fn egg_crate() -> impl Strategy<Value = String> {
+    (
+        0.05..0.25f64,
+        0.5..1.5f64,
+        0.5..1.5f64,
+        -0.05..0.05f64,
+        4..7usize,
+        4..7usize,
+        0.0..0.3f64,
+        any::<u64>(),
+    )
+        .prop_map(|(a, b, c, d, nx, ny, jitter, seed)| {
+            format!(
+                "[job]\nunits = \"m\"\n[surface]\ntype = \"height_field\"\n\
+                 expr = \"{a}*sin({b}*x)*cos({c}*y) + {d}*x*y\"\n\
+                 [surface.domain]\nu = [-4.0, 4.0]\nv = [-4.0, 4.0]\n\
+                 [ornament]\nlattice = \"hex\"\ncells = [{nx}, {ny}]\njitter = {jitter}\n\
+                 random_seed = {seed}\n[planarize]\nneighbours = \"exact\"\n\
+                 repair = {{ max_move = 0.3, max_removed = 0.02 }}\n"
+            )
+        })
+}
+
+/// 6 cases from a fixed seed, so the test is reproducible; `PROPTEST_CASES=100` explores
+/// further.
+fn config() -> ProptestConfig {
+    let default = ProptestConfig::default();
+    ProptestConfig {
+        cases: if std::env::var_os("PROPTEST_CASES").is_some() {
+            default.cases
+        } else {
+            6
+        },
+        rng_seed: match default.rng_seed {
+            proptest::test_runner::RngSeed::Random => proptest::test_runner::RngSeed::Fixed(42),
+            fixed => fixed,
+        },
+        failure_persistence: None,
+        ..default
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn repair_on_random_egg_crates_keeps_its_promises(text in egg_crate()) {
+        let job = parse(&text, Path::new("job.toml")).expect("the generated job parses");
+        let spec = job.planarize.repair.expect("repair is on");
+        let mut plain_job = job.clone();
+        plain_job.planarize.repair = None;
+        let before = check(&plain_job, None);
+        let after = check(&job, None);
+        let r = after.repair.as_ref().expect("a repair report");
+        prop_assert_eq!(r.unbuildable_before, before.gate.rejected_count());
+        prop_assert_eq!(r.unbuildable_left, after.gate.rejected_count());
+        let now = buildable(&after);
+        for (seed, ok) in buildable(&before) {
+            if ok {
+                prop_assert_eq!(now.get(&seed), Some(&true), "seed {}'s panel", seed);
+            }
+        }
+        for d in move_distances(&job, &after) {
+            prop_assert!(d <= spec.max_move + 1e-9, "a move of {} spacings", d);
+        }
+        let budget = (spec.max_removed * after.seeds.seeds.len() as f64).floor() as usize;
+        prop_assert!(r.seeds_removed <= budget, "{:?}", r);
     }
 }
