@@ -9,10 +9,12 @@
 //!   [`DIRECTIONS`] × [`STEPS`] points around the seed's *ornament* position, every point at
 //!   most `max_move` seed spacings from it (3D distance on the surface), so a seed moved twice
 //!   is still within the bound. A seed on a parabolic line has candidates on both sides of it;
-//! - judges each candidate on a window of the shell ([`WINDOW_RINGS`] rings of neighbours,
-//!   planarized on its own with the same cuts): it is acceptable only when no panel of the
-//!   judged rings ([`JUDGED_RINGS`]) that was buildable becomes unbuildable, and the best is the
-//!   one that leaves the fewest unbuildable panels there, then the shortest move;
+//! - judges each candidate on the whole shell when it has at most [`WHOLE_SHELL_SEEDS`] seeds,
+//!   else on a window ([`WINDOW_RINGS`] rings of neighbours, planarized on its own with the same
+//!   cuts, the untangle pass mending only the [`JUDGED_RINGS`] judged ones): it is acceptable
+//!   only when no judged panel that was buildable becomes unbuildable, and the best is the one
+//!   that leaves the fewest unbuildable panels, then the shortest move; the search stops at the
+//!   first step whose best candidate mends the panel;
 //! - where no move helps, removes one seed (the panel's own or a neighbour's: its panel merges
 //!   into its neighbours'), at most `max_removed` of the seeds in all, each named in an info
 //!   diagnostic `seed-removed`.
@@ -37,8 +39,9 @@ use std::sync::Arc;
 /// Rings of neighbours around an unbuildable panel's seed on which a candidate is judged: the
 /// panel, its neighbours (whose seeds move too) and theirs (whose vertices those moves change).
 pub const JUDGED_RINGS: usize = 3;
-/// Rings planarized for a candidate: two beyond the judged ones, so every judged panel's
-/// vertices and flips see the neighbours they see in the whole shell.
+/// Rings planarized for a candidate: one beyond the judged ones, so every judged panel's
+/// vertices and flips see the neighbours they see in the whole shell (the settling after each
+/// round catches a flip reaching farther).
 pub const WINDOW_RINGS: usize = 4;
 /// Shells of at most this many seeds judge every candidate on the whole shell: the answer is
 /// then exactly the final one (a window's can differ where co-circular lattice seeds let the
@@ -47,7 +50,7 @@ pub const WHOLE_SHELL_SEEDS: usize = 400;
 /// Directions a seed is tried in, evenly spaced by angle in uv with equal 3D step lengths.
 pub const DIRECTIONS: usize = 8;
 /// Step lengths tried, as fractions of `max_move`, shortest first: the shortest step that
-/// mends every judged panel wins, so no seed moves farther than it must.
+/// mends the panel wins, so no seed moves farther than it must.
 pub const STEPS: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
 /// Rounds of the search; each starts from the whole shell judged again, and stops early when
 /// a round changes nothing.
