@@ -571,7 +571,7 @@ fn flat_ornament_as_used(job: &Job, outcome: &Outcome) -> ornament::FlatOrnament
         .collect();
     seeds.seeds.retain(|s| !removed(s.id));
     for s in &mut seeds.seeds {
-        if let Some(m) = r.moves.iter().find(|m| m.id == s.id) {
+        if let Some(m) = repair::move_of(&r.moves, s.id) {
             s.uv = m.uv;
         }
     }

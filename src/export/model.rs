@@ -8,7 +8,7 @@ use crate::labels::sheet_file_stem;
 use crate::labels::{edge_label, panel_label, sheet_label};
 use crate::nest::Layout;
 use crate::planarize::{PanelMesh, VertexFlag, VertexKind};
-use crate::repair::SeedMove;
+use crate::repair::{move_of, SeedMove};
 use crate::surface::CurvatureClass;
 use serde::Serialize;
 use serde_json::ser::Formatter;
@@ -153,7 +153,7 @@ pub struct ModelMeta<'a> {
     pub gate: &'a Gate,
     /// Every stage's diagnostics.
     pub diagnostics: &'a [Diagnostic],
-    /// The seeds the repair moved: each one's ornament uv beside the uv used.
+    /// The seeds the repair moved, ascending by id: each one's ornament uv beside the uv used.
     pub moves: &'a [SeedMove],
 }
 
@@ -202,11 +202,7 @@ pub fn write_model(
             .map(|s| SeedOut {
                 id: s.id,
                 uv: s.uv.to_array(),
-                ornament_uv: meta
-                    .moves
-                    .iter()
-                    .find(|m| m.id == s.id)
-                    .map(|m| m.ornament_uv.to_array()),
+                ornament_uv: move_of(meta.moves, s.id).map(|m| m.ornament_uv.to_array()),
                 point: s.geo.point.to_array(),
                 normal: s.geo.normal.to_array(),
                 k1: s.geo.k1,

@@ -95,7 +95,7 @@ pub struct RepairReport {
     pub evaluations: usize,
     /// The seed spacing the moves are measured in, mm.
     pub spacing: f64,
-    /// Every moved seed, by id.
+    /// Every moved seed, ascending by id (look one up with [`move_of`]).
     #[serde(skip)]
     pub moves: Vec<SeedMove>,
     /// Every removed seed id, ascending.
@@ -169,11 +169,16 @@ impl Verdict {
         seen
     }
 
-    /// Unbuildable panels among `judged`, or `None` when one that `before` could build
-    /// cannot be built now.
-    fn score(&self, judged: &BTreeSet<usize>, before: &Verdict) -> Option<usize> {
+    /// Unbuildable panels among `judged` (but the `removed` seed's), or `None` when one that
+    /// `before` could build cannot be built now.
+    fn score(
+        &self,
+        judged: &BTreeSet<usize>,
+        before: &Verdict,
+        removed: Option<usize>,
+    ) -> Option<usize> {
         let mut bad = 0;
-        for &s in judged {
+        for &s in judged.iter().filter(|&&s| Some(s) != removed) {
             if self.is_buildable(s) {
                 continue;
             }
@@ -201,6 +206,17 @@ impl Change {
     }
 }
 
+/// One unbuildable panel being mended: its seed, the seeds judged and planarized for it, and
+/// the verdict on them as they are.
+struct Task {
+    bad: usize,
+    judged: BTreeSet<usize>,
+    window: Window,
+    base: Verdict,
+    /// Unbuildable judged panels as they are: a candidate must leave fewer.
+    base_bad: usize,
+}
+
 /// The seeds planarized to judge a candidate, and those whose panels are read.
 struct Window {
     seeds: Vec<(usize, DVec2)>,
@@ -222,7 +238,7 @@ struct Found {
 struct Search<'a> {
     surface: &'a dyn Surface,
     input: &'a PlanarizeInput,
-    spec: PlanarizeSpec,
+    spec: &'a PlanarizeSpec,
     fabrication: Option<&'a Fabrication>,
     options: RepairSpec,
     /// The input seeds in order, as currently used.
@@ -244,9 +260,7 @@ pub fn repair(
     fabrication: Option<&Fabrication>,
     options: RepairSpec,
 ) -> Result<Repaired, PlanarizeError> {
-    let mut spec = spec.clone();
-    spec.repair = None;
-    let first = planarize::planarize(surface, input, &spec)?;
+    let first = planarize::planarize(surface, input, spec)?;
     let first = judge(surface, first, fabrication);
     let verdict = Verdict::of(&first.shell, &first.gate);
     let unbuildable_before = first.gate.rejected_count();
@@ -369,21 +383,28 @@ impl Search<'_> {
             let Some(base) = self.judge_window(&window, None) else {
                 continue;
             };
-            let Some(base_bad) = base.score(&judged, &base) else {
+            let Some(base_bad) = base.score(&judged, &base, None) else {
                 continue;
             };
             if base.is_buildable(bad) {
                 continue;
             }
+            let task = Task {
+                bad,
+                judged,
+                window,
+                base,
+                base_bad,
+            };
             let movable: Vec<usize> = std::iter::once(bad)
                 .chain(verdict.neighbours.get(&bad).into_iter().flatten().copied())
                 .filter(|s| !self.frozen.contains(s) && !self.removed.contains(s))
                 .collect();
             let best = if removing {
                 let candidates: Vec<Change> = movable.iter().map(|&s| Change::Remove(s)).collect();
-                self.best(&candidates, &window, &judged, &base, base_bad, bad)
+                self.best(&candidates, &task)
             } else {
-                self.best_move(&movable, &window, &judged, &base, base_bad, bad)
+                self.best_move(&movable, &task)
             };
             if let Some(found) = best {
                 made.push((found.change, self.apply(found.change)));
@@ -392,26 +413,17 @@ impl Search<'_> {
         made
     }
 
-    /// The best move for the unbuildable panel of seed `bad`: the panel's own seed first, then
-    /// its neighbours', each at the steps of [`STEPS`] in turn, stopping at the first step
-    /// whose best candidate makes `bad`'s panel buildable.
-    fn best_move(
-        &mut self,
-        movable: &[usize],
-        window: &Window,
-        judged: &BTreeSet<usize>,
-        base: &Verdict,
-        base_bad: usize,
-        bad: usize,
-    ) -> Option<Found> {
+    /// The best move for `task`'s panel: the panel's own seed first, then its neighbours',
+    /// each at the steps of [`STEPS`] in turn, stopping at the first step whose best candidate
+    /// makes the panel buildable.
+    fn best_move(&mut self, movable: &[usize], task: &Task) -> Option<Found> {
         let mut best: Option<Found> = None;
         let (own, others) = movable.split_at(movable.len().min(1));
         for seeds in [own, others] {
             for step in STEPS {
                 let candidates: Vec<Change> =
                     seeds.iter().flat_map(|&s| self.moves(s, step)).collect();
-                let found = self.best(&candidates, window, judged, base, base_bad, bad);
-                if let Some(f) = found {
+                if let Some(f) = self.best(&candidates, task) {
                     if best.is_none_or(|b| f.left < b.left) {
                         best = Some(f);
                     }
@@ -424,50 +436,41 @@ impl Search<'_> {
         best
     }
 
-    /// The candidate leaving the fewest unbuildable judged panels (fewer than `base_bad`),
-    /// ties to the shortest move, then the first.
-    fn best(
-        &mut self,
-        candidates: &[Change],
-        window: &Window,
-        judged: &BTreeSet<usize>,
-        base: &Verdict,
-        base_bad: usize,
-        target: usize,
-    ) -> Option<Found> {
+    /// The candidate leaving the fewest unbuildable judged panels (fewer than the task's
+    /// `base_bad`), ties to the shortest move, then the first.
+    fn best(&mut self, candidates: &[Change], task: &Task) -> Option<Found> {
         self.evaluations += candidates.len();
         let scored: Vec<Option<(usize, bool, f64)>> = candidates
             .par_iter()
             .map(|&c| {
-                let verdict = self.judge_window(window, Some(c))?;
-                let mut judged = judged.clone();
-                if let Change::Remove(s) = c {
-                    judged.remove(&s);
-                }
-                let bad = verdict.score(&judged, base)?;
-                let mends = c == Change::Remove(target) || verdict.is_buildable(target);
+                let verdict = self.judge_window(&task.window, Some(c))?;
+                let removed = match c {
+                    Change::Remove(s) => Some(s),
+                    Change::Move(..) => None,
+                };
+                let bad = verdict.score(&task.judged, &task.base, removed)?;
+                let mends = removed == Some(task.bad) || verdict.is_buildable(task.bad);
                 Some((bad, mends, self.distance_of(c)))
             })
             .collect();
-        let mut best: Option<(usize, Found, f64)> = None;
-        for (i, s) in scored.iter().enumerate() {
+        let mut best: Option<(Found, f64)> = None;
+        for (&change, s) in candidates.iter().zip(&scored) {
             let Some((left, mends_target, dist)) = *s else {
                 continue;
             };
-            if left >= base_bad {
+            if left >= task.base_bad {
                 continue;
             }
-            if best.is_none_or(|(_, b, d)| left < b.left || (left == b.left && dist < d)) {
-                let change = candidates[i];
+            if best.is_none_or(|(b, d)| left < b.left || (left == b.left && dist < d)) {
                 let found = Found {
                     change,
                     left,
                     mends_target,
                 };
-                best = Some((i, found, dist));
+                best = Some((found, dist));
             }
         }
-        best.map(|(_, found, _)| found)
+        best.map(|(found, _)| found)
     }
 
     /// The seeds a candidate near `bad` is judged on, and the seeds planarized to judge it: the
@@ -526,7 +529,7 @@ impl Search<'_> {
             focus,
             ..self.input.clone()
         };
-        let shell = planarize::planarize(self.surface, &input, &self.spec)?;
+        let shell = planarize::planarize(self.surface, &input, self.spec)?;
         Ok(judge(self.surface, shell, self.fabrication))
     }
 
@@ -722,6 +725,8 @@ impl Search<'_> {
                 })
             })
             .collect();
+        let mut moves = moves;
+        moves.sort_by_key(|m| m.id);
         let max_move = moves.iter().map(|m| m.distance).fold(0.0, f64::max);
         let mean_move = if moves.is_empty() {
             0.0
@@ -747,4 +752,12 @@ impl Search<'_> {
             diagnostics: Vec::new(),
         }
     }
+}
+
+/// The move of seed `id` among `moves` (ascending by id, as [`RepairReport::moves`]).
+pub fn move_of(moves: &[SeedMove], id: usize) -> Option<&SeedMove> {
+    moves
+        .binary_search_by_key(&id, |m| m.id)
+        .ok()
+        .and_then(|k| moves.get(k))
 }
