@@ -6,6 +6,8 @@
 //! (clockwise) panel that the unbuildable-panel gate rejects; and every seed is a panel or is
 //! named by a diagnostic.
 
+mod props;
+
 use plateshell::pipeline::{self, Options, Stop};
 use proptest::prelude::*;
 use std::fmt::Write as _;
@@ -180,27 +182,8 @@ fn nurbs_net() -> impl Strategy<Value = String> {
     })
 }
 
-/// 24 cases from a fixed seed, so the test is reproducible; `PROPTEST_CASES=500` and
-/// `PROPTEST_RNG_SEED=…` explore further.
-fn config() -> ProptestConfig {
-    let default = ProptestConfig::default();
-    ProptestConfig {
-        cases: if std::env::var_os("PROPTEST_CASES").is_some() {
-            default.cases
-        } else {
-            24
-        },
-        rng_seed: match default.rng_seed {
-            proptest::test_runner::RngSeed::Random => proptest::test_runner::RngSeed::Fixed(10),
-            fixed => fixed,
-        },
-        failure_persistence: None,
-        ..default
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(props::config(24, 10))]
 
     #[test]
     fn quadrics_with_random_seeds_keep_the_model_invariants(

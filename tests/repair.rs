@@ -2,6 +2,8 @@
 //! made worse, the same job giving the same seeds, convex shells left alone, and the moves
 //! handed back to the designer as `[[ornament.adjust]]` entries.
 
+mod props;
+
 use plateshell::job::RepairSpec;
 use plateshell::pipeline::{self, Options, Outcome, Stop};
 use plateshell::surface::Surface;
@@ -312,27 +314,8 @@ fn egg_crate() -> impl Strategy<Value = String> {
         })
 }
 
-/// 6 cases from a fixed seed, so the test is reproducible; `PROPTEST_CASES=100` explores
-/// further.
-fn config() -> ProptestConfig {
-    let default = ProptestConfig::default();
-    ProptestConfig {
-        cases: if std::env::var_os("PROPTEST_CASES").is_some() {
-            default.cases
-        } else {
-            6
-        },
-        rng_seed: match default.rng_seed {
-            proptest::test_runner::RngSeed::Random => proptest::test_runner::RngSeed::Fixed(42),
-            fixed => fixed,
-        },
-        failure_persistence: None,
-        ..default
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(props::config(6, 42))]
 
     #[test]
     fn repair_on_random_egg_crates_keeps_its_promises(text in egg_crate()) {
